@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.18)
+project(vfe VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(VFE_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(VFE_TOP_LEVEL ON)
+endif()
+option(VFE_BUILD_TESTS "Build vfe's tests" ${VFE_TOP_LEVEL})
+option(VFE_BUILD_BENCHMARKS "Build vfe's benchmarks" ${VFE_TOP_LEVEL})
+option(VFE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+if(VFE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+if(VFE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# vfe_test(NAME LIBS...): NAME.cc beside the code, linked to LIBS and GoogleTest, registered with ctest.
+function(vfe_test name)
+  if(VFE_BUILD_TESTS)
+    add_executable(${name} ${name}.cc)
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "VFE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endif()
+endfunction()
+
+add_subdirectory(estimator)
+add_subdirectory(sim)
+add_subdirectory(experiments)

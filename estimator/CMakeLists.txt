@@ -1,0 +1,21 @@
+file(GLOB vfe_estimator_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(FILTER vfe_estimator_sources EXCLUDE REGEX "(_test|_benchmark)\\.cc$")
+add_library(vfe_estimator ${vfe_estimator_sources})
+add_library(vfe::estimator ALIAS vfe_estimator)
+target_include_directories(vfe_estimator PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(vfe_estimator PUBLIC cxx_std_17)
+target_link_libraries(vfe_estimator PUBLIC Eigen3::Eigen)
+
+file(GLOB vfe_estimator_tests CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(test_source ${vfe_estimator_tests})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  vfe_test(${test_name} vfe::estimator)
+endforeach()
+
+if(VFE_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  find_package(Ceres REQUIRED)
+  add_executable(estimator_benchmark estimator_benchmark.cc)
+  target_link_libraries(estimator_benchmark PRIVATE vfe::estimator benchmark::benchmark Ceres::ceres)
+endif()

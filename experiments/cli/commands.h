@@ -1,0 +1,21 @@
+// The subcommands of the `vfe` executable. Each Add*Command registers its options and callback on the app; the
+// callbacks only parse arguments and call the libraries. A callback reports bad user input by throwing UsageError
+// (exit status 2, message printed as "vfe: error: ...").
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <stdexcept>
+
+namespace vfe::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void AddEstimateCommand(CLI::App& app);
+void AddImportCommand(CLI::App& app);
+void AddSimulateCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);  // sweep and merge
+void AddReportCommand(CLI::App& app);
+
+}  // namespace vfe::cli
