@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.18)
-project(vfe VERSION 0.1.0 LANGUAGES CXX)
+project(vfe VERSION 0.1.0 LANGUAGES C CXX)  # C: FindHDF5 compiles a C test program
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

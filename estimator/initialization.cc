@@ -1,0 +1,72 @@
+#include "estimator/initialization.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "estimator/rotation.h"
+
+namespace vfe {
+namespace {
+
+constexpr double kTurningRateRms = 0.05;  // rad/s: enough yaw-rate content for the gyro axis to define V's z
+
+// The rotation about V's x axis that brings R_VB closest to the identity (largest trace), applied on the left:
+// trace(R1(a) R) = R00 + cos(a)(R11 + R22) + sin(a)(R21 - R12).
+Eigen::Matrix3d RollClosestToIdentity(const Eigen::Matrix3d& R_VB) {
+  return R1(std::atan2(R_VB(2, 1) - R_VB(1, 2), R_VB(1, 1) + R_VB(2, 2))) * R_VB;
+}
+
+Eigen::Matrix3d FromForwardAndUp(const Eigen::Vector3d& x_B, const Eigen::Vector3d& z_B) {
+  Eigen::Matrix3d R_VB;  // rows: V's axes expressed in B
+  R_VB.row(0) = x_B.transpose();
+  R_VB.row(1) = z_B.cross(x_B).transpose();
+  R_VB.row(2) = z_B.transpose();
+  return R_VB;
+}
+
+}  // namespace
+
+InitialAttitude InitialR_VB(const SampleSet& samples, const Matrix6d& second_moment,
+                            const std::optional<Eigen::Matrix3d>& nominal_R_VB) {
+  InitialAttitude init;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> velocity_axes(second_moment.topLeftCorner<3, 3>());
+  Eigen::Vector3d f = velocity_axes.eigenvectors().col(2);
+  long forward = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double along = samples.column(0)[i] * f[0] + samples.column(1)[i] * f[1] + samples.column(2)[i] * f[2];
+    forward += along > 0 ? 1 : -1;
+  }
+  if (forward < 0) f = -f;
+  init.forward_B = f;
+
+  if (nominal_R_VB) {
+    // Smallest rotation (in V) taking the data's forward axis, seen through the nominal, onto V's x axis.
+    const Eigen::Vector3d f_V = *nominal_R_VB * f;
+    const Eigen::Matrix3d align = Eigen::Quaterniond::FromTwoVectors(f_V, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    init.R_VB = align * *nominal_R_VB;
+    init.roll_source = "nominal";
+    return init;
+  }
+
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - f * f.transpose();
+  const Eigen::Matrix3d S_w = across * second_moment.bottomRightCorner<3, 3>() * across;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rate_axes(S_w);
+  const double n = static_cast<double>(std::max<std::size_t>(samples.size(), 1));
+  const double l1 = rate_axes.eigenvalues()[2], l2 = rate_axes.eigenvalues()[1];
+  if (l1 / n > kTurningRateRms * kTurningRateRms && l1 > 4.0 * l2) {
+    const Eigen::Vector3d z = rate_axes.eigenvectors().col(2).normalized();
+    const Eigen::Matrix3d up = FromForwardAndUp(f, z), down = FromForwardAndUp(f, -z);
+    init.R_VB = up.trace() >= down.trace() ? up : down;
+    init.roll_source = "gyro yaw axis (sign: IMU assumed upright)";
+    return init;
+  }
+  // Any axis across f, then the rotation about f closest to the identity.
+  const Eigen::Vector3d seed_axis = std::abs(f.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d z = (across * seed_axis).normalized();
+  init.R_VB = RollClosestToIdentity(FromForwardAndUp(f, z));
+  init.roll_source = "IMU assumed upright (no turns to find the yaw axis)";
+  return init;
+}
+
+}  // namespace vfe

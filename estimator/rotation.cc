@@ -1,0 +1,70 @@
+#include "estimator/rotation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vfe {
+
+Eigen::Matrix3d R1(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, c, s, 0, -s, c;
+  return R;
+}
+
+Eigen::Matrix3d R2(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d R;
+  R << c, 0, -s, 0, 1, 0, s, 0, c;
+  return R;
+}
+
+Eigen::Matrix3d R3(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  Eigen::Matrix3d R;
+  R << c, s, 0, -s, c, 0, 0, 0, 1;
+  return R;
+}
+
+Eigen::Matrix3d Euler312(const Eigen::Vector3d& e) { return R2(e[1]) * R1(e[0]) * R3(e[2]); }
+
+// Euler312(e) = [[c2 c3 - s2 s1 s3, c2 s3 + s2 s1 c3, -s2 c1],
+//                [-c1 s3,           c1 c3,           s1   ],
+//                [s2 c3 + c2 s1 s3, s2 s3 - c2 s1 c3, c2 c1]].
+Eigen::Vector3d Euler312Angles(const Eigen::Matrix3d& R) {
+  const double s1 = std::clamp(R(1, 2), -1.0, 1.0);
+  const double e1 = std::asin(s1);
+  if (std::abs(s1) > 1.0 - 1e-15) {
+    // Gimbal lock: only e2 + e3 (or e2 - e3) is defined; put it all in e2.
+    return Eigen::Vector3d(e1, std::atan2(R(2, 0), R(0, 0)), 0.0);
+  }
+  return Eigen::Vector3d(e1, std::atan2(-R(0, 2), R(2, 2)), std::atan2(-R(1, 0), R(1, 1)));
+}
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+Eigen::Matrix3d R_VB_FromMountingRpy(const Eigen::Vector3d& rpy_rad) { return Euler312(rpy_rad).transpose(); }
+
+Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB) { return Euler312Angles(R_VB.transpose()); }
+
+Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est, const Eigen::Matrix3d& R_AB_true) {
+  return Euler312Angles(R_AB_est * R_AB_true.transpose());
+}
+
+Eigen::Matrix3d RotationFromMujocoQuat(const double q_wxyz[4]) {
+  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized().toRotationMatrix();
+}
+
+void MujocoQuatFromRotation(const Eigen::Matrix3d& R_PC, double q_wxyz[4]) {
+  const Eigen::Quaterniond q(R_PC);
+  q_wxyz[0] = q.w();
+  q_wxyz[1] = q.x();
+  q_wxyz[2] = q.y();
+  q_wxyz[3] = q.z();
+}
+
+}  // namespace vfe
