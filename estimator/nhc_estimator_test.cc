@@ -1,0 +1,230 @@
+// The estimator's contract (issue 2): exact recovery on noise-free kinematic drives, any mounting from an identity
+// start, roll held at its prior, straight driving reported lever-arm unobservable, and Monte Carlo consistency.
+#include "estimator/nhc_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "estimator/prior_angles.h"
+#include "estimator/rotation.h"
+#include "estimator/testing/kinematic_log.h"
+
+namespace vfe {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Options for noise-free data: no sensor noise (so no errors-in-variables correction), weights from the NHC sigma.
+EstimatorOptions NoiseFreeOptions() {
+  EstimatorOptions options;
+  options.noise = {0.0, 0.0, 0.05};
+  return options;
+}
+
+bool Contains(const std::vector<std::string>& list, const std::string& text) {
+  for (const auto& s : list)
+    if (s.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(NhcEstimatorTest, NoiseFreeRecoversPitchYawLeverArmFromLargeStartErrors) {
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(u(rng), u(rng), 3 * u(rng)));
+    const Eigen::Vector3d l_B(u(rng), u(rng), u(rng));
+    const ImuLog log = testing::MakeKinematicLog({}, R_VB, l_B);
+    EstimatorOptions options = NoiseFreeOptions();
+    // Start errors: up to 30 deg about each V axis (roll included) and 1 m on each lever-arm axis.
+    const Eigen::Vector3d start_error(30 * kDeg * u(rng), 30 * kDeg * u(rng), 30 * kDeg * u(rng));
+    options.nominal_R_VB = Euler312(start_error) * R_VB;
+    options.nominal_l_B = l_B + Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const EstimatorSummary s = Solve(options, log);
+    ASSERT_EQ(s.status, Status::kConverged) << s.message;
+    // The estimate differs from the truth only by a rotation about V's x axis (roll, held at the prior).
+    const Eigen::Matrix3d E = s.R_VB * R_VB.transpose();
+    EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT((s.l_B - l_B).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
+    // Roll equals the prior mean; its sigma is the prior sigma. With the estimate 30 deg from the prior centre, roll
+    // about the estimate's x axis mixes in the prior frame's pitch/yaw by g = dd1/de (|g| < 1): sigma^2 = prior^2
+    // + g^T C g, and the data's C (~(1e-4 rad)^2) adds < 1e-4 relative.
+    EXPECT_NEAR(PriorAngles(s.R_VB, *options.nominal_R_VB)[0], 0.0, 1e-12);
+    EXPECT_NEAR(s.sigma[0], options.prior.roll_sigma_rad, 1e-4 * options.prior.roll_sigma_rad);
+    EXPECT_TRUE(s.observability.from_data[3] && s.observability.from_data[4] && s.observability.from_data[5]);
+  }
+}
+
+TEST(NhcEstimatorTest, AnyMountingFromIdentityStart) {
+  const Eigen::Vector3d mountings_deg[] = {{0, 0, 0},     {0, 0, 90},   {0, 0, -90},  {0, 0, 180}, {180, 0, 0},
+                                           {180, 0, 90},  {90, 0, 0},   {0, 60, 0},   {-90, 0, 90}, {30, -40, 135},
+                                           {170, 20, -100}, {0, 89, 0}};
+  for (const Eigen::Vector3d& rpy_deg : mountings_deg) {
+    const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(rpy_deg * kDeg);
+    const Eigen::Vector3d l_B(0.8, -0.3, 0.5);
+    const ImuLog log = testing::MakeKinematicLog({}, R_VB, l_B);
+    const EstimatorSummary s = Solve(NoiseFreeOptions(), log);  // no nominal: identity start, data initialise
+    ASSERT_EQ(s.status, Status::kConverged) << rpy_deg.transpose() << ": " << s.message;
+    const Eigen::Matrix3d E = s.R_VB * R_VB.transpose();
+    EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9) << rpy_deg.transpose();
+    EXPECT_LT((s.l_B - l_B).cwiseAbs().maxCoeff(), 1e-9) << rpy_deg.transpose();
+  }
+}
+
+TEST(NhcEstimatorTest, RollRecoveredWhenTheGyroAxisIsUpright) {
+  // Without a nominal, V's z axis comes from the gyro's yaw axis (sign: IMU upright); a 25 deg roll mount is found.
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(25, 5, -10) * kDeg);
+  testing::KinematicDrive drive;
+  drive.roll_rate_amplitude_radps = 0.0;
+  drive.pitch_rate_amplitude_radps = 0.0;
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, Eigen::Vector3d(0.5, 0, 0));
+  EstimatorOptions options = NoiseFreeOptions();
+  options.prior.lever_arm_sigma_m.setConstant(1.0);
+  const EstimatorSummary s = Solve(options, log);
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
+  EXPECT_LT(RotationErrorAngles(s.R_VB, R_VB).norm(), 1e-9);
+}
+
+TEST(NhcEstimatorTest, StraightDrivingReportsLeverArmUnobservable) {
+  testing::KinematicDrive drive;
+  drive.yaw_rate_amplitude_radps = drive.pitch_rate_amplitude_radps = drive.roll_rate_amplitude_radps = 0.0;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 3) * kDeg);
+  const Eigen::Vector3d l_B(1.0, 0.2, -0.4);
+  EstimatorOptions options = NoiseFreeOptions();
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  options.nominal_l_B = Eigen::Vector3d(0.7, 0.0, 0.0);
+  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B));
+  ASSERT_EQ(s.status, Status::kConverged) << s.message;
+  for (int k = 3; k < 6; ++k) {
+    EXPECT_FALSE(s.observability.determined[k]);
+    EXPECT_TRUE(std::isinf(s.sigma[k]));
+  }
+  EXPECT_TRUE(s.l_B.isApprox(options.nominal_l_B, 1e-15)) << "held at nominal, not a garbage number";
+  EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm x")) << s.message;
+  EXPECT_TRUE(Contains(s.observability.unobservable, "no roll-rate excitation"));
+  // Pitch and yaw still come from forward motion (CONVENTIONS fact 2).
+  const Eigen::Matrix3d E = s.R_VB * R_VB.transpose();
+  EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9);
+  EXPECT_TRUE(std::isinf(s.observability.condition_number));
+}
+
+TEST(NhcEstimatorTest, NoRollRateLeavesLateralAndVerticalLeverArmUndetermined) {
+  testing::KinematicDrive drive;
+  drive.roll_rate_amplitude_radps = 0.0;
+  const Eigen::Vector3d l_B(0.9, 0.1, -0.3);
+  EstimatorOptions options = NoiseFreeOptions();
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(), l_B));
+  ASSERT_EQ(s.status, Status::kConverged) << s.message;
+  EXPECT_TRUE(s.observability.determined[3]);
+  EXPECT_NEAR(s.l_B.x(), l_B.x(), 1e-9);
+  EXPECT_FALSE(s.observability.determined[4]);
+  EXPECT_FALSE(s.observability.determined[5]);
+  EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm y (vehicle axis): no roll-rate excitation"));
+}
+
+TEST(NhcEstimatorTest, GyroNoiseAloneDoesNotCountAsExcitation) {
+  // CONVENTIONS fact 3 trap: noisy gyro, no roll at all; l_y, l_z must be undetermined, not pulled to zero.
+  testing::KinematicDrive drive;
+  drive.roll_rate_amplitude_radps = 0.0;
+  drive.duration_s = 300.0;
+  testing::KinematicNoise noise{0.05, 0.01, 0.05};
+  EstimatorOptions options;
+  options.noise = {noise.velocity_sigma_mps, noise.gyro_sigma_radps, noise.nhc_sigma_mps};
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  const EstimatorSummary s =
+      Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.9, 0.4, -0.5),
+                                               noise, 3));
+  ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
+  EXPECT_FALSE(s.observability.determined[4]);
+  EXPECT_FALSE(s.observability.determined[5]);
+}
+
+TEST(NhcEstimatorTest, ConstantOneWayCircleConfoundsYawAndLeverArmX) {
+  testing::KinematicDrive drive;
+  drive.speed_amplitude_mps = drive.yaw_rate_amplitude_radps = 0.0;
+  drive.pitch_rate_amplitude_radps = drive.roll_rate_amplitude_radps = 0.0;
+  drive.yaw_rate_offset_radps = 0.4;
+  EstimatorOptions options = NoiseFreeOptions();
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(),
+                                                                      Eigen::Vector3d(0.9, 0, 0)));
+  EXPECT_FALSE(s.observability.determined[3]);
+  EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm x (vehicle axis): confounded")) << s.message;
+}
+
+TEST(NhcEstimatorTest, FailuresAreResults) {
+  EstimatorOptions options;
+  EXPECT_EQ(Solve(options, {}).status, Status::kNotEnoughMotion);
+  ImuLog log = testing::MakeKinematicLog({}, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  log[10].v_B.y() = std::numeric_limits<double>::infinity();
+  const EstimatorSummary bad = Solve(options, log);
+  EXPECT_EQ(bad.status, Status::kBadInput);
+  EXPECT_NE(bad.message.find("sample 10"), std::string::npos) << bad.message;
+  options.noise.velocity_sigma_mps = -1.0;
+  EXPECT_EQ(Solve(options, log).status, Status::kBadInput);
+  EXPECT_FALSE(Solve(options, log).IsSolutionUsable());
+}
+
+TEST(NhcEstimatorTest, HuberResistsOutliers) {
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0, 2, -3) * kDeg);
+  const Eigen::Vector3d l_B(0.6, 0.1, -0.2);
+  testing::KinematicNoise noise{0.02, 1e-3, 0.02};
+  ImuLog log = testing::MakeKinematicLog({}, R_VB, l_B, noise, 9);
+  for (std::size_t i = 0; i < log.size(); i += 50) log[i].v_B += Eigen::Vector3d(0, 3.0, -2.0);  // 2% wild samples
+  EstimatorOptions options;
+  options.noise = {0.02, 1e-3, 0.02};
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  options.robust = true;
+  const EstimatorSummary robust = Solve(options, log);
+  options.robust = false;
+  const EstimatorSummary plain = Solve(options, log);
+  ASSERT_TRUE(robust.IsSolutionUsable()) << robust.message;
+  const double robust_yaw = RotationErrorAngles(robust.R_VB, R_VB)[2];
+  const double plain_yaw = RotationErrorAngles(plain.R_VB, R_VB)[2];
+  EXPECT_LT(std::abs(robust_yaw), 5 * robust.sigma[2]);
+  EXPECT_GT(std::abs(plain_yaw), 5 * std::abs(robust_yaw));
+}
+
+// Monte Carlo consistency (GTSAM-style): the scatter of 500 seeded trials equals the reported covariance.
+TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
+  const int kTrials = 500;
+  const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
+  EstimatorOptions options;
+  options.noise = {noise.velocity_sigma_mps, noise.gyro_sigma_radps, noise.nhc_sigma_mps};
+  const Eigen::Matrix3d R_nominal = R_VB_FromMountingRpy(Eigen::Vector3d(2, -1, 3) * kDeg);
+  const Eigen::Vector3d l_nominal(0.5, -0.2, 0.3);
+  options.nominal_R_VB = R_nominal;
+  options.nominal_l_B = l_nominal;
+  std::mt19937_64 rng(2026);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Vector6d sum = Vector6d::Zero(), sum2 = Vector6d::Zero(), var_reported = Vector6d::Zero();
+  for (int trial = 0; trial < kTrials; ++trial) {
+    // True roll drawn from the prior about V's x axis; pitch, yaw and lever arm off the nominal by a few deg / cm.
+    const Eigen::Matrix3d R_VB = R1(options.prior.roll_sigma_rad * gauss(rng)) *
+                                 Euler312(Eigen::Vector3d(0, 2 * kDeg * gauss(rng), 2 * kDeg * gauss(rng))) *
+                                 R_nominal;
+    const Eigen::Vector3d l_B = l_nominal + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    const EstimatorSummary s =
+        Solve(options, testing::MakeKinematicLog({}, R_VB, l_B, noise, 1000 + trial));
+    ASSERT_EQ(s.status, Status::kConverged) << s.message;
+    Vector6d err;
+    err.head<3>() = RotationErrorAngles(s.R_VB, R_VB);
+    err.tail<3>() = s.l_B - l_B;
+    sum += err;
+    sum2 += err.cwiseProduct(err);
+    var_reported += s.sigma.cwiseProduct(s.sigma);
+  }
+  for (int k = 0; k < 6; ++k) {
+    const double mean = sum[k] / kTrials;
+    const double spread = std::sqrt((sum2[k] - kTrials * mean * mean) / (kTrials - 1));
+    const double reported = std::sqrt(var_reported[k] / kTrials);
+    // 500 trials estimate a sigma to 1/sqrt(2*500) = 3.2%: 10% is about 3 standard errors.
+    EXPECT_NEAR(spread / reported, 1.0, 0.10) << kParameterNames[k];
+    EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(kTrials)) << kParameterNames[k];
+  }
+}
+
+}  // namespace
+}  // namespace vfe
