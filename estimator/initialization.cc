@@ -27,17 +27,12 @@ Eigen::Matrix3d FromForwardAndUp(const Eigen::Vector3d& x_B, const Eigen::Vector
 
 }  // namespace
 
-InitialAttitude InitialR_VB(const SampleSet& samples, const Matrix6d& second_moment,
+InitialAttitude InitialR_VB(double n, const Matrix6d& second_moment, const Eigen::Vector3d& sum_v_B,
                             const std::optional<Eigen::Matrix3d>& nominal_R_VB) {
   InitialAttitude init;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> velocity_axes(second_moment.topLeftCorner<3, 3>());
   Eigen::Vector3d f = velocity_axes.eigenvectors().col(2);
-  long forward = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const double along = samples.column(0)[i] * f[0] + samples.column(1)[i] * f[1] + samples.column(2)[i] * f[2];
-    forward += along > 0 ? 1 : -1;
-  }
-  if (forward < 0) f = -f;
+  if (sum_v_B.dot(f) < 0.0) f = -f;
   init.forward_B = f;
 
   if (nominal_R_VB) {
@@ -52,7 +47,6 @@ InitialAttitude InitialR_VB(const SampleSet& samples, const Matrix6d& second_mom
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - f * f.transpose();
   const Eigen::Matrix3d S_w = across * second_moment.bottomRightCorner<3, 3>() * across;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rate_axes(S_w);
-  const double n = static_cast<double>(std::max<std::size_t>(samples.size(), 1));
   const double l1 = rate_axes.eigenvalues()[2], l2 = rate_axes.eigenvalues()[1];
   if (l1 / n > kTurningRateRms * kTurningRateRms && l1 > 4.0 * l2) {
     const Eigen::Vector3d z = rate_axes.eigenvectors().col(2).normalized();

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "estimator/sample_moments.h"
+#include "estimator/nhc_normal_equations.h"
 
 namespace vfe {
 
@@ -16,11 +16,12 @@ struct InitialAttitude {
   std::string roll_source;  // where the start's rotation about forward_B comes from
 };
 
-// forward_B is the principal axis of sum v_B v_B^T, pointing the way most samples move. With a nominal, the start is
+// forward_B is the principal axis of sum v_B v_B^T, signed along the mean velocity (vehicles mostly drive forward:
+// the distance driven forward exceeds the distance reversed). With a nominal, the start is
 // the nominal turned by the smallest rotation that puts forward_B on V's x axis. Without one, V's z axis is the
 // principal axis of the gyro rate across forward_B when the drive turns (sign and otherwise the rotation about
 // forward_B chosen closest to R_VB = I, i.e. the IMU upright).
-InitialAttitude InitialR_VB(const SampleSet& samples, const Matrix6d& second_moment,
+InitialAttitude InitialR_VB(double n, const Matrix6d& second_moment, const Eigen::Vector3d& sum_v_B,
                             const std::optional<Eigen::Matrix3d>& nominal_R_VB);
 
 }  // namespace vfe

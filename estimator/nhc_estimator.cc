@@ -218,9 +218,10 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
                    summary);
   }
 
-  const Matrix6d S_raw = samples.SecondMoment();
+  Eigen::Matrix<double, 6, 1> sum_z;
+  const Matrix6d S_raw = samples.SecondMoment(&sum_z);
   const double n_raw = static_cast<double>(samples.size());
-  const InitialAttitude init = InitialR_VB(samples, S_raw, options.nominal_R_VB);
+  const InitialAttitude init = InitialR_VB(n_raw, S_raw, sum_z.head<3>(), options.nominal_R_VB);
   const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
   State s{init.R_VB, options.nominal_l_B};
 
@@ -237,8 +238,6 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     const Eigen::Matrix2d W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                                                  options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
                                   .inverse();
-    const Eigen::Matrix2d L = W.llt().matrixU();  // Mahalanobis norm with W = L^T L
-    (void)L;
     return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B), W, options.huber_threshold, with_squared);
   };
 

@@ -33,8 +33,8 @@ class SampleSet {
   std::size_t size() const { return size_; }
   const double* column(int k) const { return columns_[k].data(); }  // k: vx, vy, vz, wx, wy, wz
 
-  // sum z z^T over the samples.
-  Matrix6d SecondMoment() const;
+  // sum z z^T over the samples; *sum_z (if given) receives sum z.
+  Matrix6d SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z = nullptr) const;
 
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the weighted moments.
   WeightedMoments HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W, double k,

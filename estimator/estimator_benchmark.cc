@@ -1,0 +1,201 @@
+// Benchmarks of the NHC solve against Ceres on the same least-squares problem (issue 2).
+//
+// The problem: noisy kinematic drive, N samples; weights fixed and isotropic (velocity and gyro sigma declared 0,
+// NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and Ceres minimise the identical cost
+//   sum_i |rows y,z of euler312(e) R0_VB (v_B + w_B x l_B)|^2 / sigma^2 + (d1 / sigma_roll)^2.
+// Before the timings, main() solves once with each and checks that R_VB and l_B agree to 1e-9.
+#include <benchmark/benchmark.h>
+#include <ceres/ceres.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "estimator/nhc_estimator.h"
+#include "estimator/rotation.h"
+#include "estimator/sample_moments.h"
+#include "estimator/testing/kinematic_log.h"
+
+namespace vfe {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kNhcSigma = 0.1;
+
+const Eigen::Matrix3d kTrueR_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1.0, -2.0, 4.0) * kDeg);
+const Eigen::Vector3d kTrueL_B(0.9, -0.3, 0.6);
+
+ImuLog MakeLog(int n) {
+  testing::KinematicDrive drive;
+  drive.duration_s = n / drive.rate_hz;
+  return testing::MakeKinematicLog(drive, kTrueR_VB, kTrueL_B, {0.05, 1e-3, 0.05}, 77);
+}
+
+EstimatorOptions Options(bool robust) {
+  EstimatorOptions options;
+  options.noise = {0.0, 0.0, kNhcSigma};
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  options.robust = robust;
+  options.angle_tolerance_rad = 1e-11;
+  options.lever_arm_tolerance_m = 1e-11;
+  return options;
+}
+
+// Ceres parameterises R_VB = R1(d1) R2(d2) R3(d3) R0_VB (the prior angles of prior_angles.h). With isotropic weights
+// the NHC cost is exactly invariant to R1(d1) (it turns the (y, z) residual within its plane, CONVENTIONS fact 1),
+// so the data residuals use R2(d2) R3(d3) R0_VB and only the roll prior sees d1: the same cost, written so that
+// Ceres's Gauss-Newton Hessian does not carry the spurious ~2N roll information of noisy data. (With the naive
+// euler312(e) parameterisation Ceres's LM stalls along roll: 100 iterations without converging, measured.)
+struct NhcResidualFunctor {
+  NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s) : R0_VB(R0), v_B(s.v_B), w_B(s.w_B) {}
+  template <typename T>
+  bool operator()(const T* d23, const T* l, T* residual) const {
+    using V3 = Eigen::Matrix<T, 3, 1>;
+    using M3 = Eigen::Matrix<T, 3, 3>;
+    const V3 l_B(l[0], l[1], l[2]);
+    const V3 u = v_B.cast<T>() + w_B.cast<T>().cross(l_B);
+    const T c2 = cos(d23[0]), s2 = sin(d23[0]), c3 = cos(d23[1]), s3 = sin(d23[1]);
+    M3 Ry, Rz;  // passive elementary rotations (CONVENTIONS)
+    Ry << c2, T(0), -s2, T(0), T(1), T(0), s2, T(0), c2;
+    Rz << c3, s3, T(0), -s3, c3, T(0), T(0), T(0), T(1);
+    const V3 v_V = Ry * Rz * R0_VB.cast<T>() * u;
+    residual[0] = v_V[1] / kNhcSigma;
+    residual[1] = v_V[2] / kNhcSigma;
+    return true;
+  }
+  Eigen::Matrix3d R0_VB;
+  Eigen::Vector3d v_B, w_B;
+};
+
+struct RollPriorFunctor {
+  template <typename T>
+  bool operator()(const T* d1, T* residual) const {
+    residual[0] = d1[0] / (1.0 * kDeg);  // EstimatorOptions' default roll prior sigma
+    return true;
+  }
+};
+
+struct CeresResult {
+  Eigen::Matrix3d R_VB;
+  Eigen::Vector3d l_B;
+  int iterations = 0;
+};
+
+CeresResult SolveWithCeres(const ImuLog& log, double min_speed) {
+  double d1 = 0.0, d23[2] = {0, 0}, l[3] = {0, 0, 0};
+  ceres::Problem problem;
+  const Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
+  for (const ImuSample& s : log) {
+    if (s.v_B.norm() < min_speed) continue;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3>(new NhcResidualFunctor(R0, s)),
+                             nullptr, d23, l);
+  }
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RollPriorFunctor, 1, 1>(new RollPriorFunctor), nullptr, &d1);
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.function_tolerance = 1e-16;
+  options.gradient_tolerance = 1e-16;
+  options.parameter_tolerance = 1e-14;
+  options.max_num_iterations = 100;
+  options.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  CeresResult result;
+  result.R_VB = R1(d1) * R2(d23[0]) * R3(d23[1]) * R0;
+  result.l_B = Eigen::Vector3d(l[0], l[1], l[2]);
+  result.iterations = static_cast<int>(summary.iterations.size()) - 1;
+  return result;
+}
+
+void ReportPerSampleIteration(benchmark::State& state, int n, int iterations) {
+  state.counters["gn_iterations"] = iterations;
+  // Inverted rate: seconds of the whole solve per (sample x iteration).
+  state.counters["time_per_sample_iteration"] =
+      benchmark::Counter(static_cast<double>(n) * iterations * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_EstimatorSolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const ImuLog log = MakeLog(n);
+  const EstimatorOptions options = Options(false);
+  int iterations = 0;
+  for (auto _ : state) {
+    const EstimatorSummary s = Solve(options, log);
+    iterations = s.iterations;
+    benchmark::DoNotOptimize(s.R_VB.data());
+  }
+  ReportPerSampleIteration(state, n, iterations);
+}
+BENCHMARK(BM_EstimatorSolve)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+void BM_EstimatorSolveRobust(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const ImuLog log = MakeLog(n);
+  const EstimatorOptions options = Options(true);
+  int iterations = 0;
+  for (auto _ : state) {
+    const EstimatorSummary s = Solve(options, log);
+    iterations = s.iterations;
+    benchmark::DoNotOptimize(s.R_VB.data());
+  }
+  ReportPerSampleIteration(state, n, iterations);
+}
+BENCHMARK(BM_EstimatorSolveRobust)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// One weighted pass over the data (residual, Huber weight, weighted moment): the per-iteration work of the
+// weighted path, without the solve's set-up.
+void BM_WeightedPass(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  SampleSet samples;
+  samples.Assign(MakeLog(n), 1.0, nullptr);
+  Eigen::Matrix<double, 2, 6> Tyz;
+  Tyz << kTrueR_VB.bottomRows<2>(), kTrueR_VB.bottomRows<2>();
+  const Eigen::Matrix2d W = Eigen::Matrix2d::Identity() * 100.0;
+  for (auto _ : state) {
+    WeightedMoments m = samples.HuberMoments(Tyz, W, 2.0, false);
+    benchmark::DoNotOptimize(m.S.data());
+  }
+  state.counters["time_per_sample"] = benchmark::Counter(
+      static_cast<double>(n) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_WeightedPass)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+void BM_CeresSolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const ImuLog log = MakeLog(n);
+  int iterations = 0;
+  for (auto _ : state) {
+    const CeresResult r = SolveWithCeres(log, Options(false).min_speed_mps);
+    iterations = r.iterations;
+    benchmark::DoNotOptimize(r.R_VB.data());
+  }
+  ReportPerSampleIteration(state, n, iterations);
+}
+BENCHMARK(BM_CeresSolve)->Arg(100000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+bool SameEstimate() {
+  const ImuLog log = MakeLog(100000);
+  const EstimatorSummary ours = Solve(Options(false), log);
+  const EstimatorSummary robust = Solve(Options(true), log);
+  const CeresResult ceres = SolveWithCeres(log, Options(false).min_speed_mps);
+  const double dR = (ours.R_VB - ceres.R_VB).cwiseAbs().maxCoeff();
+  const double dl = (ours.l_B - ceres.l_B).cwiseAbs().maxCoeff();
+  std::printf("check: vfe %s in %d iterations, Ceres %d iterations; |R_VB diff|max %.2e, |l_B diff|max %.2e m\n",
+              StatusName(ours.status), ours.iterations, ceres.iterations, dR, dl);
+  std::printf("check: robust path %s in %d iterations\n", StatusName(robust.status), robust.iterations);
+  return ours.status == Status::kConverged && dR < 1e-9 && dl < 1e-9;
+}
+
+}  // namespace
+}  // namespace vfe
+
+int main(int argc, char** argv) {
+  if (!vfe::SameEstimate()) {
+    std::fprintf(stderr, "estimator_benchmark: vfe and Ceres disagree by more than 1e-9\n");
+    return 1;
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
