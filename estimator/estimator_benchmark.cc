@@ -160,6 +160,50 @@ void BM_WeightedPass(benchmark::State& state) {
 }
 BENCHMARK(BM_WeightedPass)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
+// The solve's two passes over the data, separately: gating into columns, then the second moment.
+void BM_GateSamples(benchmark::State& state) {
+  const ImuLog log = MakeLog(static_cast<int>(state.range(0)));
+  SampleSet samples;
+  for (auto _ : state) {
+    samples.Assign(log, 1.0, nullptr);
+    benchmark::DoNotOptimize(samples.column(0));
+  }
+  state.counters["time_per_sample"] = benchmark::Counter(static_cast<double>(log.size()) * state.iterations(),
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GateSamples)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+void BM_SecondMoment(benchmark::State& state) {
+  SampleSet samples;
+  samples.Assign(MakeLog(static_cast<int>(state.range(0))), 1.0, nullptr);
+  for (auto _ : state) {
+    Matrix6d S = samples.SecondMoment();
+    benchmark::DoNotOptimize(S.data());
+  }
+  state.counters["time_per_sample"] = benchmark::Counter(static_cast<double>(samples.size()) * state.iterations(),
+                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_SecondMoment)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+// The memory limit of a pass: read the same six columns and add them up (bytes per second over 48 B/sample).
+void BM_ReadColumns(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  SampleSet samples;
+  samples.Assign(MakeLog(n), 1.0, nullptr);
+  for (auto _ : state) {
+    Eigen::Array4d sum = Eigen::Array4d::Zero();
+    for (int q = 0; q < 6; ++q) {
+      const double* c = samples.column(q);
+      for (std::size_t i = 0; i + 4 <= samples.size(); i += 4) sum += Eigen::Array4d::Map(c + i);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(samples.size()) * 48);
+  state.counters["time_per_sample"] = benchmark::Counter(
+      static_cast<double>(samples.size()) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ReadColumns)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
 void BM_CeresSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const ImuLog log = MakeLog(n);

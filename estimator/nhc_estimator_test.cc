@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "estimator/prior_angles.h"
@@ -220,6 +221,8 @@ TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
     const double mean = sum[k] / kTrials;
     const double spread = std::sqrt((sum2[k] - kTrials * mean * mean) / (kTrials - 1));
     const double reported = std::sqrt(var_reported[k] / kTrials);
+    std::printf("%-12s spread/reported %.3f  mean/SE %+.2f\n", kParameterNames[k], spread / reported,
+                mean / (spread / std::sqrt(kTrials)));
     // 500 trials estimate a sigma to 1/sqrt(2*500) = 3.2%: 10% is about 3 standard errors.
     EXPECT_NEAR(spread / reported, 1.0, 0.10) << kParameterNames[k];
     EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(kTrials)) << kParameterNames[k];

@@ -6,8 +6,9 @@
 namespace vfe {
 namespace {
 
-constexpr int kLanes = 4;  // independent accumulators per moment: lets the compiler vectorise the reductions
+constexpr int kLanes = 4;   // samples per SIMD register (AVX2: 4 doubles)
 constexpr int kPairs = 21;  // upper triangle of a 6x6 moment
+constexpr int kTile = 256;  // samples per tile: its weighted rows (6 x 256 x 8 B = 12 KB) stay in L1
 
 constexpr int kPairRow[kPairs] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
 constexpr int kPairCol[kPairs] = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
@@ -22,6 +23,29 @@ Matrix6d FromPairs(const Lanes (&acc)[kPairs]) {
     S(kPairCol[p], kPairRow[p]) = sum;
   }
   return S;
+}
+
+// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 21 pairs are split in 3 groups so that
+// 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing spills in the inner loop.
+template <int kGroup>
+inline void AccumulateGroup(const double* const (&rows)[6], const double* const (&cols)[6], std::size_t len,
+                            Lanes (&acc)[kPairs]) {
+  Lanes a[7];
+  for (int q = 0; q < 7; ++q) a[q] = acc[kGroup * 7 + q];
+  for (std::size_t i = 0; i < len; i += kLanes) {
+    for (int q = 0; q < 7; ++q) {
+      const int p = kGroup * 7 + q;
+      a[q] += Lanes::Map(rows[kPairRow[p]] + i) * Lanes::Map(cols[kPairCol[p]] + i);
+    }
+  }
+  for (int q = 0; q < 7; ++q) acc[kGroup * 7 + q] = a[q];
+}
+
+inline void AccumulatePairs(const double* const (&rows)[6], const double* const (&cols)[6], std::size_t len,
+                            Lanes (&acc)[kPairs]) {
+  AccumulateGroup<0>(rows, cols, len, acc);
+  AccumulateGroup<1>(rows, cols, len, acc);
+  AccumulateGroup<2>(rows, cols, len, acc);
 }
 
 }  // namespace
@@ -60,13 +84,15 @@ Matrix6d SampleSet::SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z) const {
   for (auto& a : acc) a.setZero();
   for (auto& a : sum) a.setZero();
   const std::size_t padded = columns_[0].size();
-  for (std::size_t i = 0; i < padded; i += kLanes) {
-    Lanes z[6];
-    for (int q = 0; q < 6; ++q) {
-      z[q] = Lanes::Map(columns_[q].data() + i);
-      sum[q] += z[q];
+  for (std::size_t start = 0; start < padded; start += kTile) {
+    const std::size_t len = std::min<std::size_t>(kTile, padded - start);
+    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start, columns_[2].data() + start,
+                                columns_[3].data() + start, columns_[4].data() + start, columns_[5].data() + start};
+    AccumulatePairs(z, z, len, acc);
+    if (sum_z) {
+      for (int q = 0; q < 6; ++q)
+        for (std::size_t i = 0; i < len; i += kLanes) sum[q] += Lanes::Map(z[q] + i);
     }
-    for (int p = 0; p < kPairs; ++p) acc[p] += z[kPairRow[p]] * z[kPairCol[p]];
   }
   if (sum_z) {
     for (int q = 0; q < 6; ++q) (*sum_z)[q] = sum[q].sum();
@@ -74,53 +100,54 @@ Matrix6d SampleSet::SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z) const {
   return FromPairs(acc);
 }
 
-namespace {
-
-template <bool kWithSquared>
-WeightedMoments Huber(const std::vector<double> (&columns)[6], std::size_t real, const Eigen::Matrix<double, 2, 6>& Tyz,
-                      const Eigen::Matrix2d& W, double k) {
+WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W, double k,
+                                        bool with_squared) const {
   Lanes acc[kPairs], acc2[kPairs];
   for (int p = 0; p < kPairs; ++p) acc[p].setZero(), acc2[p].setZero();
   Lanes n = Lanes::Zero(), n2 = Lanes::Zero(), m2sum = Lanes::Zero();
   const double w00 = W(0, 0), w01 = 2.0 * W(0, 1), w11 = W(1, 1), tiny = k * k * 1e-300;
-  const std::size_t padded = columns[0].size();
-  for (std::size_t i = 0; i < padded; i += kLanes) {
-    Lanes z[6];
-    for (int q = 0; q < 6; ++q) z[q] = Lanes::Map(columns[q].data() + i);
-    Lanes r0 = Tyz(0, 0) * z[0], r1 = Tyz(1, 0) * z[0];
-    for (int q = 1; q < 6; ++q) {
-      r0 += Tyz(0, q) * z[q];
-      r1 += Tyz(1, q) * z[q];
+  alignas(32) double rho[kTile];
+  alignas(32) double weighted[6][kTile];
+  const double* const y[6] = {weighted[0], weighted[1], weighted[2], weighted[3], weighted[4], weighted[5]};
+  const std::size_t padded = columns_[0].size();
+  for (std::size_t start = 0; start < padded; start += kTile) {
+    const std::size_t len = std::min<std::size_t>(kTile, padded - start);
+    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start, columns_[2].data() + start,
+                                columns_[3].data() + start, columns_[4].data() + start, columns_[5].data() + start};
+    for (std::size_t i = 0; i < len; i += kLanes) {
+      Lanes r0 = Tyz(0, 0) * Lanes::Map(z[0] + i), r1 = Tyz(1, 0) * Lanes::Map(z[0] + i);
+      for (int q = 1; q < 6; ++q) {
+        r0 += Tyz(0, q) * Lanes::Map(z[q] + i);
+        r1 += Tyz(1, q) * Lanes::Map(z[q] + i);
+      }
+      const Lanes m2 = w00 * r0 * r0 + w01 * r0 * r1 + w11 * r1 * r1;
+      // rho = min(1, k / m), branch-free; padded samples have z = 0, m2 = 0, rho = 1.
+      const Lanes r = (k * m2.max(tiny).rsqrt()).min(1.0);
+      Lanes::Map(rho + i) = r;
+      n += r;
+      m2sum += r * m2;
+      for (int q = 0; q < 6; ++q) Lanes::Map(weighted[q] + i) = r * Lanes::Map(z[q] + i);
     }
-    const Lanes m2 = w00 * r0 * r0 + w01 * r0 * r1 + w11 * r1 * r1;
-    // rho = min(1, k / m), branch-free; padded samples have z = 0, m2 = 0, rho = 1.
-    const Lanes rho = (k * m2.max(tiny).rsqrt()).min(1.0);
-    n += rho;
-    m2sum += rho * m2;
-    for (int p = 0; p < kPairs; ++p) acc[p] += rho * z[kPairRow[p]] * z[kPairCol[p]];
-    if constexpr (kWithSquared) {
-      const Lanes rho2 = rho * rho;
-      n2 += rho2;
-      for (int p = 0; p < kPairs; ++p) acc2[p] += rho2 * z[kPairRow[p]] * z[kPairCol[p]];
+    AccumulatePairs(y, z, len, acc);
+    if (with_squared) {
+      for (std::size_t i = 0; i < len; i += kLanes) {
+        const Lanes r = Lanes::Map(rho + i);
+        n2 += r * r;
+        for (int q = 0; q < 6; ++q) Lanes::Map(weighted[q] + i) *= r;
+      }
+      AccumulatePairs(y, z, len, acc2);
     }
   }
   WeightedMoments m;
   m.S = FromPairs(acc);
-  const double padding = static_cast<double>(padded - real);  // each padded sample added rho = 1
+  const double padding = static_cast<double>(padded - size_);  // each padded sample added rho = 1
   m.n = n.sum() - padding;
   m.sum_rho_mahalanobis2 = m2sum.sum();
-  if (kWithSquared) {
+  if (with_squared) {
     m.S_squared = FromPairs(acc2);
     m.n_squared = n2.sum() - padding;
   }
   return m;
-}
-
-}  // namespace
-
-WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W, double k,
-                                        bool with_squared) const {
-  return with_squared ? Huber<true>(columns_, size_, Tyz, W, k) : Huber<false>(columns_, size_, Tyz, W, k);
 }
 
 }  // namespace vfe
