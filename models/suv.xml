@@ -1,0 +1,125 @@
+<!-- vfe SUV: heavier, higher centre of gravity, softer in roll than the car (design calculation: models/README.md).
+     Units SI, angles in radians. Chassis origin: below the rear-axle centre by the unloaded tyre radius;
+     the site vehicle_frame marks V at Vo, the rear-axle centre at road height at static ride height (one static
+     tyre deflection above the chassis origin); axes x forward, y left, z up (ISO 8855, CONVENTIONS.md).
+     Spliced with a terrain file by sim/mujoco_model_cache.cc; loadable on its own for inspection. -->
+<mujoco model="suv">
+  <compiler angle="radian"/>
+  <custom>
+    <!-- Read by sim/vehicle_params.cc: the driver and the placement need the geometry and the limits. -->
+    <numeric name="vfe_wheelbase_m" data="2.85"/>
+    <numeric name="vfe_track_m" data="1.62"/>
+    <numeric name="vfe_wheel_radius_m" data="0.36"/>
+    <numeric name="vfe_max_steer_rad" data="0.60"/>
+    <numeric name="vfe_max_steer_rate_radps" data="1.0"/>
+    <numeric name="vfe_max_drive_torque_nm" data="4000"/>
+    <numeric name="vfe_drive_front_fraction" data="0.5"/>
+    <numeric name="vfe_max_brake_torque_nm" data="7500"/>
+    <numeric name="vfe_brake_front_fraction" data="0.65"/>
+    <numeric name="vfe_mass_kg" data="2100"/>
+  </custom>
+  <default>
+    <default class="suv">
+      <geom contype="0" conaffinity="0" group="2" rgba="0.2 0.35 0.7 1"/>
+      <default class="suv_tyre">
+        <!-- One sphere contact per tyre (cylinders give two edge contacts and resist steering).
+             Wheel geoms collide with the terrain only (contype 1 vs terrain conaffinity 1; wheel conaffinity 0). -->
+        <geom type="sphere" size="0.36" contype="1" conaffinity="0" condim="3" group="1"
+              friction="0.9 0.005 0.0001" solref="0.04 1" solimp="0.5 0.8 0.02" solmix="1000"
+              rgba="0.1 0.1 0.1 1"/>
+      </default>
+      <default class="suv_front_susp">
+        <joint type="slide" axis="0 0 1" limited="true" range="-0.12 0.10"
+               stiffness="23599" springref="-0.20536" damping="1912" armature="0"/>
+      </default>
+      <default class="suv_rear_susp">
+        <joint type="slide" axis="0 0 1" limited="true" range="-0.12 0.10"
+               stiffness="21783" springref="-0.20536" damping="1765" armature="0"/>
+      </default>
+      <default class="suv_steer">
+        <joint type="hinge" axis="0 0 1" limited="true" range="-0.65 0.65" damping="150"/>
+      </default>
+      <default class="suv_spin">
+        <joint type="hinge" axis="0 1 0" damping="0.5"/>
+      </default>
+    </default>
+  </default>
+  <worldbody>
+    <body name="chassis" childclass="suv" pos="0 0 0">
+      <joint name="chassis_free" type="free" limited="false" damping="0" stiffness="0"/>
+      <!-- Sprung mass 1900 kg at 1.482 m ahead of the rear axle (52 % front), 0.7579 m above the road. -->
+      <inertial pos="1.482 0 0.7579" mass="1900" diaginertia="900 3852 4100"/>
+      <!-- Vo at road height at static ride height: the tyre contact (soft, models/README.md) deflects 15 mm. -->
+      <site name="vehicle_frame" pos="0 0 0.015" size="0.05" rgba="1 0 0 1"/>
+      <geom name="body_shell" type="box" pos="1.40 0 0.95" size="2.35 0.92 0.50" mass="0" rgba="0.2 0.35 0.7 0.4"/>
+      <!-- Front left -->
+      <body name="fl_upright" pos="2.85 0.81 0.36">
+        <joint name="fl_susp" class="suv_front_susp"/>
+        <inertial pos="0 0 0" mass="25" diaginertia="0.5 0.5 0.5"/>
+        <body name="fl_knuckle">
+          <joint name="fl_steer" class="suv_steer"/>
+          <inertial pos="0 0 0" mass="5" diaginertia="0.05 0.05 0.05"/>
+          <body name="fl_wheel">
+            <joint name="fl_spin" class="suv_spin"/>
+            <inertial pos="0 0 0" mass="20" diaginertia="1.0 1.6 1.0"/>
+            <geom name="fl_tyre" class="suv_tyre" />
+          </body>
+        </body>
+      </body>
+      <!-- Front right -->
+      <body name="fr_upright" pos="2.85 -0.81 0.36">
+        <joint name="fr_susp" class="suv_front_susp"/>
+        <inertial pos="0 0 0" mass="25" diaginertia="0.5 0.5 0.5"/>
+        <body name="fr_knuckle">
+          <joint name="fr_steer" class="suv_steer"/>
+          <inertial pos="0 0 0" mass="5" diaginertia="0.05 0.05 0.05"/>
+          <body name="fr_wheel">
+            <joint name="fr_spin" class="suv_spin"/>
+            <inertial pos="0 0 0" mass="20" diaginertia="1.0 1.6 1.0"/>
+            <geom name="fr_tyre" class="suv_tyre" />
+          </body>
+        </body>
+      </body>
+      <!-- Rear left -->
+      <body name="rl_upright" pos="0 0.81 0.36">
+        <joint name="rl_susp" class="suv_rear_susp"/>
+        <inertial pos="0 0 0" mass="30" diaginertia="0.6 0.6 0.6"/>
+        <body name="rl_wheel">
+          <joint name="rl_spin" class="suv_spin"/>
+          <inertial pos="0 0 0" mass="20" diaginertia="1.0 1.6 1.0"/>
+          <geom name="rl_tyre" class="suv_tyre" />
+        </body>
+      </body>
+      <!-- Rear right -->
+      <body name="rr_upright" pos="0 -0.81 0.36">
+        <joint name="rr_susp" class="suv_rear_susp"/>
+        <inertial pos="0 0 0" mass="30" diaginertia="0.6 0.6 0.6"/>
+        <body name="rr_wheel">
+          <joint name="rr_spin" class="suv_spin"/>
+          <inertial pos="0 0 0" mass="20" diaginertia="1.0 1.6 1.0"/>
+          <geom name="rr_tyre" class="suv_tyre" />
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <tendon>
+    <!-- Anti-roll bars: a spring on the left-right difference of the suspension travel (roll stiffness k t^2). -->
+    <fixed name="arb_front" stiffness="16051">
+      <joint joint="fl_susp" coef="1"/>
+      <joint joint="fr_susp" coef="-1"/>
+    </fixed>
+    <fixed name="arb_rear" stiffness="10701">
+      <joint joint="rl_susp" coef="1"/>
+      <joint joint="rr_susp" coef="-1"/>
+    </fixed>
+  </tendon>
+  <actuator>
+    <!-- Wheel torque (drive and brake, computed by sim/driver.cc); steering angle servos (Ackermann in the driver). -->
+    <motor name="fl_torque" joint="fl_spin" ctrllimited="true" ctrlrange="-4000 4000"/>
+    <motor name="fr_torque" joint="fr_spin" ctrllimited="true" ctrlrange="-4000 4000"/>
+    <motor name="rl_torque" joint="rl_spin" ctrllimited="true" ctrlrange="-4000 4000"/>
+    <motor name="rr_torque" joint="rr_spin" ctrllimited="true" ctrlrange="-4000 4000"/>
+    <position name="fl_steer_servo" joint="fl_steer" kp="3000" ctrllimited="true" ctrlrange="-0.65 0.65"/>
+    <position name="fr_steer_servo" joint="fr_steer" kp="3000" ctrllimited="true" ctrlrange="-0.65 0.65"/>
+  </actuator>
+</mujoco>

@@ -1,0 +1,58 @@
+#include "sim/drive_simulator.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "sim/kinematic_drive.h"
+#include "sim/manoeuvre.h"
+#include "sim/mujoco_drive.h"
+#include "sim/mujoco_model_cache.h"
+#include "sim/mujoco_terrain.h"
+
+namespace vfe::sim {
+namespace {
+
+[[noreturn]] void Bad(const std::string& field, double value, const std::string& requirement) {
+  std::ostringstream msg;
+  msg << field << " = " << value << ": " << requirement;
+  throw DriveConfigError(msg.str());
+}
+
+void ValidateMujocoConfig(const DriveConfig& c) {
+  if (!IsKnownVehicle(c.vehicle))
+    throw DriveConfigError("vehicle = '" + c.vehicle + "': unknown vehicle (car, suv)");
+  if (!IsKnownTerrain(c.terrain)) {
+    throw DriveConfigError("terrain = '" + c.terrain +
+                           "': unknown terrain (flat, banked, grade, bumpy)");
+  }
+  if (!(c.duration_s > 0.0 && c.duration_s <= 3600.0)) {
+    Bad("duration_s", c.duration_s,
+        "must be in (0, 3600] s (the reference path is held in memory)");
+  }
+  if (!(c.timestep_s >= 1e-5 && c.timestep_s <= 0.01)) {
+    Bad("timestep_s", c.timestep_s,
+        "must be in [1e-5, 0.01] s (the tyre contacts need dt <= 10 ms)");
+  }
+  if (!(c.sample_period_s >= c.timestep_s && c.sample_period_s <= 10.0)) {
+    Bad("sample_period_s", c.sample_period_s, "must be in [timestep_s, 10] s");
+  }
+  const double ratio = c.sample_period_s / c.timestep_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 * ratio) {
+    Bad("sample_period_s", c.sample_period_s, "must be a whole multiple of timestep_s");
+  }
+  ValidateManoeuvreConfig(c.manoeuvre);
+}
+
+}  // namespace
+
+Drive SimulateDrive(const DriveConfig& config, std::uint64_t seed) {
+  if (config.backend == "kinematic") return SimulateKinematicDrive(config);
+  if (config.backend != "mujoco") {
+    throw DriveConfigError("backend = '" + config.backend +
+                           "': unknown backend (mujoco, kinematic)");
+  }
+  ValidateMujocoConfig(config);
+  return SimulateMujocoDrive(config, seed);
+}
+
+}  // namespace vfe::sim

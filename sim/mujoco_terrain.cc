@@ -1,0 +1,102 @@
+#include "sim/mujoco_terrain.h"
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace vfe::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRoadRmsM = 0.025;
+
+struct PlaneWave {
+  double kx = 0.0, ky = 0.0;  // wave numbers, rad/m (integer multiples of 2 pi / period: periodic)
+  double amplitude_m = 0.0;
+  double phase_rad = 0.0;
+};
+
+// A fixed set of waves (fixed generator seed: the road is part of the model, the same on every
+// run).
+std::vector<PlaneWave> MakeWaves() {
+  std::mt19937_64 rng(0x5eedb0adULL);
+  std::uniform_int_distribution<int> index(-16, 16);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * kPi);
+  std::vector<PlaneWave> waves;
+  double sum_sq = 0.0;
+  while (waves.size() < 24) {
+    const int nx = index(rng), ny = index(rng);
+    const double n = std::hypot(nx, ny);
+    if (n < 2.0 || n > 16.0) continue;  // wavelengths 64/16 = 4 m to 64/2 = 32 m
+    PlaneWave w;
+    w.kx = 2.0 * kPi * nx / kBumpyRoadPeriodM;
+    w.ky = 2.0 * kPi * ny / kBumpyRoadPeriodM;
+    w.amplitude_m = kBumpyRoadPeriodM / n;  // amplitude proportional to wavelength (scaled below)
+    w.phase_rad = phase(rng);
+    sum_sq += 0.5 * w.amplitude_m * w.amplitude_m;
+    waves.push_back(w);
+  }
+  const double scale = kRoadRmsM / std::sqrt(sum_sq);
+  for (PlaneWave& w : waves) w.amplitude_m *= scale;
+  return waves;
+}
+
+const std::vector<PlaneWave>& Waves() {
+  static const std::vector<PlaneWave> waves = MakeWaves();
+  return waves;
+}
+
+}  // namespace
+
+double BumpyRoadHeight(double x, double y) {
+  double h = 0.0;
+  for (const PlaneWave& w : Waves())
+    h += w.amplitude_m * std::cos(w.kx * x + w.ky * y + w.phase_rad);
+  return h;
+}
+
+bool IsKnownTerrain(const std::string& name) {
+  return name == "flat" || name == "banked" || name == "grade" || name == "bumpy";
+}
+
+void FillBumpyRoad(mjModel* m) {
+  const int id = mj_name2id(m, mjOBJ_HFIELD, "bumpy_road");
+  if (id < 0) return;
+  const int nrow = m->hfield_nrow[id], ncol = m->hfield_ncol[id];
+  const mjtNum* size = m->hfield_size + 4 * id;  // radius x, radius y, elevation range, base
+  if (std::abs(size[0] - kBumpyRoadPeriodM) > 1e-9 ||
+      std::abs(size[1] - kBumpyRoadPeriodM) > 1e-9 || nrow % 2 != 1 || ncol % 2 != 1) {
+    throw std::runtime_error("terrain 'bumpy': heightfield must span two periods (size " +
+                             std::to_string(kBumpyRoadPeriodM) + ") with odd nrow/ncol");
+  }
+  // The hfield geom sits at z = -range/2 in its body, so data in [0, 1] maps to heights [-range/2,
+  // range/2].
+  const double range = size[2];
+  const int geom = mj_name2id(m, mjOBJ_GEOM, "road");
+  if (geom < 0 || std::abs(m->body_pos[3 * m->geom_bodyid[geom] + 2] + 0.5 * range) > 1e-9) {
+    throw std::runtime_error("terrain 'bumpy': the tile body must sit at z = -range/2");
+  }
+  // MuJoCo's heightfield: row r is at y = -size_y + 2 size_y r / (nrow-1), column c at x likewise.
+  float* data = m->hfield_data + m->hfield_adr[id];
+  for (int r = 0; r < nrow; ++r) {
+    const double y = -size[1] + 2.0 * size[1] * r / (nrow - 1);
+    for (int c = 0; c < ncol; ++c) {
+      const double x = -size[0] + 2.0 * size[0] * c / (ncol - 1);
+      const double h = BumpyRoadHeight(x, y);
+      if (std::abs(h) > 0.5 * range)
+        throw std::runtime_error("terrain 'bumpy': road exceeds the elevation range");
+      data[r * ncol + c] = static_cast<float>(h / range + 0.5);
+    }
+  }
+}
+
+void RecentreTerrainTile(const mjModel* /*m*/, mjData* d, int tile_mocap, double x, double y) {
+  if (tile_mocap < 0) return;
+  mjtNum* c = d->mocap_pos + 3 * tile_mocap;
+  c[0] += kBumpyRoadPeriodM * std::round((x - c[0]) / kBumpyRoadPeriodM);
+  c[1] += kBumpyRoadPeriodM * std::round((y - c[1]) / kBumpyRoadPeriodM);
+}
+
+}  // namespace vfe::sim

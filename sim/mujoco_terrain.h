@@ -1,0 +1,31 @@
+// The terrains of models/terrain_*.xml as far as code needs them: the periodic undulating road
+// ("bumpy") whose heightfield is filled at load time, and the recentring of its tile under the car.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+
+namespace vfe::sim {
+
+// The bumpy road repeats with this period in x and in y (W frame, relative to the tile centre).
+inline constexpr double kBumpyRoadPeriodM = 64.0;
+
+// Road height of the undulating road above its mean, at (x, y) relative to the tile centre, m. A
+// fixed sum of plane waves with wavelengths 4-32 m in many directions (RMS 0.025 m), periodic with
+// kBumpyRoadPeriodM.
+double BumpyRoadHeight(double x, double y);
+
+// Names accepted for DriveConfig::terrain, and whether a name is one of them.
+bool IsKnownTerrain(const std::string& name);
+
+// Fills the heightfield `bumpy_road` of a freshly compiled model with BumpyRoadHeight (no-op if the
+// model has none). Throws std::runtime_error if its grid does not span two periods with a whole
+// number of cells per period.
+void FillBumpyRoad(mjModel* m);
+
+// Shifts the mocap tile by whole periods so that it stays centred within half a period of (x, y):
+// the surface under the car is unchanged by the shift.
+void RecentreTerrainTile(const mjModel* m, mjData* d, int tile_mocap, double x, double y);
+
+}  // namespace vfe::sim
