@@ -1,0 +1,299 @@
+"""Builds DIR/index.html (figures as PNG files beside it), DIR/summary.csv and DIR/summary.json from a results file.
+
+Every number cell of the HTML tables carries `data-stat`, `data-point`, `data-param` and `data-value` (the shown
+quantity in display units at full precision), so tests and scripts can read the table back.
+"""
+
+import html
+import json
+import math
+import pathlib
+from datetime import datetime, timezone
+
+import numpy as np
+
+from vfe_report import display, figures, narrative, summary
+from vfe_report.display import PARAMETER_DISPLAY, SCALE, fmt
+from vfe_report.results import load
+from vfe_report.statistics import STATUS_NAMES
+
+FLAG = "\u26a0"  # the symbol beside a cell that fails a consistency check
+
+CSS = """
+body { font-family: sans-serif; margin: 1.5em auto; max-width: 1250px; color: #222; }
+h1 { font-size: 1.5em; } h2 { border-bottom: 1px solid #ccc; margin-top: 1.6em; } h3 { font-size: 1.05em; }
+table { border-collapse: collapse; margin: 0.4em 0 1em; font-size: 0.86em; }
+th, td { border: 1px solid #ccc; padding: 2px 6px; }
+th { background: #eef2f7; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
+td.fail-bias { background: #fde2b8; } td.fail-ratio { background: #f8c4c4; } td.fail-nees { background: #e3c9f2; }
+td.undetermined { color: #888; font-style: italic; }
+.flag { font-weight: bold; margin-left: 2px; }
+.meaning { background: #f4f8ec; border-left: 4px solid #7aa33c; padding: 0.4em 0.8em; }
+.warning { background: #fff3cd; border-left: 4px solid #d9a400; padding: 0.4em 0.8em; }
+figure { margin: 0.6em 0 1.2em; } figure img { max-width: 100%; border: 1px solid #ddd; }
+figcaption { font-size: 0.85em; color: #444; }
+dl.header { display: grid; grid-template-columns: max-content auto; gap: 2px 14px; }
+dl.header dt { font-weight: bold; } dl.header dd { margin: 0; }
+pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; }
+div.scroll { overflow-x: auto; }
+"""
+
+PARAMETER_COLUMNS = (  # (stat, column head without unit, has unit)
+    ("n_used", "trials used", False),
+    ("bias", "bias", True),
+    ("bias_ci95", "bias 95% CI", True),
+    ("std_empirical", "empirical sigma", True),
+    ("rmse", "RMSE", True),
+    ("sigma_reported_mean", "mean reported sigma", True),
+    ("spread_ratio", "ratio empirical / reported", False),
+    ("unobservable_fraction", "fraction unobservable", False),
+)
+
+
+def _esc(text):
+    return html.escape(str(text), quote=True)
+
+
+def _cell(value, stat, point, param=None, classes=(), flag_title=None, text=None, axis=None):
+    """A number cell; data-value holds the shown quantity at full precision (display units)."""
+    cls = " ".join(("num",) + tuple(classes))
+    attrs = f' data-stat="{stat}" data-point="{point}"'
+    if param is not None:
+        attrs += f' data-param="{PARAMETER_DISPLAY[param][0]}"'
+    if axis is not None:
+        attrs += f' data-axis="{axis}"'
+    if isinstance(value, (int, np.integer)):
+        attrs += f' data-value="{int(value)}"'
+        shown = str(int(value))
+    else:
+        value = float(value)
+        attrs += f' data-value="{repr(value) if math.isfinite(value) else ("nan" if math.isnan(value) else value)}"'
+        shown = fmt(value)
+    flag = f'<span class="flag" title="{_esc(flag_title)}">{FLAG}</span>' if flag_title else ""
+    return f'<td class="{cls}"{attrs}>{_esc(text if text is not None else shown)}{flag}</td>'
+
+
+def _parameter_table(results, p, ks, unit):
+    pts = results.points
+    heads = "".join(f"<th>{_esc(head)} [{unit if has_unit else '1'}]</th>" for _, head, has_unit in PARAMETER_COLUMNS)
+    rows = []
+    for k in ks:
+        s = SCALE[k]
+        n_used = int(pts["n_used"][p, k])
+        cells = [f"<th>{_esc(PARAMETER_DISPLAY[k][1])} [{unit}]</th>", _cell(n_used, "n_used", p, k)]
+        undetermined = ("undetermined",) if n_used == 0 else ()
+        low, high = pts["bias_ci95_low"][p, k], pts["bias_ci95_high"][p, k]
+        bias_fail = display.bias_fails(low, high)
+        cells.append(_cell(pts["bias"][p, k] * s, "bias", p, k, undetermined + (("fail-bias",) if bias_fail else ()),
+                           "bias: the 95% CI excludes 0" if bias_fail else None))
+        ci_text = f"[{fmt(low * s)}, {fmt(high * s)}]"
+        cells.append(f'<td class="num {" ".join(undetermined + (("fail-bias",) if bias_fail else ()))}" '
+                     f'data-stat="bias_ci95" data-point="{p}" data-param="{PARAMETER_DISPLAY[k][0]}" '
+                     f'data-low="{repr(float(low * s))}" data-high="{repr(float(high * s))}">{_esc(ci_text)}</td>')
+        for stat in ("std_empirical", "rmse", "sigma_reported_mean"):
+            cells.append(_cell(pts[stat][p, k] * s, stat, p, k, undetermined))
+        ratio = pts["spread_ratio"][p, k]
+        ratio_fail = display.ratio_fails(ratio)
+        cells.append(_cell(ratio, "spread_ratio", p, k, undetermined + (("fail-ratio",) if ratio_fail else ()),
+                           f"ratio outside {display.SPREAD_RATIO_LOW}-{display.SPREAD_RATIO_HIGH}"
+                           if ratio_fail else None))
+        cells.append(_cell(pts["unobservable_fraction"][p, k], "unobservable_fraction", p, k))
+        rows.append("<tr>" + "".join(cells) + "</tr>")
+    return (f'<table class="accuracy" data-point="{p}"><tr><th>parameter [unit]</th>{heads}</tr>'
+            + "".join(rows) + "</table>")
+
+
+def _lever_arm_V_table(results, p):
+    """The lever-arm error along the true V axes (a bias fixed in the vehicle shows here whatever the mounting)."""
+    pts = results.points
+    if "lever_arm_bias_V" not in pts:
+        return ""
+    n = int(pts["lever_arm_n_used_V"][p])
+    rows = []
+    for i, axis in enumerate(("x_V", "y_V", "z_V")):
+        rows.append(f"<tr><th>lever arm {axis} [mm]</th>" + _cell(n, "lever_arm_n_used_V", p)
+                    + _cell(pts["lever_arm_bias_V"][p, i] * display.M_TO_MM, "lever_arm_bias_V", p, axis=i)
+                    + _cell(pts["lever_arm_std_V"][p, i] * display.M_TO_MM, "lever_arm_std_V", p, axis=i) + "</tr>")
+    return (f'<table class="accuracy-V" data-point="{p}"><tr><th>lever-arm error along V [unit]</th>'
+            "<th>trials used (all three determined) [1]</th><th>bias [mm]</th><th>empirical sigma [mm]</th></tr>"
+            + "".join(rows) + "</table>")
+
+
+def _point_cells(results, p):
+    pts = results.points
+    nees, low, high = pts["nees_mean"][p], pts["nees_ci95_low"][p], pts["nees_ci95_high"][p]
+    nees_fail = display.nees_fails(nees, low, high)
+    return [
+        _cell(int(pts["n_trials"][p]), "n_trials", p),
+        _cell(int(pts["n_converged"][p]), "n_converged", p),
+        _cell(pts["convergence_rate"][p], "convergence_rate", p),
+        _cell(nees, "nees_mean", p, None, ("fail-nees",) if nees_fail else (),
+              "mean NEES outside its chi-square 95% bounds" if nees_fail else None),
+        _cell(low, "nees_ci95_low", p),
+        _cell(high, "nees_ci95_high", p),
+        _cell(pts["nees_dof"][p], "nees_dof", p),
+    ]
+
+
+POINT_HEADS = ("trials [1]", "converged [1]", "convergence rate [1]", "mean NEES [1]", "NEES 95% low [1]",
+               "NEES 95% high [1]", "mean NEES dof [1]")
+
+
+def _value_text(results, key, p):
+    return fmt(results.values[key][p]) if results.is_numeric(key) else results.values[key][p]
+
+
+def _overview_table(results):
+    value_heads = "".join(f"<th>{_esc(figures.key_label(results, key))}</th>" for key in results.swept_keys)
+    rmse_heads = "".join(f"<th>{_esc(d[1])} RMSE [{d[2]}]</th>" for d in PARAMETER_DISPLAY)
+    rows = []
+    for p in range(results.n_points):
+        values = "".join(f"<td>{_esc(_value_text(results, key, p))}</td>" for key in results.swept_keys)
+        rmse = "".join(_cell(results.points["rmse"][p, k] * SCALE[k], "rmse", p, k,
+                             ("undetermined",) if results.points["n_used"][p, k] == 0 else ())
+                       for k in range(6))
+        rows.append(f'<tr><td><a href="#point{p}">{p}</a></td><td>{_esc(results.labels[p])}</td>{values}'
+                    + "".join(_point_cells(results, p)) + rmse + "</tr>")
+    return ('<table class="overview"><tr><th>point [index]</th><th>label</th>' + value_heads
+            + "".join(f"<th>{h}</th>" for h in POINT_HEADS) + rmse_heads + "</tr>" + "".join(rows) + "</table>")
+
+
+def _meaning(sentences):
+    return '<div class="meaning"><b>What this means.</b> ' + " ".join(_esc(s) for s in sentences) + "</div>"
+
+
+def _figure_html(fig):
+    if fig is None:
+        return ""
+    return (f'<figure><img src="{_esc(fig.file)}" alt="{_esc(fig.alt)}"><figcaption>{_esc(fig.caption)}'
+            "</figcaption></figure>")
+
+
+def _header(results):
+    a = results.attrs
+    trials = results.trials
+    n_rows = results.n_rows
+    pairs = set(zip(trials["point_index"].tolist(), trials["trial_index"].tolist()))
+    swept = ", ".join(
+        f"{key} = " + ", ".join(fmt(v) if results.is_numeric(key) else str(v) for v in dict.fromkeys(
+            results.values[key].tolist() if results.is_numeric(key) else results.values[key]))
+        for key in results.swept_keys) or "nothing (a single point)"
+    run_time = a.get("run_time_s")
+    statuses = np.bincount(np.asarray(trials["status"], dtype=np.int64), minlength=len(STATUS_NAMES)) \
+        if n_rows else np.zeros(len(STATUS_NAMES), dtype=np.int64)
+    status_text = ", ".join(f"{STATUS_NAMES[i] if i < len(STATUS_NAMES) else i}: {c}"
+                            for i, c in enumerate(statuses) if c)
+    items = [
+        ("experiment", a.get("experiment_name", "?")),
+        ("swept", swept),
+        ("sweep points", results.n_points),
+        ("trials", f"{n_rows} written of {a.get('trials_per_point', '?')} per point x {results.n_points} points"
+                   f" = {int(a.get('trials_per_point', 0)) * results.n_points} requested"),
+        ("solver status", status_text or "-"),
+        ("vfe version", f"{a.get('vfe_version', '?')} (revision {a.get('git_revision', '?')})"),
+        ("master seed", a.get("master_seed", "?")),
+        ("created (UTC)", a.get("created_utc", "?")),
+        ("run time", f"{fmt(run_time)} s" if run_time is not None else "not recorded in the file"),
+        ("overrides (--set)", a.get("overrides") or "none"),
+        ("shard", a.get("shard", "1/1")),
+        ("results file", results.path),
+        ("report written (UTC)", datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")),
+    ]
+    out = '<dl class="header">' + "".join(f"<dt>{_esc(k)}</dt><dd>{_esc(v)}</dd>" for k, v in items) + "</dl>"
+    if not results.complete:
+        out += ('<p class="warning">Partial results (attribute complete = 0): the run was interrupted or is still '
+                "going. Statistics cover the trials written so far"
+                + (", recomputed from /trials because /points lag behind them." if results.points_source ==
+                   "recomputed" else ".") + "</p>")
+    for warning in results.warnings:
+        out += f'<p class="warning">{_esc(warning)}</p>'
+    if len(pairs) != n_rows:
+        out += (f'<p class="warning">{n_rows - len(pairs)} trial rows repeat a (point, trial) pair already in the '
+                "file (a resumed run that re-ran trials); all rows are counted.</p>")
+    if "experiment_toml" in a:
+        out += ("<details><summary>Experiment file (TOML)</summary><pre>" + _esc(a["experiment_toml"])
+                + "</pre></details>")
+    if results.resolved_config:
+        out += ("<details><summary>Resolved configuration of every point (JSON)</summary><pre>"
+                + _esc(json.dumps(results.resolved_config, indent=1)) + "</pre></details>")
+    return out
+
+
+LEGEND = (
+    "<p><b>Legend.</b> Angles are rotation errors about the vehicle axes (roll x, pitch y, yaw z of V) in deg; the "
+    "lever arm p_BoVo_B in mm. A cell marked " + FLAG + " fails a consistency check: "
+    '<span style="background:#fde2b8">bias</span> its 95% CI excludes 0; '
+    '<span style="background:#f8c4c4">ratio</span> the empirical / mean reported sigma lies outside '
+    f"{display.SPREAD_RATIO_LOW}-{display.SPREAD_RATIO_HIGH}; "
+    '<span style="background:#e3c9f2">NEES</span> the mean NEES lies outside its chi-square 95% bounds. '
+    '<span class="undetermined">Grey italics</span>: no trial determined the parameter. "-": not available.</p>')
+
+
+def render(results, out_dir, max_histogram_points=figures.MAX_HISTOGRAM_POINTS):
+    out_dir = pathlib.Path(out_dir)
+    body = [f"<h1>vfe accuracy report: {_esc(results.attrs.get('experiment_name', '?'))}</h1>", _header(results)]
+
+    body.append("<h2>Summary over the sweep points</h2>")
+    body.append('<div class="scroll">' + _overview_table(results) + "</div>")
+    body.append(LEGEND)
+
+    body.append("<h2>Accuracy per sweep point</h2>")
+    for p in range(results.n_points):
+        body.append(f'<h3 id="point{p}">Point {p}: {_esc(results.labels[p])}</h3>')
+        body.append('<table class="point" data-point="' + str(p) + '"><tr>'
+                    + "".join(f"<th>{h}</th>" for h in POINT_HEADS) + "</tr><tr>"
+                    + "".join(_point_cells(results, p)) + "</tr></table>")
+        body.append(_parameter_table(results, p, (0, 1, 2), "deg"))
+        body.append(_parameter_table(results, p, (3, 4, 5), "mm"))
+        body.append(_lever_arm_V_table(results, p))
+        body.append(_meaning(narrative.point_paragraph(results, p)))
+        if p < max_histogram_points:
+            body.append(_figure_html(figures.histograms(results, p, out_dir)))
+    if results.n_points > max_histogram_points:
+        body.append(f"<p>Error histograms are drawn for the first {max_histogram_points} points only.</p>")
+
+    if results.swept_keys and results.n_points > 1:
+        body.append("<h2>Bias and sigma against the swept parameters</h2>")
+        for key in results.swept_keys:
+            body.append(f"<h3>{_esc(key)}</h3>")
+            body.append(_figure_html(figures.bias_vs_key(results, key, out_dir)))
+            body.append(_figure_html(figures.sigma_vs_key(results, key, out_dir)))
+            body.append(_meaning(narrative.sweep_paragraph(results, key)))
+
+    body.append("<h2>Consistency: NEES</h2>")
+    body.append(_figure_html(figures.nees(results, out_dir)))
+    body.append(_meaning(narrative.nees_paragraph(results)))
+
+    body.append("<h2>Information matrix</h2>")
+    body.append(_figure_html(figures.information(results, out_dir)))
+    body.append(_meaning(narrative.information_paragraph(results)))
+
+    body.append("<h2>Convergence basin</h2>")
+    body.append(_figure_html(figures.convergence_basin(results, out_dir)))
+    body.append(_meaning(narrative.basin_paragraph(results)))
+
+    body.append("<h2>Representative drive</h2>")
+    body.append(_figure_html(figures.drive(results, out_dir)))
+    body.append(_meaning(narrative.drive_paragraph(results)))
+
+    body.append('<p>Data: <a href="summary.csv">summary.csv</a>, <a href="summary.json">summary.json</a> (SI units, '
+                "the statistics of the tables above).</p>")
+    title = _esc(f"vfe report: {results.attrs.get('experiment_name', '?')}")
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8"><title>{title}</title>'
+            f"<style>{CSS}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n")
+
+
+def build_report(results_path, out_dir, max_histogram_points=figures.MAX_HISTOGRAM_POINTS):
+    """Writes index.html, summary.csv, summary.json (and the figures) into out_dir; returns index.html's path.
+    Error histograms are drawn for the first max_histogram_points sweep points."""
+    results = load(results_path)
+    out_dir = pathlib.Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for pattern in figures.FILE_PATTERNS:  # figures of an earlier report into the same directory
+        for old in out_dir.glob(pattern):
+            old.unlink()
+    page = render(results, out_dir, max_histogram_points)
+    (out_dir / "index.html").write_text(page, encoding="utf-8")
+    summary.write_json(results, out_dir / "summary.json")
+    summary.write_csv(results, out_dir / "summary.csv")
+    return str(out_dir / "index.html")
