@@ -8,6 +8,10 @@ int main(int argc, char** argv) {
   CLI::App app{"vfe: vehicle-frame extrinsics test bench (IMU mounting R_VB and lever arm l_B from NHC)"};
   app.require_subcommand(1);
   vfe::cli::AddEstimateCommand(app);
+  vfe::cli::AddImportCommand(app);
+  vfe::cli::AddSimulateCommand(app);
+  vfe::cli::AddSweepCommand(app);
+  vfe::cli::AddReportCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,167 @@
+// `vfe estimate LOG [options]`: the mounting (R_VB, l_B) of the IMU of a logged drive, with what
+// the drive could not determine. Parses arguments, maps them onto vfe::EstimatorOptions and calls
+// the libraries (experiments/estimate_run.h, experiments/estimate_output.h). Bad input: UsageError,
+// exit status 2.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimator/rotation.h"
+#include "experiments/cli/commands.h"
+#include "experiments/estimate_output.h"
+#include "experiments/estimate_run.h"
+#include "experiments/log_import_text.h"
+
+namespace vfe::cli {
+namespace {
+
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+struct EstimateArgs {
+  std::string log_path;
+  std::string nominal_rpy_deg;
+  std::string nominal_lever_arm_m;
+  std::optional<double> velocity_noise_mps;
+  std::optional<double> gyro_noise_radps;
+  std::optional<double> nhc_sigma_mps;
+  std::string roll_prior_deg;
+  std::optional<double> min_speed_mps;
+  bool robust = false;
+  bool skip_bad_rows = false;
+  std::string json_path;
+  bool quiet = false;
+};
+
+// "a,b,c" -> three finite numbers, or UsageError naming the option.
+Eigen::Vector3d ParseTriple(const std::string& text, const char* option) {
+  const std::vector<std::string_view> fields = SplitOn(text, ',');
+  Eigen::Vector3d v;
+  bool ok = fields.size() == 3;
+  for (std::size_t i = 0; ok && i < 3; ++i) ok = ParseFiniteDouble(fields[i], &v[i]);
+  if (!ok) {
+    throw UsageError(std::string(option) +
+                     " expects three comma-separated numbers, e.g. 0,1.5,-90; got '" + text + "'");
+  }
+  return v;
+}
+
+// Shortest readable text of a default value for the help ("0.05", "0.00073", "1").
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+double Positive(double value, const char* option) {
+  if (!(value > 0.0) || !std::isfinite(value)) {
+    throw UsageError(std::string(option) + " must be a positive number, got " + Num(value));
+  }
+  return value;
+}
+
+EstimatorOptions MakeOptions(const EstimateArgs& a) {
+  EstimatorOptions o;
+  if (!a.nominal_rpy_deg.empty()) {
+    o.nominal_R_VB =
+        R_VB_FromMountingRpy(ParseTriple(a.nominal_rpy_deg, "--nominal-rpy-deg") * kRadPerDeg);
+  }
+  if (!a.nominal_lever_arm_m.empty())
+    o.nominal_l_B = ParseTriple(a.nominal_lever_arm_m, "--nominal-lever-arm-m");
+  if (a.velocity_noise_mps)
+    o.noise.velocity_sigma_mps = Positive(*a.velocity_noise_mps, "--velocity-noise-mps");
+  if (a.gyro_noise_radps)
+    o.noise.gyro_sigma_radps = Positive(*a.gyro_noise_radps, "--gyro-noise-radps");
+  if (a.nhc_sigma_mps) o.noise.nhc_sigma_mps = Positive(*a.nhc_sigma_mps, "--nhc-sigma-mps");
+  if (!a.roll_prior_deg.empty()) {
+    double deg;
+    if (a.roll_prior_deg == "inf" || a.roll_prior_deg == "none") {
+      o.prior.roll_sigma_rad = std::numeric_limits<double>::infinity();
+    } else if (ParseFiniteDouble(a.roll_prior_deg, &deg) && deg > 0.0) {
+      o.prior.roll_sigma_rad = deg * kRadPerDeg;
+    } else {
+      throw UsageError("--roll-prior-deg expects a positive number of degrees or 'inf', got '" +
+                       a.roll_prior_deg + "'");
+    }
+  }
+  if (a.min_speed_mps) {
+    if (!(*a.min_speed_mps >= 0.0) || !std::isfinite(*a.min_speed_mps)) {
+      throw UsageError("--min-speed-mps must be >= 0");
+    }
+    o.min_speed_mps = *a.min_speed_mps;
+  }
+  o.robust = a.robust;
+  std::string error;
+  if (!o.IsValid(&error)) throw UsageError("invalid estimator options: " + error);
+  return o;
+}
+
+void Run(const EstimateArgs& args) {
+  const EstimatorOptions options = MakeOptions(args);
+  ImuLogReadOptions read_options;
+  read_options.skip_bad_rows = args.skip_bad_rows;
+  EstimateRun run;
+  try {
+    run = EstimateFromFile(args.log_path, options, read_options);
+  } catch (const ImuLogError& e) {
+    throw UsageError(e.what());
+  }
+  if (!args.quiet) std::fputs(FormatEstimateText(run).c_str(), stdout);
+  if (!args.json_path.empty()) WriteJsonFile(args.json_path, EstimateToJson(run));
+}
+
+}  // namespace
+
+void AddEstimateCommand(CLI::App& app) {
+  auto args = std::make_shared<EstimateArgs>();
+  const EstimatorOptions defaults;
+  CLI::App* cmd = app.add_subcommand("estimate",
+                                     "estimate the IMU mounting (R_VB, lever arm l_B) of a logged "
+                                     "drive from the non-holonomic constraints");
+  cmd->add_option("LOG", args->log_path,
+                  "CSV with header columns t,vx,vy,vz,wx,wy,wz (s, v_B m/s, w_B rad/s; any order, "
+                  "extra columns "
+                  "ignored) or a vfe HDF5 log (/imu/t, /imu/v_B, /imu/w_B)")
+      ->required();
+  cmd->add_option("--nominal-rpy-deg", args->nominal_rpy_deg,
+                  "R,P,Y: nominal mounting angles in degrees, R_BV = euler312(roll, pitch, yaw); "
+                  "also the centre of "
+                  "the roll prior (default: none, the estimator initialises itself from the data)");
+  cmd->add_option(
+      "--nominal-lever-arm-m", args->nominal_lever_arm_m,
+      "X,Y,Z: nominal lever arm l_B from the IMU to the vehicle reference point, in IMU axes, m "
+      "(default 0,0,0); held there along directions the drive does not excite");
+  cmd->add_option("--velocity-noise-mps", args->velocity_noise_mps,
+                  "white noise sigma of each axis of v_B, m/s (default " +
+                      Num(defaults.noise.velocity_sigma_mps) + ")");
+  cmd->add_option("--gyro-noise-radps", args->gyro_noise_radps,
+                  "white noise sigma of each axis of w_B, rad/s (default " +
+                      Num(defaults.noise.gyro_sigma_radps) + ")");
+  cmd->add_option(
+      "--nhc-sigma-mps", args->nhc_sigma_mps,
+      "sigma of the NHC violations (sideslip, vertical) at the reference point, m/s (default " +
+          Num(defaults.noise.nhc_sigma_mps) + ")");
+  cmd->add_option(
+      "--roll-prior-deg", args->roll_prior_deg,
+      "sigma of the roll prior in degrees, or 'inf' for none (roll is unobservable from the NHC; "
+      "default " +
+          Num(defaults.prior.roll_sigma_rad / kRadPerDeg) + ")");
+  cmd->add_option(
+      "--min-speed-mps", args->min_speed_mps,
+      "samples slower than this are not used, m/s (default " + Num(defaults.min_speed_mps) + ")");
+  cmd->add_flag("--robust", args->robust,
+                "Huber loss (iteratively reweighted least squares) against outliers");
+  cmd->add_flag("--skip-bad-rows", args->skip_bad_rows,
+                "skip rows with bad values (non-numeric, NaN/Inf, time not increasing) and count "
+                "them in the output, "
+                "instead of stopping at the first");
+  cmd->add_option("--json", args->json_path,
+                  "also write the result as JSON to this file (keys: docs/estimate.md)");
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on stdout");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace vfe::cli
