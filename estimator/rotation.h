@@ -24,6 +24,8 @@ Eigen::Vector3d Euler312Angles(const Eigen::Matrix3d& R);
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
 
 // Mounting angles shown to users: (roll, pitch, yaw) of the IMU in the vehicle, R_BV = euler312(roll, pitch, yaw).
+// Every R has two such triples, (r, p, y) and (pi - r, p + pi, y + pi); MountingRpyFromR_VB returns the one with
+// |pitch| <= pi/2 and roll, yaw in (-pi, pi], so that an IMU upside down about its x axis reads roll = 180 deg.
 Eigen::Matrix3d R_VB_FromMountingRpy(const Eigen::Vector3d& rpy_rad);
 Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB);
 

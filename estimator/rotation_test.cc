@@ -53,6 +53,23 @@ TEST(RotationTest, MountingRoll180IsUpsideDownAboutX) {
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(180 * kDeg, 0, 0));
   EXPECT_LT((R_VB * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm(), kTight * 4);
   EXPECT_LT((R_VB * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), kTight * 4);
+  const Eigen::Vector3d rpy = MountingRpyFromR_VB(R_VB);
+  EXPECT_NEAR(std::abs(rpy[0]), M_PI, 1e-14);
+  EXPECT_NEAR(rpy[1], 0.0, 1e-14);
+  EXPECT_NEAR(rpy[2], 0.0, 1e-14);
+}
+
+TEST(RotationTest, MountingAnglesRoundTripWithPitchWithin90Deg) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Vector3d rpy(u(rng) * 3.1, u(rng) * 1.5, u(rng) * 3.1);  // roll beyond 90 deg: upside-down mounts
+    const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(rpy);
+    const Eigen::Vector3d back = MountingRpyFromR_VB(R_VB);
+    EXPECT_LE(std::abs(back[1]), M_PI / 2 + 1e-12);
+    EXPECT_LT((R_VB_FromMountingRpy(back) - R_VB).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((back - rpy).cwiseAbs().maxCoeff(), 1e-9) << rpy.transpose();
+  }
 }
 
 TEST(RotationTest, MountingPitchPositiveTiltsImuXUp) {

@@ -163,6 +163,25 @@ TEST(EstimateRealLog, StraightNovatelDriveIsLeverArmUnobservable) {
       << text;
 }
 
+// The text names the mounting angle that carries the unobservable vehicle roll: for an IMU turned
+// 90 deg about the vertical (x to the vehicle's left) it is the mounting pitch, not the mounting
+// roll (MountingRpySigma's Jacobian).
+TEST(EstimateOutput, TextSaysWhichMountingAngleRestsOnTheRollPrior) {
+  const std::string path = DataDir() + "/kitti_raw_oxts/2011_09_30_drive_0018.csv";
+  const ImuLog sideways = Remount(ReadImuLog(path), Euler312(Eigen::Vector3d(0, 0, 90 * kDeg)),
+                                  Eigen::Vector3d::Zero());
+  const std::string text = FormatEstimateText(EstimateFromLog(sideways, path, EstimatorOptions{}));
+  auto line = [&](const std::string& start) {
+    const std::size_t at = text.find("\n  " + start);
+    return at == std::string::npos ? std::string()
+                                   : text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+  };
+  EXPECT_NE(line("pitch").find("(from the vehicle roll prior)"), std::string::npos) << text;
+  EXPECT_NE(line("pitch").find("+/- 1 deg"), std::string::npos) << text;
+  EXPECT_EQ(line("roll").find("prior"), std::string::npos) << text;
+  EXPECT_NE(line("yaw").find("89.9"), std::string::npos) << text;
+}
+
 TEST(EstimateInput, TooFewMovingSamplesIsAnErrorNamingTheFile) {
   ImuLog log(200);
   for (std::size_t k = 0; k < log.size(); ++k) {
