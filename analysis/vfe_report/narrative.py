@@ -1,4 +1,4 @@
-"""The "what this means" paragraphs, generated from the numbers (reasons from /work/shared/CONVENTIONS.md facts 1-3).
+"""The "what this means" paragraphs, generated from the numbers (reasons from docs/CONVENTIONS.md facts 1-3).
 
 Each function returns a list of plain-text sentences; the HTML layer escapes and joins them.
 """
