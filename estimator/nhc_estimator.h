@@ -1,4 +1,4 @@
-// The Gauss-Newton NHC estimator of the vehicle-frame extrinsics (seed/000_c425385751319027.txt, CONVENTIONS.md).
+// The Gauss-Newton NHC estimator of the vehicle-frame extrinsics (docs/seed_derivation.txt, docs/CONVENTIONS.md).
 //
 // Model (seed): v_V = R_VB * (v_B + w_B x l_B). The non-holonomic constraints say rows y and z of v_V are zero.
 // Parameters x = (e, l_B): e are small 3-1-2 Euler angles about the V axes with R_VB = euler312(e) * Rbar_VB, l_B is

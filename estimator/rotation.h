@@ -1,4 +1,4 @@
-// Rotation conventions of vfe (CONVENTIONS.md, "Rotations"). Every function here is passive:
+// Rotation conventions of vfe (docs/CONVENTIONS.md, "Rotations"). Every function here is passive:
 // R_AB maps B-components to A-components, x_A = R_AB * x_B.
 #pragma once
 
