@@ -248,12 +248,12 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
       const ResultsContents existing = ReadResults(options.output_path);
       std::string why;
       if (!fresh.SameExperimentAs(existing.header, &why)) {
-        throw std::runtime_error(options.output_path + ": cannot resume: " + why +
-                                 " (the file was made by a different experiment or options)");
+        throw ResumeError(options.output_path + ": cannot resume: " + why +
+                          " (the file was made by a different experiment or options)");
       }
       if (existing.header.shard != fresh.shard) {
-        throw std::runtime_error(options.output_path + ": cannot resume: the file is shard " +
-                                 existing.header.shard + ", this run is shard " + fresh.shard);
+        throw ResumeError(options.output_path + ": cannot resume: the file is shard " +
+                          existing.header.shard + ", this run is shard " + fresh.shard);
       }
       for (const TrialRow& r : existing.rows) done.insert({r.point_index, r.trial_index});
       return ResultsWriter::OpenForAppend(options.output_path);

@@ -66,8 +66,15 @@ struct RunSummary {
          solve_s = 0.0;  // summed over threads: simulating, making IMU logs, solving
 };
 
+// --resume on a file that holds another experiment (resolved config, seed, trial count or shard
+// differ).
+struct ResumeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Runs (or resumes) the experiment. Throws ConfigError for a config the simulator rejects,
-// std::runtime_error for file problems (e.g. --resume on a file of a different experiment).
+// std::runtime_error for file problems, ResumeError when --resume meets a file of a different
+// experiment.
 RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options);
 
 // Merges shard files of one experiment into `output_path` (sorted; complete when every trial is

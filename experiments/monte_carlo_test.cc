@@ -155,7 +155,7 @@ TEST(MonteCarloTest, InterruptedRunKeepsItsTrialsAndResumeFinishesIdentically) {
   EXPECT_EQ(ReadResults(o.output_path).rows.size(), 0u);
   // Resuming with a different experiment (another seed) is refused.
   const Experiment other = ParseExperiment(e.text, "small.toml", {"seed=100"});
-  EXPECT_THROW(RunTrials(other, part, 1, 1, 1, true), std::runtime_error);
+  EXPECT_THROW(RunTrials(other, part, 1, 1, 1, true), ResumeError);
   for (const std::string& p : {full, part, o.output_path}) std::remove(p.c_str());
 }
 

@@ -160,6 +160,8 @@ void RunSweep(const SweepArgs& a) {
   } catch (const experiments::ConfigError& e) {
     printer.Finish();
     throw UsageError(e.what());
+  } catch (const experiments::ResumeError& e) {
+    throw UsageError(e.what());
   }
   printer.Finish();
   const double rate = s.wall_s > 0 ? s.trials_run / s.wall_s : 0.0;
@@ -174,11 +176,14 @@ void RunSweep(const SweepArgs& a) {
                100 * s.solve_s / std::max(1e-9, s.drive_s + s.imu_s + s.solve_s),
                static_cast<long long>(s.drives_simulated));
   if (s.interrupted) {
-    std::printf(
-        "Partial results (%lld of %lld trials of this run) in %s; finish with: vfe sweep %s -o %s "
-        "--resume\n",
-        static_cast<long long>(s.trials_in_file), static_cast<long long>(s.trials_total),
-        options.output_path.c_str(), a.experiment.c_str(), options.output_path.c_str());
+    std::string again = "vfe sweep " + a.experiment + " -o " + options.output_path;
+    if (a.trials > 0) again += " --trials " + std::to_string(a.trials);
+    if (a.seed >= 0) again += " --seed " + std::to_string(a.seed);
+    for (const std::string& set : a.sets) again += " --set '" + set + "'";
+    if (!a.shard.empty()) again += " --shard " + a.shard;
+    std::printf("Partial results (%lld of %lld trials) in %s; finish with: %s --resume\n",
+                static_cast<long long>(s.trials_in_file), static_cast<long long>(s.trials_total),
+                options.output_path.c_str(), again.c_str());
     std::fflush(stdout);
     std::exit(130);
   }
