@@ -99,7 +99,7 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
   S_threshold.bottomRightCorner<3, 3>().diagonal().setConstant(
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 + n * kExcitationFloorRadps * kExcitationFloorRadps);
   const Matrix6d H_threshold = BuildNormalEquations(S_threshold, s.R_VB, s.l_B, lin.W, true).H;
-  lin.lever = AnalyzeLeverArmExcitation(lin.fit.H, H_threshold, s.R_VB);
+  lin.lever = AnalyzeLeverArmExcitation(lin.fit.H, H_threshold, s.R_VB, options.max_variance_inflation);
 
   // Step directions: roll only if a prior holds it; pitch, yaw always; the lever-arm directions the data determine,
   // plus the others where a prior gives them information.
@@ -196,6 +196,7 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   if (!(angle_tolerance_rad > 0.0) || !(lever_arm_tolerance_m > 0.0)) return fail("tolerances must be > 0");
   if (min_samples < 1) return fail("min samples must be >= 1");
   if (!(excitation_sigmas >= 0.0)) return fail("excitation sigmas must be >= 0");
+  if (!(max_variance_inflation >= 1.0)) return fail("max variance inflation must be >= 1");
   if (!(weak_angle_sigma_rad > 0.0) || !(weak_lever_arm_sigma_m > 0.0)) return fail("weak thresholds must be > 0");
   return true;
 }
@@ -330,8 +331,14 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
                                        Format("%.3g", options.prior.roll_sigma_rad * 180.0 / M_PI) + " deg, centre: " +
                                        (options.nominal_R_VB ? "nominal" : init.roll_source) + ")");
   const bool lever_prior = lin.prior.H.bottomRightCorner<3, 3>().trace() > 0.0;
-  for (const std::string& reason : lin.lever.reasons)
+  bool confounded = false;
+  for (const std::string& reason : lin.lever.reasons) {
     obs.unobservable.push_back(reason + (lever_prior ? ", held at prior" : ", held at nominal"));
+    confounded = confounded || reason.find("confounded") != std::string::npos;
+  }
+  if (confounded)
+    obs.weak.push_back("pitch, yaw: conditional on the confounded lever arm held at the " +
+                       std::string(lever_prior ? "prior" : "nominal") + "; their sigma excludes its error");
   for (int k = 1; k < 6; ++k) {
     if (!obs.determined[k] || !std::isfinite(summary.sigma[k])) continue;
     const bool angle = k < 3;

@@ -61,6 +61,10 @@ struct EstimatorOptions {
   // A lever-arm direction is determined when its excitation (gyro second moment with the noise's expected share
   // removed) exceeds excitation_sigmas times the share's own statistical fluctuation (CONVENTIONS fact 3).
   double excitation_sigmas = 5.0;
+  // ... and when estimating it alongside pitch and yaw inflates its variance less than this factor (more: it is
+  // confounded with them, e.g. by turns in one direction at constant speed, and systematic NHC violations would
+  // map into it many times over).
+  double max_variance_inflation = 100.0;
   // Directions reported weak (estimated, but poorly) when their sigma exceeds these.
   double weak_angle_sigma_rad = 0.0174532925199432957;
   double weak_lever_arm_sigma_m = 0.1;

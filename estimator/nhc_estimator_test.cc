@@ -153,6 +153,8 @@ TEST(NhcEstimatorTest, ConstantOneWayCircleConfoundsYawAndLeverArmX) {
                                                                       Eigen::Vector3d(0.9, 0, 0)));
   EXPECT_FALSE(s.observability.determined[3]);
   EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm x (vehicle axis): confounded")) << s.message;
+  EXPECT_TRUE(Contains(s.observability.weak, "conditional on the confounded lever arm"));
+  EXPECT_EQ(s.status, Status::kConverged);
 }
 
 TEST(NhcEstimatorTest, FailuresAreResults) {

@@ -9,7 +9,7 @@ namespace vfe {
 
 LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& H_expected,
                                              const Eigen::Matrix<double, 6, 6>& H_threshold,
-                                             const Eigen::Matrix3d& R_VB) {
+                                             const Eigen::Matrix3d& R_VB, double max_variance_inflation) {
   // Schur complement of the lever block given pitch and yaw (indices 1, 2); roll carries no data information.
   const Eigen::Matrix2d H_ee = H_expected.block<2, 2>(1, 1);
   const Eigen::Matrix<double, 3, 2> H_le = H_expected.block<3, 2>(3, 1);
@@ -22,7 +22,9 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
   std::vector<int> determined, undetermined;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d u = eig.eigenvectors().col(k);
-    (eig.eigenvalues()[k] > u.dot(theta * u) ? determined : undetermined).push_back(k);
+    const double lambda = eig.eigenvalues()[k];
+    const bool excited = lambda > u.dot(theta * u) && lambda * max_variance_inflation > u.dot(H_ll * u);
+    (excited ? determined : undetermined).push_back(k);
   }
   result.determined_B.resize(3, static_cast<Eigen::Index>(determined.size()));
   result.undetermined_B.resize(3, static_cast<Eigen::Index>(undetermined.size()));
@@ -37,7 +39,7 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
     for (int a = 0; a < 3; ++a) {
       if (U_V.row(a).norm() < 0.5) continue;
       const Eigen::Vector3d u = (R_VB.transpose() * Eigen::Vector3d::Unit(a)).normalized();
-      const bool excited_alone = u.dot(H_ll * u) > u.dot(theta * u);
+      const bool excited_alone = u.dot(H_ll * u) > max_variance_inflation * u.dot(theta * u);
       std::string reason = std::string("lever arm ") + kAxis[a] + " (vehicle axis): ";
       if (excited_alone) {
         reason += "confounded with pitch/yaw (turns in one direction at constant speed?)";

@@ -31,7 +31,8 @@ namespace vfe {
 // about (e, l_B) (roll column zero, gyro noise's share removed); H_threshold the information that excitation must
 // exceed: excitation_sigmas times the statistical fluctuation of the noise's share, plus a floor of 1e-4 rad/s RMS.
 // The lever block's Schur complement (pitch and yaw estimated alongside) is split into orthonormal eigenvectors:
-// determined where u^T S u > u^T Theta u.
+// determined where u^T S u > u^T Theta u and the direction is not confounded with pitch/yaw, i.e. the Schur
+// complement keeps more than 1 / max_variance_inflation of the information u^T H_ll u it would have alone.
 struct LeverArmExcitation {
   Eigen::Matrix<double, 3, Eigen::Dynamic> determined_B;    // orthonormal columns in B
   Eigen::Matrix<double, 3, Eigen::Dynamic> undetermined_B;  // orthonormal columns in B
@@ -39,7 +40,7 @@ struct LeverArmExcitation {
 };
 LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& H_expected,
                                              const Eigen::Matrix<double, 6, 6>& H_threshold,
-                                             const Eigen::Matrix3d& R_VB);
+                                             const Eigen::Matrix3d& R_VB, double max_variance_inflation);
 
 // Eigen-decomposition, condition number (over pitch, yaw and lever arm: roll's information is zero by construction)
 // and rank of the data's expected information.
