@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs vfe's main job.
+# Sets up, builds and runs vfe's main job: the default Monte Carlo experiment, then its accuracy report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-./build/bin/vfe estimate data/kitti_raw_oxts/2011_09_30_drive_0018.csv --robust
+mkdir -p out
+./build/bin/vfe sweep experiments/configs/default.toml -o out/default.h5 "$@"
+./build/bin/vfe report out/default.h5 -o out/default_report
