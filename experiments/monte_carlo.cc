@@ -379,6 +379,7 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
   summary.trials_in_file = static_cast<std::int64_t>(contents.rows.size());
   summary.complete = summary.trials_in_file == experiment.TotalTrials();
   (void)in_file;
+  contents.header.run_time_s += Seconds(start, Clock::now());
   WriteResultsFile(options.output_path, contents.header, std::move(contents.rows), contents.example,
                    summary.complete);
   summary.wall_s = Seconds(start, Clock::now());
@@ -404,6 +405,7 @@ MergeSummary MergeResults(const std::string& output_path,
         throw std::runtime_error(path + ": not a shard of the same experiment as " +
                                  shard_paths[0] + ": " + why);
       }
+      header->run_time_s += c.header.run_time_s;  // compute time of all shards
     }
     if (!example && c.example) example = std::move(c.example);
     for (TrialRow& r : c.rows) {

@@ -346,6 +346,7 @@ void WriteHeader(hid_t file, const ResultsHeader& h) {
   WriteStringAttribute(file, "shard", h.shard);
   WriteAttribute(file, "master_seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, &h.master_seed);
   WriteAttribute(file, "trials_per_point", H5T_STD_I64LE, H5T_NATIVE_INT64, &h.trials_per_point);
+  WriteAttribute(file, "run_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &h.run_time_s);
   const std::int8_t complete = 0;
   WriteAttribute(file, "complete", H5T_STD_I8LE, H5T_NATIVE_INT8, &complete);
 
@@ -382,6 +383,7 @@ ResultsHeader ReadHeader(hid_t file) {
   h.master_seed = ReadScalarAttribute<std::uint64_t>(file, "master_seed", H5T_NATIVE_UINT64, 0);
   h.trials_per_point =
       ReadScalarAttribute<std::int64_t>(file, "trials_per_point", H5T_NATIVE_INT64, 0);
+  h.run_time_s = ReadScalarAttribute<double>(file, "run_time_s", H5T_NATIVE_DOUBLE, 0.0);
   if (H5Lexists(file, "points", H5P_DEFAULT) <= 0) Fail("no /points group: not a vfe results file");
   Handle points(H5Gopen2(file, "points", H5P_DEFAULT), H5Gclose);
   h.swept_keys = ReadStrings(points, "swept_keys");
