@@ -1,5 +1,5 @@
 // Output of `vfe estimate`: a text report for a person and a JSON object for programs (keys
-// documented in docs/estimate.md). Angles in the output are degrees where the key or label says so
+// documented in README.md). Angles in the output are degrees where the key or label says so
 // ("rpy_deg"), radians elsewhere.
 #pragma once
 

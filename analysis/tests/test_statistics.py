@@ -1,4 +1,4 @@
-"""Recomputed per-point statistics against direct numpy formulas (the RESULTS_LAYOUT.md definitions)."""
+"""Recomputed per-point statistics against direct numpy formulas (the README.md ("HDF5 results layout") definitions)."""
 
 import math
 

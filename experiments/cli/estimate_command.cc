@@ -159,7 +159,7 @@ void AddEstimateCommand(CLI::App& app) {
                 "them in the output, "
                 "instead of stopping at the first");
   cmd->add_option("--json", args->json_path,
-                  "also write the result as JSON to this file (keys: docs/estimate.md)");
+                  "also write the result as JSON to this file (keys: README.md)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on stdout");
   cmd->callback([args] { Run(*args); });
 }
