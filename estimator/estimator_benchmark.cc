@@ -1,7 +1,8 @@
 // Benchmarks of the NHC solve against Ceres on the same least-squares problem (issue 2).
 //
-// The problem: noisy kinematic drive, N samples; weights fixed and isotropic (velocity and gyro sigma declared 0,
-// NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and Ceres minimise the identical cost
+// The problem: noisy kinematic drive, N samples; weights fixed and isotropic (velocity and gyro
+// sigma declared 0, NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and Ceres minimise the identical
+// cost
 //   sum_i |rows y,z of euler312(e) R0_VB (v_B + w_B x l_B)|^2 / sigma^2 + (d1 / sigma_roll)^2.
 // Before the timings, main() solves once with each and checks that R_VB and l_B agree to 1e-9.
 #include <benchmark/benchmark.h>
@@ -40,13 +41,15 @@ EstimatorOptions Options(bool robust) {
   return options;
 }
 
-// Ceres parameterises R_VB = R1(d1) R2(d2) R3(d3) R0_VB (the prior angles of prior_angles.h). With isotropic weights
-// the NHC cost is exactly invariant to R1(d1) (it turns the (y, z) residual within its plane, CONVENTIONS fact 1),
-// so the data residuals use R2(d2) R3(d3) R0_VB and only the roll prior sees d1: the same cost, written so that
-// Ceres's Gauss-Newton Hessian does not carry the spurious ~2N roll information of noisy data. (With the naive
-// euler312(e) parameterisation Ceres's LM stalls along roll: 100 iterations without converging, measured.)
+// Ceres parameterises R_VB = R1(d1) R2(d2) R3(d3) R0_VB (the prior angles of prior_angles.h). With
+// isotropic weights the NHC cost is exactly invariant to R1(d1) (it turns the (y, z) residual
+// within its plane, CONVENTIONS fact 1), so the data residuals use R2(d2) R3(d3) R0_VB and only the
+// roll prior sees d1: the same cost, written so that Ceres's Gauss-Newton Hessian does not carry
+// the spurious ~2N roll information of noisy data. (With the naive euler312(e) parameterisation
+// Ceres's LM stalls along roll: 100 iterations without converging, measured.)
 struct NhcResidualFunctor {
-  NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s) : R0_VB(R0), v_B(s.v_B), w_B(s.w_B) {}
+  NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s)
+      : R0_VB(R0), v_B(s.v_B), w_B(s.w_B) {}
   template <typename T>
   bool operator()(const T* d23, const T* l, T* residual) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
@@ -86,10 +89,12 @@ CeresResult SolveWithCeres(const ImuLog& log, double min_speed) {
   const Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
   for (const ImuSample& s : log) {
     if (s.v_B.norm() < min_speed) continue;
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3>(new NhcResidualFunctor(R0, s)),
-                             nullptr, d23, l);
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3>(new NhcResidualFunctor(R0, s)),
+        nullptr, d23, l);
   }
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RollPriorFunctor, 1, 1>(new RollPriorFunctor), nullptr, &d1);
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<RollPriorFunctor, 1, 1>(new RollPriorFunctor), nullptr, &d1);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.function_tolerance = 1e-16;
@@ -109,9 +114,9 @@ CeresResult SolveWithCeres(const ImuLog& log, double min_speed) {
 void ReportPerSampleIteration(benchmark::State& state, int n, int iterations) {
   state.counters["gn_iterations"] = iterations;
   // Inverted rate: seconds of the whole solve per (sample x iteration).
-  state.counters["time_per_sample_iteration"] =
-      benchmark::Counter(static_cast<double>(n) * iterations * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_sample_iteration"] = benchmark::Counter(
+      static_cast<double>(n) * iterations * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_EstimatorSolve(benchmark::State& state) {
@@ -142,8 +147,8 @@ void BM_EstimatorSolveRobust(benchmark::State& state) {
 }
 BENCHMARK(BM_EstimatorSolveRobust)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
-// One weighted pass over the data (residual, Huber weight, weighted moment): the per-iteration work of the
-// weighted path, without the solve's set-up.
+// One weighted pass over the data (residual, Huber weight, weighted moment): the per-iteration work
+// of the weighted path, without the solve's set-up.
 void BM_WeightedPass(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   SampleSet samples;
@@ -155,8 +160,9 @@ void BM_WeightedPass(benchmark::State& state) {
     WeightedMoments m = samples.HuberMoments(Tyz, W, 2.0, false);
     benchmark::DoNotOptimize(m.S.data());
   }
-  state.counters["time_per_sample"] = benchmark::Counter(
-      static_cast<double>(n) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_sample"] =
+      benchmark::Counter(static_cast<double>(n) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_WeightedPass)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
@@ -168,8 +174,9 @@ void BM_GateSamples(benchmark::State& state) {
     samples.Assign(log, 1.0, nullptr);
     benchmark::DoNotOptimize(samples.column(0));
   }
-  state.counters["time_per_sample"] = benchmark::Counter(static_cast<double>(log.size()) * state.iterations(),
-                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_sample"] =
+      benchmark::Counter(static_cast<double>(log.size()) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_GateSamples)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
@@ -180,12 +187,14 @@ void BM_SecondMoment(benchmark::State& state) {
     Matrix6d S = samples.SecondMoment();
     benchmark::DoNotOptimize(S.data());
   }
-  state.counters["time_per_sample"] = benchmark::Counter(static_cast<double>(samples.size()) * state.iterations(),
-                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["time_per_sample"] =
+      benchmark::Counter(static_cast<double>(samples.size()) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SecondMoment)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
-// The memory limit of a pass: read the same six columns and add them up (bytes per second over 48 B/sample).
+// The memory limit of a pass: read the same six columns and add them up (bytes per second over 48
+// B/sample).
 void BM_ReadColumns(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   SampleSet samples;
@@ -198,9 +207,11 @@ void BM_ReadColumns(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum);
   }
-  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(samples.size()) * 48);
-  state.counters["time_per_sample"] = benchmark::Counter(
-      static_cast<double>(samples.size()) * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) *
+                          static_cast<int64_t>(samples.size()) * 48);
+  state.counters["time_per_sample"] =
+      benchmark::Counter(static_cast<double>(samples.size()) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ReadColumns)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
@@ -224,9 +235,12 @@ bool SameEstimate() {
   const CeresResult ceres = SolveWithCeres(log, Options(false).min_speed_mps);
   const double dR = (ours.R_VB - ceres.R_VB).cwiseAbs().maxCoeff();
   const double dl = (ours.l_B - ceres.l_B).cwiseAbs().maxCoeff();
-  std::printf("check: vfe %s in %d iterations, Ceres %d iterations; |R_VB diff|max %.2e, |l_B diff|max %.2e m\n",
-              StatusName(ours.status), ours.iterations, ceres.iterations, dR, dl);
-  std::printf("check: robust path %s in %d iterations\n", StatusName(robust.status), robust.iterations);
+  std::printf(
+      "check: vfe %s in %d iterations, Ceres %d iterations; |R_VB diff|max %.2e, |l_B diff|max "
+      "%.2e m\n",
+      StatusName(ours.status), ours.iterations, ceres.iterations, dR, dl);
+  std::printf("check: robust path %s in %d iterations\n", StatusName(robust.status),
+              robust.iterations);
   return ours.status == Status::kConverged && dR < 1e-9 && dl < 1e-9;
 }
 

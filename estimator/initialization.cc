@@ -9,10 +9,11 @@
 namespace vfe {
 namespace {
 
-constexpr double kTurningRateRms = 0.05;  // rad/s: enough yaw-rate content for the gyro axis to define V's z
+constexpr double kTurningRateRms =
+    0.05;  // rad/s: enough yaw-rate content for the gyro axis to define V's z
 
-// The rotation about V's x axis that brings R_VB closest to the identity (largest trace), applied on the left:
-// trace(R1(a) R) = R00 + cos(a)(R11 + R22) + sin(a)(R21 - R12).
+// The rotation about V's x axis that brings R_VB closest to the identity (largest trace), applied
+// on the left: trace(R1(a) R) = R00 + cos(a)(R11 + R22) + sin(a)(R21 - R12).
 Eigen::Matrix3d RollClosestToIdentity(const Eigen::Matrix3d& R_VB) {
   return R1(std::atan2(R_VB(2, 1) - R_VB(1, 2), R_VB(1, 1) + R_VB(2, 2))) * R_VB;
 }
@@ -30,15 +31,18 @@ Eigen::Matrix3d FromForwardAndUp(const Eigen::Vector3d& x_B, const Eigen::Vector
 InitialAttitude InitialR_VB(double n, const Matrix6d& second_moment, const Eigen::Vector3d& sum_v_B,
                             const std::optional<Eigen::Matrix3d>& nominal_R_VB) {
   InitialAttitude init;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> velocity_axes(second_moment.topLeftCorner<3, 3>());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> velocity_axes(
+      second_moment.topLeftCorner<3, 3>());
   Eigen::Vector3d f = velocity_axes.eigenvectors().col(2);
   if (sum_v_B.dot(f) < 0.0) f = -f;
   init.forward_B = f;
 
   if (nominal_R_VB) {
-    // Smallest rotation (in V) taking the data's forward axis, seen through the nominal, onto V's x axis.
+    // Smallest rotation (in V) taking the data's forward axis, seen through the nominal, onto V's x
+    // axis.
     const Eigen::Vector3d f_V = *nominal_R_VB * f;
-    const Eigen::Matrix3d align = Eigen::Quaterniond::FromTwoVectors(f_V, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d align =
+        Eigen::Quaterniond::FromTwoVectors(f_V, Eigen::Vector3d::UnitX()).toRotationMatrix();
     init.R_VB = align * *nominal_R_VB;
     init.roll_source = "nominal";
     return init;
@@ -56,7 +60,8 @@ InitialAttitude InitialR_VB(double n, const Matrix6d& second_moment, const Eigen
     return init;
   }
   // Any axis across f, then the rotation about f closest to the identity.
-  const Eigen::Vector3d seed_axis = std::abs(f.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d seed_axis =
+      std::abs(f.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d z = (across * seed_axis).normalized();
   init.R_VB = RollClosestToIdentity(FromForwardAndUp(f, z));
   init.roll_source = "IMU assumed upright (no turns to find the yaw axis)";

@@ -32,14 +32,16 @@ struct State {
   Eigen::Vector3d l_B;
 };
 
-// Prior information and gradient in the seed's coordinates (e, l_B) at the state (see Prior in the header).
+// Prior information and gradient in the seed's coordinates (e, l_B) at the state (see Prior in the
+// header).
 struct PriorTerms {
   Matrix6d H = Matrix6d::Zero();
   Vector6d g = Vector6d::Zero();
   double cost = 0.0;
 };
 
-PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB, const State& s) {
+PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
+                      const State& s) {
   PriorTerms p;
   const Eigen::Vector3d d = PriorAngles(s.R_VB, R0_VB);
   const Eigen::Matrix3d D = PriorAnglesJacobian(s.R_VB, R0_VB);
@@ -65,10 +67,11 @@ PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0
   return p;
 }
 
-// Everything one linearisation gives: the normal equations used for the step and the subspace they determine.
+// Everything one linearisation gives: the normal equations used for the step and the subspace they
+// determine.
 struct Linearisation {
   Eigen::Matrix2d W;
-  NormalEquations fit;       // from the noise-corrected moment, roll column at its expected value 0
+  NormalEquations fit;  // from the noise-corrected moment, roll column at its expected value 0
   PriorTerms prior;
   LeverArmExcitation lever;  // which lever-arm directions the data determine
   Eigen::MatrixXd basis;     // 6 x p: the directions the step may move (orthonormal)
@@ -77,19 +80,21 @@ struct Linearisation {
 
 Matrix6d NoiseMoment(const NoiseModel& noise, double n) {
   Matrix6d S = Matrix6d::Zero();
-  S.topLeftCorner<3, 3>().diagonal().setConstant(n * noise.velocity_sigma_mps * noise.velocity_sigma_mps);
-  S.bottomRightCorner<3, 3>().diagonal().setConstant(n * noise.gyro_sigma_radps * noise.gyro_sigma_radps);
+  S.topLeftCorner<3, 3>().diagonal().setConstant(n * noise.velocity_sigma_mps *
+                                                 noise.velocity_sigma_mps);
+  S.bottomRightCorner<3, 3>().diagonal().setConstant(n * noise.gyro_sigma_radps *
+                                                     noise.gyro_sigma_radps);
   return S;
 }
 
-Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB, const State& s,
-                        const Matrix6d& S, double n) {
+Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
+                        const State& s, const Matrix6d& S, double n) {
   Linearisation lin;
   lin.W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                              options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
               .inverse();
-  // Errors in variables: gyro (and velocity) noise inflate S by n * diag(S_v, S_w); removing that share keeps the
-  // lever arm from being pulled towards zero (CONVENTIONS fact 3).
+  // Errors in variables: gyro (and velocity) noise inflate S by n * diag(S_v, S_w); removing that
+  // share keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
   const Matrix6d S_fit = S - NoiseMoment(options.noise, n);
   lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, lin.W, /*expected_roll=*/true);
   lin.prior = BuildPrior(options, R0_VB, s);
@@ -97,12 +102,14 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
   Matrix6d S_threshold = Matrix6d::Zero();
   const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
   S_threshold.bottomRightCorner<3, 3>().diagonal().setConstant(
-      options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 + n * kExcitationFloorRadps * kExcitationFloorRadps);
+      options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
+      n * kExcitationFloorRadps * kExcitationFloorRadps);
   const Matrix6d H_threshold = BuildNormalEquations(S_threshold, s.R_VB, s.l_B, lin.W, true).H;
-  lin.lever = AnalyzeLeverArmExcitation(lin.fit.H, H_threshold, s.R_VB, options.max_variance_inflation);
+  lin.lever =
+      AnalyzeLeverArmExcitation(lin.fit.H, H_threshold, s.R_VB, options.max_variance_inflation);
 
-  // Step directions: roll only if a prior holds it; pitch, yaw always; the lever-arm directions the data determine,
-  // plus the others where a prior gives them information.
+  // Step directions: roll only if a prior holds it; pitch, yaw always; the lever-arm directions the
+  // data determine, plus the others where a prior gives them information.
   std::vector<Eigen::Matrix<double, 6, 1>> dirs;
   if (!std::isinf(options.prior.roll_sigma_rad)) dirs.push_back(Vector6d::Unit(0));
   dirs.push_back(Vector6d::Unit(1));
@@ -122,7 +129,8 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
   }
   for (int k = 0; k < 3; ++k) {
     double held = 0.0;
-    for (Eigen::Index j = 0; j < lin.lever.undetermined_B.cols(); ++j) held += std::abs(lin.lever.undetermined_B(k, j));
+    for (Eigen::Index j = 0; j < lin.lever.undetermined_B.cols(); ++j)
+      held += std::abs(lin.lever.undetermined_B(k, j));
     lin.from_data[3 + k] = held < 1e-6;
   }
   lin.basis.resize(6, static_cast<Eigen::Index>(dirs.size()));
@@ -135,7 +143,8 @@ void Apply(const Vector6d& dx, State* s) {
   s->l_B += dx.tail<3>();
 }
 
-EstimatorSummary Failure(Status status, const std::string& message, const EstimatorSummary& partial) {
+EstimatorSummary Failure(Status status, const std::string& message,
+                         const EstimatorSummary& partial) {
   EstimatorSummary summary = partial;
   summary.status = status;
   summary.message = message;
@@ -183,21 +192,27 @@ bool EstimatorOptions::IsValid(std::string* error) const {
       !PositiveOrInf(prior.yaw_sigma_rad))
     return fail("angle prior sigmas must be > 0 (infinity: no prior)");
   for (int k = 0; k < 3; ++k)
-    if (!PositiveOrInf(prior.lever_arm_sigma_m[k])) return fail("lever-arm prior sigmas must be > 0 (inf: none)");
+    if (!PositiveOrInf(prior.lever_arm_sigma_m[k]))
+      return fail("lever-arm prior sigmas must be > 0 (inf: none)");
   if (nominal_R_VB) {
     const Eigen::Matrix3d& R = *nominal_R_VB;
-    if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0.0)
+    if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+        R.determinant() < 0.0)
       return fail("nominal R_VB is not a rotation matrix");
   }
   if (!nominal_l_B.allFinite()) return fail("nominal lever arm must be finite");
-  if (!(min_speed_mps >= 0.0) || !std::isfinite(min_speed_mps)) return fail("min speed must be finite and >= 0 m/s");
-  if (!(huber_threshold > 0.0) || !std::isfinite(huber_threshold)) return fail("Huber threshold must be > 0");
+  if (!(min_speed_mps >= 0.0) || !std::isfinite(min_speed_mps))
+    return fail("min speed must be finite and >= 0 m/s");
+  if (!(huber_threshold > 0.0) || !std::isfinite(huber_threshold))
+    return fail("Huber threshold must be > 0");
   if (max_iterations < 1) return fail("max iterations must be >= 1");
-  if (!(angle_tolerance_rad > 0.0) || !(lever_arm_tolerance_m > 0.0)) return fail("tolerances must be > 0");
+  if (!(angle_tolerance_rad > 0.0) || !(lever_arm_tolerance_m > 0.0))
+    return fail("tolerances must be > 0");
   if (min_samples < 1) return fail("min samples must be >= 1");
   if (!(excitation_sigmas >= 0.0)) return fail("excitation sigmas must be >= 0");
   if (!(max_variance_inflation >= 1.0)) return fail("max variance inflation must be >= 1");
-  if (!(weak_angle_sigma_rad > 0.0) || !(weak_lever_arm_sigma_m > 0.0)) return fail("weak thresholds must be > 0");
+  if (!(weak_angle_sigma_rad > 0.0) || !(weak_lever_arm_sigma_m > 0.0))
+    return fail("weak thresholds must be > 0");
   return true;
 }
 
@@ -205,17 +220,20 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   EstimatorSummary summary;
   summary.samples_total = static_cast<int>(log.size());
   std::string error;
-  if (!options.IsValid(&error)) return Failure(Status::kBadInput, "invalid options: " + error, summary);
+  if (!options.IsValid(&error))
+    return Failure(Status::kBadInput, "invalid options: " + error, summary);
   SampleSet samples;
-  if (!samples.Assign(log, options.min_speed_mps, &error)) return Failure(Status::kBadInput, error, summary);
+  if (!samples.Assign(log, options.min_speed_mps, &error))
+    return Failure(Status::kBadInput, error, summary);
   summary.samples_used = static_cast<int>(samples.size());
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;
   summary.mounting_rpy_rad = MountingRpyFromR_VB(summary.R_VB);
   if (static_cast<int>(samples.size()) < options.min_samples) {
     return Failure(Status::kNotEnoughMotion,
-                   std::to_string(samples.size()) + " samples at or above " + Format("%.3g", options.min_speed_mps) +
-                       " m/s; at least " + std::to_string(options.min_samples) + " needed",
+                   std::to_string(samples.size()) + " samples at or above " +
+                       Format("%.3g", options.min_speed_mps) + " m/s; at least " +
+                       std::to_string(options.min_samples) + " needed",
                    summary);
   }
 
@@ -226,7 +244,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
   State s{init.R_VB, options.nominal_l_B};
 
-  // The weighted moment at a state: fixed weights use the one-pass moment; Huber reweights every iteration.
+  // The weighted moment at a state: fixed weights use the one-pass moment; Huber reweights every
+  // iteration.
   auto moments = [&](const State& at, bool with_squared) {
     if (!options.robust) {
       WeightedMoments m;
@@ -236,10 +255,12 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
       m.n_squared = n_raw;
       return m;
     }
-    const Eigen::Matrix2d W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
-                                                 options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
-                                  .inverse();
-    return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B), W, options.huber_threshold, with_squared);
+    const Eigen::Matrix2d W =
+        ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
+                           options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
+            .inverse();
+    return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B), W, options.huber_threshold,
+                                with_squared);
   };
 
   Status status = Status::kMaxIterations;
@@ -263,8 +284,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
       for (int halving = 0; halving < 30; ++halving) {
         State trial = s;
         Apply(dx, &trial);
-        const double cost = BuildNormalEquations(S_raw - NoiseMoment(options.noise, n_raw), trial.R_VB, trial.l_B,
-                                                 lin.W, true)
+        const double cost = BuildNormalEquations(S_raw - NoiseMoment(options.noise, n_raw),
+                                                 trial.R_VB, trial.l_B, lin.W, true)
                                 .cost +
                             BuildPrior(options, R0_VB, trial).cost;
         if (cost <= cost0 + 1e-12 * std::abs(cost0) || dx.lpNorm<Eigen::Infinity>() < 1e-9) break;
@@ -289,8 +310,9 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   summary.mounting_rpy_rad = MountingRpyFromR_VB(s.R_VB);
   if (status == Status::kDiverged) return Failure(status, error, summary);
 
-  // Covariance at the estimate: sandwich A^-1 B A^-1 on the step subspace, A from the noise-corrected moment (the
-  // estimating equations), B = sum J^T W J from the measured moment (their scatter); roll from its expected value.
+  // Covariance at the estimate: sandwich A^-1 B A^-1 on the step subspace, A from the
+  // noise-corrected moment (the estimating equations), B = sum J^T W J from the measured moment
+  // (their scatter); roll from its expected value.
   const WeightedMoments m = moments(s, true);
   const Linearisation lin = Linearise(options, R0_VB, s, m.S, m.n);
   const NormalEquations measured = BuildNormalEquations(m.S_squared, s.R_VB, s.l_B, lin.W, true);
@@ -298,15 +320,16 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   const Eigen::MatrixXd& B = lin.basis;
   const Eigen::MatrixXd A_inv = (B.transpose() * (lin.fit.H + lin.prior.H) * B).inverse();
   const Eigen::MatrixXd C = A_inv * (B.transpose() * (measured.H + lin.prior.H) * B) * A_inv;
-  // Variance factor: residuals larger than the noise model says (real NHC violations) inflate the covariance.
+  // Variance factor: residuals larger than the noise model says (real NHC violations) inflate the
+  // covariance.
   const double dof = 2.0 * m.n - static_cast<double>(B.cols());
-  const double variance_factor = dof > 0.0 ? 2.0 * (options.robust ? 0.5 * m.sum_rho_mahalanobis2
-                                                                    : raw.cost) / dof
-                                           : 1.0;
+  const double variance_factor =
+      dof > 0.0 ? 2.0 * (options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost) / dof : 1.0;
   summary.covariance = B * C * B.transpose() * std::max(1.0, variance_factor);
   summary.final_cost = (options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost) + lin.prior.cost;
   const Eigen::Matrix<double, 2, 6> Tyz = ResidualMap(s.R_VB, s.l_B);
-  summary.residual_rms_mps = std::sqrt(std::max(0.0, (Tyz * S_raw * Tyz.transpose()).trace() / (2.0 * n_raw)));
+  summary.residual_rms_mps =
+      std::sqrt(std::max(0.0, (Tyz * S_raw * Tyz.transpose()).trace() / (2.0 * n_raw)));
 
   Observability& obs = summary.observability;
   FillSpectrum(lin.fit.H, &obs);
@@ -314,7 +337,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   obs.determined = lin.from_data;
   obs.determined[0] = !std::isinf(options.prior.roll_sigma_rad);
   for (int k = 0; k < 3; ++k) {
-    if (!obs.from_data[3 + k] && !std::isinf(options.prior.lever_arm_sigma_m[k])) obs.determined[3 + k] = true;
+    if (!obs.from_data[3 + k] && !std::isinf(options.prior.lever_arm_sigma_m[k]))
+      obs.determined[3 + k] = true;
   }
   // A parameter with a component along a held direction has no finite variance.
   for (int k = 0; k < 6; ++k) {
@@ -325,11 +349,12 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   summary.sigma = summary.covariance.diagonal().cwiseSqrt();
 
-  obs.unobservable.push_back(std::isinf(options.prior.roll_sigma_rad)
-                                 ? "roll: unobservable from NHC, held at the start (no prior)"
-                                 : "roll: unobservable from NHC, held at prior (sigma " +
-                                       Format("%.3g", options.prior.roll_sigma_rad * 180.0 / M_PI) + " deg, centre: " +
-                                       (options.nominal_R_VB ? "nominal" : init.roll_source) + ")");
+  obs.unobservable.push_back(
+      std::isinf(options.prior.roll_sigma_rad)
+          ? "roll: unobservable from NHC, held at the start (no prior)"
+          : "roll: unobservable from NHC, held at prior (sigma " +
+                Format("%.3g", options.prior.roll_sigma_rad * 180.0 / M_PI) +
+                " deg, centre: " + (options.nominal_R_VB ? "nominal" : init.roll_source) + ")");
   const bool lever_prior = lin.prior.H.bottomRightCorner<3, 3>().trace() > 0.0;
   bool confounded = false;
   for (const std::string& reason : lin.lever.reasons) {
@@ -338,7 +363,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   if (confounded)
     obs.weak.push_back("pitch, yaw: conditional on the confounded lever arm held at the " +
-                       std::string(lever_prior ? "prior" : "nominal") + "; their sigma excludes its error");
+                       std::string(lever_prior ? "prior" : "nominal") +
+                       "; their sigma excludes its error");
   for (int k = 1; k < 6; ++k) {
     if (!obs.determined[k] || !std::isfinite(summary.sigma[k])) continue;
     const bool angle = k < 3;
@@ -352,10 +378,11 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   summary.status = status;
   summary.message = status == Status::kConverged
                         ? "converged in " + std::to_string(summary.iterations) + " iterations"
-                        : "stopped after " + std::to_string(summary.iterations) + " iterations without converging";
+                        : "stopped after " + std::to_string(summary.iterations) +
+                              " iterations without converging";
   if (variance_factor > 1.0)
-    summary.message += "; residuals exceed the noise model by " + Format("%.3g", std::sqrt(variance_factor)) +
-                       "x, covariance scaled up";
+    summary.message += "; residuals exceed the noise model by " +
+                       Format("%.3g", std::sqrt(variance_factor)) + "x, covariance scaled up";
   return summary;
 }
 

@@ -1,5 +1,6 @@
-// The estimator's contract (issue 2): exact recovery on noise-free kinematic drives, any mounting from an identity
-// start, roll held at its prior, straight driving reported lever-arm unobservable, and Monte Carlo consistency.
+// The estimator's contract (issue 2): exact recovery on noise-free kinematic drives, any mounting
+// from an identity start, roll held at its prior, straight driving reported lever-arm unobservable,
+// and Monte Carlo consistency.
 #include "estimator/nhc_estimator.h"
 
 #include <gtest/gtest.h>
@@ -17,7 +18,8 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Options for noise-free data: no sensor noise (so no errors-in-variables correction), weights from the NHC sigma.
+// Options for noise-free data: no sensor noise (so no errors-in-variables correction), weights from
+// the NHC sigma.
 EstimatorOptions NoiseFreeOptions() {
   EstimatorOptions options;
   options.noise = {0.0, 0.0, 0.05};
@@ -44,37 +46,44 @@ TEST(NhcEstimatorTest, NoiseFreeRecoversPitchYawLeverArmFromLargeStartErrors) {
     options.nominal_l_B = l_B + Eigen::Vector3d(u(rng), u(rng), u(rng));
     const EstimatorSummary s = Solve(options, log);
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
-    // The estimate differs from the truth only by a rotation about V's x axis (roll, held at the prior).
+    // The estimate differs from the truth only by a rotation about V's x axis (roll, held at the
+    // prior).
     const Eigen::Matrix3d E = s.R_VB * R_VB.transpose();
-    EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9)
+        << "trial " << trial;
     EXPECT_LT((s.l_B - l_B).cwiseAbs().maxCoeff(), 1e-9) << "trial " << trial;
-    // Roll equals the prior mean; its sigma is the prior sigma. With the estimate 30 deg from the prior centre, roll
-    // about the estimate's x axis mixes in the prior frame's pitch/yaw by g = dd1/de (|g| < 1): sigma^2 = prior^2
+    // Roll equals the prior mean; its sigma is the prior sigma. With the estimate 30 deg from the
+    // prior centre, roll about the estimate's x axis mixes in the prior frame's pitch/yaw by g =
+    // dd1/de (|g| < 1): sigma^2 = prior^2
     // + g^T C g, and the data's C (~(1e-4 rad)^2) adds < 1e-4 relative.
     EXPECT_NEAR(PriorAngles(s.R_VB, *options.nominal_R_VB)[0], 0.0, 1e-12);
     EXPECT_NEAR(s.sigma[0], options.prior.roll_sigma_rad, 1e-4 * options.prior.roll_sigma_rad);
-    EXPECT_TRUE(s.observability.from_data[3] && s.observability.from_data[4] && s.observability.from_data[5]);
+    EXPECT_TRUE(s.observability.from_data[3] && s.observability.from_data[4] &&
+                s.observability.from_data[5]);
   }
 }
 
 TEST(NhcEstimatorTest, AnyMountingFromIdentityStart) {
-  const Eigen::Vector3d mountings_deg[] = {{0, 0, 0},     {0, 0, 90},   {0, 0, -90},  {0, 0, 180}, {180, 0, 0},
-                                           {180, 0, 90},  {90, 0, 0},   {0, 60, 0},   {-90, 0, 90}, {30, -40, 135},
-                                           {170, 20, -100}, {0, 89, 0}};
+  const Eigen::Vector3d mountings_deg[] = {
+      {0, 0, 0},  {0, 0, 90}, {0, 0, -90},  {0, 0, 180},    {180, 0, 0},     {180, 0, 90},
+      {90, 0, 0}, {0, 60, 0}, {-90, 0, 90}, {30, -40, 135}, {170, 20, -100}, {0, 89, 0}};
   for (const Eigen::Vector3d& rpy_deg : mountings_deg) {
     const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(rpy_deg * kDeg);
     const Eigen::Vector3d l_B(0.8, -0.3, 0.5);
     const ImuLog log = testing::MakeKinematicLog({}, R_VB, l_B);
-    const EstimatorSummary s = Solve(NoiseFreeOptions(), log);  // no nominal: identity start, data initialise
+    const EstimatorSummary s =
+        Solve(NoiseFreeOptions(), log);  // no nominal: identity start, data initialise
     ASSERT_EQ(s.status, Status::kConverged) << rpy_deg.transpose() << ": " << s.message;
     const Eigen::Matrix3d E = s.R_VB * R_VB.transpose();
-    EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9) << rpy_deg.transpose();
+    EXPECT_LT((E * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), 1e-9)
+        << rpy_deg.transpose();
     EXPECT_LT((s.l_B - l_B).cwiseAbs().maxCoeff(), 1e-9) << rpy_deg.transpose();
   }
 }
 
 TEST(NhcEstimatorTest, RollRecoveredWhenTheGyroAxisIsUpright) {
-  // Without a nominal, V's z axis comes from the gyro's yaw axis (sign: IMU upright); a 25 deg roll mount is found.
+  // Without a nominal, V's z axis comes from the gyro's yaw axis (sign: IMU upright); a 25 deg roll
+  // mount is found.
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(25, 5, -10) * kDeg);
   testing::KinematicDrive drive;
   drive.roll_rate_amplitude_radps = 0.0;
@@ -89,7 +98,8 @@ TEST(NhcEstimatorTest, RollRecoveredWhenTheGyroAxisIsUpright) {
 
 TEST(NhcEstimatorTest, StraightDrivingReportsLeverArmUnobservable) {
   testing::KinematicDrive drive;
-  drive.yaw_rate_amplitude_radps = drive.pitch_rate_amplitude_radps = drive.roll_rate_amplitude_radps = 0.0;
+  drive.yaw_rate_amplitude_radps = drive.pitch_rate_amplitude_radps =
+      drive.roll_rate_amplitude_radps = 0.0;
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 3) * kDeg);
   const Eigen::Vector3d l_B(1.0, 0.2, -0.4);
   EstimatorOptions options = NoiseFreeOptions();
@@ -101,7 +111,8 @@ TEST(NhcEstimatorTest, StraightDrivingReportsLeverArmUnobservable) {
     EXPECT_FALSE(s.observability.determined[k]);
     EXPECT_TRUE(std::isinf(s.sigma[k]));
   }
-  EXPECT_TRUE(s.l_B.isApprox(options.nominal_l_B, 1e-15)) << "held at nominal, not a garbage number";
+  EXPECT_TRUE(s.l_B.isApprox(options.nominal_l_B, 1e-15))
+      << "held at nominal, not a garbage number";
   EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm x")) << s.message;
   EXPECT_TRUE(Contains(s.observability.unobservable, "no roll-rate excitation"));
   // Pitch and yaw still come from forward motion (CONVENTIONS fact 2).
@@ -116,17 +127,20 @@ TEST(NhcEstimatorTest, NoRollRateLeavesLateralAndVerticalLeverArmUndetermined) {
   const Eigen::Vector3d l_B(0.9, 0.1, -0.3);
   EstimatorOptions options = NoiseFreeOptions();
   options.nominal_R_VB = Eigen::Matrix3d::Identity();
-  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(), l_B));
+  const EstimatorSummary s =
+      Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(), l_B));
   ASSERT_EQ(s.status, Status::kConverged) << s.message;
   EXPECT_TRUE(s.observability.determined[3]);
   EXPECT_NEAR(s.l_B.x(), l_B.x(), 1e-9);
   EXPECT_FALSE(s.observability.determined[4]);
   EXPECT_FALSE(s.observability.determined[5]);
-  EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm y (vehicle axis): no roll-rate excitation"));
+  EXPECT_TRUE(Contains(s.observability.unobservable,
+                       "lever arm y (vehicle axis): no roll-rate excitation"));
 }
 
 TEST(NhcEstimatorTest, GyroNoiseAloneDoesNotCountAsExcitation) {
-  // CONVENTIONS fact 3 trap: noisy gyro, no roll at all; l_y, l_z must be undetermined, not pulled to zero.
+  // CONVENTIONS fact 3 trap: noisy gyro, no roll at all; l_y, l_z must be undetermined, not pulled
+  // to zero.
   testing::KinematicDrive drive;
   drive.roll_rate_amplitude_radps = 0.0;
   drive.duration_s = 300.0;
@@ -135,8 +149,8 @@ TEST(NhcEstimatorTest, GyroNoiseAloneDoesNotCountAsExcitation) {
   options.noise = {noise.velocity_sigma_mps, noise.gyro_sigma_radps, noise.nhc_sigma_mps};
   options.nominal_R_VB = Eigen::Matrix3d::Identity();
   const EstimatorSummary s =
-      Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.9, 0.4, -0.5),
-                                               noise, 3));
+      Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(),
+                                               Eigen::Vector3d(0.9, 0.4, -0.5), noise, 3));
   ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
   EXPECT_FALSE(s.observability.determined[4]);
   EXPECT_FALSE(s.observability.determined[5]);
@@ -149,10 +163,12 @@ TEST(NhcEstimatorTest, ConstantOneWayCircleConfoundsYawAndLeverArmX) {
   drive.yaw_rate_offset_radps = 0.4;
   EstimatorOptions options = NoiseFreeOptions();
   options.nominal_R_VB = Eigen::Matrix3d::Identity();
-  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(),
-                                                                      Eigen::Vector3d(0.9, 0, 0)));
+  const EstimatorSummary s = Solve(
+      options,
+      testing::MakeKinematicLog(drive, Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.9, 0, 0)));
   EXPECT_FALSE(s.observability.determined[3]);
-  EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm x (vehicle axis): confounded")) << s.message;
+  EXPECT_TRUE(Contains(s.observability.unobservable, "lever arm x (vehicle axis): confounded"))
+      << s.message;
   EXPECT_TRUE(Contains(s.observability.weak, "conditional on the confounded lever arm"));
   EXPECT_EQ(s.status, Status::kConverged);
 }
@@ -175,7 +191,8 @@ TEST(NhcEstimatorTest, HuberResistsOutliers) {
   const Eigen::Vector3d l_B(0.6, 0.1, -0.2);
   testing::KinematicNoise noise{0.02, 1e-3, 0.02};
   ImuLog log = testing::MakeKinematicLog({}, R_VB, l_B, noise, 9);
-  for (std::size_t i = 0; i < log.size(); i += 50) log[i].v_B += Eigen::Vector3d(0, 3.0, -2.0);  // 2% wild samples
+  for (std::size_t i = 0; i < log.size(); i += 50)
+    log[i].v_B += Eigen::Vector3d(0, 3.0, -2.0);  // 2% wild samples
   EstimatorOptions options;
   options.noise = {0.02, 1e-3, 0.02};
   options.nominal_R_VB = Eigen::Matrix3d::Identity();
@@ -190,7 +207,8 @@ TEST(NhcEstimatorTest, HuberResistsOutliers) {
   EXPECT_GT(std::abs(plain_yaw), 5 * std::abs(robust_yaw));
 }
 
-// Monte Carlo consistency (GTSAM-style): the scatter of 500 seeded trials equals the reported covariance.
+// Monte Carlo consistency (GTSAM-style): the scatter of 500 seeded trials equals the reported
+// covariance.
 TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
   const int kTrials = 500;
   const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
@@ -204,11 +222,13 @@ TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
   std::normal_distribution<double> gauss(0.0, 1.0);
   Vector6d sum = Vector6d::Zero(), sum2 = Vector6d::Zero(), var_reported = Vector6d::Zero();
   for (int trial = 0; trial < kTrials; ++trial) {
-    // True roll drawn from the prior about V's x axis; pitch, yaw and lever arm off the nominal by a few deg / cm.
-    const Eigen::Matrix3d R_VB = R1(options.prior.roll_sigma_rad * gauss(rng)) *
-                                 Euler312(Eigen::Vector3d(0, 2 * kDeg * gauss(rng), 2 * kDeg * gauss(rng))) *
-                                 R_nominal;
-    const Eigen::Vector3d l_B = l_nominal + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+    // True roll drawn from the prior about V's x axis; pitch, yaw and lever arm off the nominal by
+    // a few deg / cm.
+    const Eigen::Matrix3d R_VB =
+        R1(options.prior.roll_sigma_rad * gauss(rng)) *
+        Euler312(Eigen::Vector3d(0, 2 * kDeg * gauss(rng), 2 * kDeg * gauss(rng))) * R_nominal;
+    const Eigen::Vector3d l_B =
+        l_nominal + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog({}, R_VB, l_B, noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
@@ -223,8 +243,8 @@ TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
     const double mean = sum[k] / kTrials;
     const double spread = std::sqrt((sum2[k] - kTrials * mean * mean) / (kTrials - 1));
     const double reported = std::sqrt(var_reported[k] / kTrials);
-    std::printf("%-12s spread/reported %.3f  mean/SE %+.2f\n", kParameterNames[k], spread / reported,
-                mean / (spread / std::sqrt(kTrials)));
+    std::printf("%-12s spread/reported %.3f  mean/SE %+.2f\n", kParameterNames[k],
+                spread / reported, mean / (spread / std::sqrt(kTrials)));
     // 500 trials estimate a sigma to 1/sqrt(2*500) = 3.2%: 10% is about 3 standard errors.
     EXPECT_NEAR(spread / reported, 1.0, 0.10) << kParameterNames[k];
     EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(kTrials)) << kParameterNames[k];

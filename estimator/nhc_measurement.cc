@@ -4,8 +4,9 @@
 
 namespace vfe {
 
-Eigen::Vector2d NhcResidual(const Eigen::Vector3d& e, const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& l_B,
-                            const Eigen::Vector3d& v_B, const Eigen::Vector3d& w_B) {
+Eigen::Vector2d NhcResidual(const Eigen::Vector3d& e, const Eigen::Matrix3d& Rbar_VB,
+                            const Eigen::Vector3d& l_B, const Eigen::Vector3d& v_B,
+                            const Eigen::Vector3d& w_B) {
   const Eigen::Vector3d v_V = Euler312(e) * Rbar_VB * (v_B + w_B.cross(l_B));
   return v_V.tail<2>();
 }

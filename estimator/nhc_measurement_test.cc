@@ -1,5 +1,6 @@
-// The seed's analytic Jacobians H1, H2 against central finite differences, at random points (not at a solution),
-// and the moment form of the normal equations against explicit stacking of the per-sample Jacobians.
+// The seed's analytic Jacobians H1, H2 against central finite differences, at random points (not at
+// a solution), and the moment form of the normal equations against explicit stacking of the
+// per-sample Jacobians.
 #include "estimator/nhc_measurement.h"
 
 #include <gtest/gtest.h>
@@ -39,10 +40,12 @@ TEST(NhcMeasurementTest, JacobiansMatchCentralDifferences) {
       const Eigen::Vector2d de = (NhcResidual(dk, p.Rbar_VB, p.l_B, p.v_B, p.w_B) -
                                   NhcResidual(-dk, p.Rbar_VB, p.l_B, p.v_B, p.w_B)) /
                                  (2 * h);
-      const Eigen::Vector2d dl = (NhcResidual(Eigen::Vector3d::Zero(), p.Rbar_VB, p.l_B + dk, p.v_B, p.w_B) -
-                                  NhcResidual(Eigen::Vector3d::Zero(), p.Rbar_VB, p.l_B - dk, p.v_B, p.w_B)) /
-                                 (2 * h);
-      // Central differences: truncation O(h^2 |a|) ~ 1e-11, rounding O(eps |a| / h) ~ 3e-9 for |a| ~ 20 m/s.
+      const Eigen::Vector2d dl =
+          (NhcResidual(Eigen::Vector3d::Zero(), p.Rbar_VB, p.l_B + dk, p.v_B, p.w_B) -
+           NhcResidual(Eigen::Vector3d::Zero(), p.Rbar_VB, p.l_B - dk, p.v_B, p.w_B)) /
+          (2 * h);
+      // Central differences: truncation O(h^2 |a|) ~ 1e-11, rounding O(eps |a| / h) ~ 3e-9 for |a|
+      // ~ 20 m/s.
       EXPECT_LT((J.H1.col(k) - de).cwiseAbs().maxCoeff(), 1e-7) << "H1 col " << k;
       EXPECT_LT((J.H2.col(k) - dl).cwiseAbs().maxCoeff(), 1e-7) << "H2 col " << k;
     }
@@ -66,24 +69,28 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
     const NhcJacobians J = NhcJacobiansAt(at.Rbar_VB, at.l_B, s.v_B, s.w_B);
     Eigen::Matrix<double, 2, 6> Jfull;
     Jfull << J.H1, J.H2;
-    const Eigen::Vector2d r = NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, s.v_B, s.w_B);
+    const Eigen::Vector2d r =
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, s.v_B, s.w_B);
     H += Jfull.transpose() * W * Jfull;
     g += Jfull.transpose() * W * r;
     cost += 0.5 * r.dot(W * r);
   }
   SampleSet samples;
   ASSERT_TRUE(samples.Assign(log, 0.0, nullptr));
-  const NormalEquations ne = BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, W, false);
+  const NormalEquations ne =
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, W, false);
   // Same sums in a different order: relative agreement to ~1e-13 of their magnitude.
   EXPECT_LT((ne.H - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
   EXPECT_LT((ne.g - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
   EXPECT_NEAR(ne.cost, cost, 1e-12 * cost);
 
   // The expected-information form differs only in the roll column: zero.
-  const NormalEquations expected = BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, W, true);
+  const NormalEquations expected =
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, W, true);
   EXPECT_EQ(expected.H.row(0).cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_LT((expected.H.bottomRightCorner<5, 5>() - H.bottomRightCorner<5, 5>()).cwiseAbs().maxCoeff(),
-            1e-12 * H.cwiseAbs().maxCoeff());
+  EXPECT_LT(
+      (expected.H.bottomRightCorner<5, 5>() - H.bottomRightCorner<5, 5>()).cwiseAbs().maxCoeff(),
+      1e-12 * H.cwiseAbs().maxCoeff());
 }
 
 TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
@@ -101,7 +108,8 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
   Matrix6d S = Matrix6d::Zero();
   double n = 0.0;
   for (const ImuSample& s : log) {
-    const Eigen::Vector2d r = NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, s.v_B, s.w_B);
+    const Eigen::Vector2d r =
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, s.v_B, s.w_B);
     const double m = std::sqrt(r.dot(W * r));
     const double rho = m <= k ? 1.0 : k / m;
     Eigen::Matrix<double, 6, 1> z;

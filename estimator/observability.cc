@@ -9,8 +9,10 @@ namespace vfe {
 
 LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& H_expected,
                                              const Eigen::Matrix<double, 6, 6>& H_threshold,
-                                             const Eigen::Matrix3d& R_VB, double max_variance_inflation) {
-  // Schur complement of the lever block given pitch and yaw (indices 1, 2); roll carries no data information.
+                                             const Eigen::Matrix3d& R_VB,
+                                             double max_variance_inflation) {
+  // Schur complement of the lever block given pitch and yaw (indices 1, 2); roll carries no data
+  // information.
   const Eigen::Matrix2d H_ee = H_expected.block<2, 2>(1, 1);
   const Eigen::Matrix<double, 3, 2> H_le = H_expected.block<3, 2>(3, 1);
   const Eigen::Matrix3d H_ll = H_expected.block<3, 3>(3, 3);
@@ -23,12 +25,14 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d u = eig.eigenvectors().col(k);
     const double lambda = eig.eigenvalues()[k];
-    const bool excited = lambda > u.dot(theta * u) && lambda * max_variance_inflation > u.dot(H_ll * u);
+    const bool excited =
+        lambda > u.dot(theta * u) && lambda * max_variance_inflation > u.dot(H_ll * u);
     (excited ? determined : undetermined).push_back(k);
   }
   result.determined_B.resize(3, static_cast<Eigen::Index>(determined.size()));
   result.undetermined_B.resize(3, static_cast<Eigen::Index>(undetermined.size()));
-  for (std::size_t j = 0; j < determined.size(); ++j) result.determined_B.col(j) = eig.eigenvectors().col(determined[j]);
+  for (std::size_t j = 0; j < determined.size(); ++j)
+    result.determined_B.col(j) = eig.eigenvectors().col(determined[j]);
   for (std::size_t j = 0; j < undetermined.size(); ++j)
     result.undetermined_B.col(j) = eig.eigenvectors().col(undetermined[j]);
 
@@ -55,7 +59,8 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
 }
 
 void FillSpectrum(const Eigen::Matrix<double, 6, 6>& H_expected, Observability* observability) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(0.5 * (H_expected + H_expected.transpose()));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(
+      0.5 * (H_expected + H_expected.transpose()));
   observability->eigenvalues = eig.eigenvalues();
   observability->eigenvectors = eig.eigenvectors();
   const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
@@ -63,7 +68,8 @@ void FillSpectrum(const Eigen::Matrix<double, 6, 6>& H_expected, Observability* 
   for (int k = 0; k < 6; ++k) {
     if (eig.eigenvalues()[k] > 1e-12 * largest) ++observability->rank;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 5, 5>> data_part(H_expected.bottomRightCorner<5, 5>());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 5, 5>> data_part(
+      H_expected.bottomRightCorner<5, 5>());
   const double smallest = data_part.eigenvalues()[0];
   observability->condition_number = smallest > 0.0 ? data_part.eigenvalues()[4] / smallest
                                                    : std::numeric_limits<double>::infinity();

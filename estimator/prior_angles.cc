@@ -6,8 +6,9 @@
 
 namespace vfe {
 
-// With N = R2(d2) R3(d3) = [[c2 c3, c2 s3, -s2], [-s3, c3, 0], [s2 c3, s2 s3, c2]] and M = R1(d1) N:
-// M(1,2) = s1 c2, M(2,2) = c1 c2, so d1 = atan2(M(1,2), M(2,2)); then N = R1(d1)^T M gives d2 and d3.
+// With N = R2(d2) R3(d3) = [[c2 c3, c2 s3, -s2], [-s3, c3, 0], [s2 c3, s2 s3, c2]] and M = R1(d1)
+// N: M(1,2) = s1 c2, M(2,2) = c1 c2, so d1 = atan2(M(1,2), M(2,2)); then N = R1(d1)^T M gives d2
+// and d3.
 Eigen::Vector3d PriorAngles(const Eigen::Matrix3d& R_VB, const Eigen::Matrix3d& R0_VB) {
   const Eigen::Matrix3d M = R_VB * R0_VB.transpose();
   const double d1 = std::atan2(M(1, 2), M(2, 2));

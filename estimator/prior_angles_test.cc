@@ -35,8 +35,10 @@ TEST(PriorAnglesTest, JacobianMatchesCentralDifferences) {
     const Eigen::Matrix3d D = PriorAnglesJacobian(R, R0);
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d dk = Eigen::Vector3d::Unit(k) * h;
-      const Eigen::Vector3d fd = (PriorAngles(Euler312(dk) * R, R0) - PriorAngles(Euler312(-dk) * R, R0)) / (2 * h);
-      // O(h^2) truncation and O(eps/h) rounding: 1e-8 is far above both for |d2| < 1.2 rad (K well conditioned).
+      const Eigen::Vector3d fd =
+          (PriorAngles(Euler312(dk) * R, R0) - PriorAngles(Euler312(-dk) * R, R0)) / (2 * h);
+      // O(h^2) truncation and O(eps/h) rounding: 1e-8 is far above both for |d2| < 1.2 rad (K well
+      // conditioned).
       EXPECT_LT((D.col(k) - fd).cwiseAbs().maxCoeff(), 1e-8) << "column " << k;
     }
   }

@@ -47,22 +47,28 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return S;
 }
 
-Eigen::Matrix3d R_VB_FromMountingRpy(const Eigen::Vector3d& rpy_rad) { return Euler312(rpy_rad).transpose(); }
+Eigen::Matrix3d R_VB_FromMountingRpy(const Eigen::Vector3d& rpy_rad) {
+  return Euler312(rpy_rad).transpose();
+}
 
 Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB) {
   const Eigen::Vector3d e = Euler312Angles(R_VB.transpose());
   if (std::abs(e[1]) <= M_PI / 2) return e;
-  // The twin triple: R2(p) R1(r) R3(y) = R2(p - pi) R1(pi - r) R3(y + pi) (rotation_test checks the round trip).
+  // The twin triple: R2(p) R1(r) R3(y) = R2(p - pi) R1(pi - r) R3(y + pi) (rotation_test checks the
+  // round trip).
   const auto wrap = [](double a) { return std::remainder(a, 2.0 * M_PI); };
   return Eigen::Vector3d(wrap(M_PI - e[0]), wrap(e[1] - M_PI), wrap(e[2] + M_PI));
 }
 
-Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est, const Eigen::Matrix3d& R_AB_true) {
+Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est,
+                                    const Eigen::Matrix3d& R_AB_true) {
   return Euler312Angles(R_AB_est * R_AB_true.transpose());
 }
 
 Eigen::Matrix3d RotationFromMujocoQuat(const double q_wxyz[4]) {
-  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]).normalized().toRotationMatrix();
+  return Eigen::Quaterniond(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3])
+      .normalized()
+      .toRotationMatrix();
 }
 
 void MujocoQuatFromRotation(const Eigen::Matrix3d& R_PC, double q_wxyz[4]) {

@@ -8,12 +8,14 @@
 namespace vfe {
 
 // Passive elementary rotations by angle a (rad) about x, y, z:
-// R1(a) = [[1,0,0],[0,c,s],[0,-s,c]], R2(a) = [[c,0,-s],[0,1,0],[s,0,c]], R3(a) = [[c,s,0],[-s,c,0],[0,0,1]].
+// R1(a) = [[1,0,0],[0,c,s],[0,-s,c]], R2(a) = [[c,0,-s],[0,1,0],[s,0,c]], R3(a) =
+// [[c,s,0],[-s,c,0],[0,0,1]].
 Eigen::Matrix3d R1(double a);
 Eigen::Matrix3d R2(double a);
 Eigen::Matrix3d R3(double a);
 
-// The seed's 3-1-2 sequence: euler312(e) = R2(e2) * R1(e1) * R3(e3); euler312(e) ~ I - [e x] for small e.
+// The seed's 3-1-2 sequence: euler312(e) = R2(e2) * R1(e1) * R3(e3); euler312(e) ~ I - [e x] for
+// small e.
 Eigen::Matrix3d Euler312(const Eigen::Vector3d& e);
 
 // Inverse of Euler312: e with Euler312(e) == R, e1 in [-pi/2, pi/2], e2 and e3 in (-pi, pi].
@@ -23,18 +25,22 @@ Eigen::Vector3d Euler312Angles(const Eigen::Matrix3d& R);
 // [v x]: Skew(v) * u == v.cross(u).
 Eigen::Matrix3d Skew(const Eigen::Vector3d& v);
 
-// Mounting angles shown to users: (roll, pitch, yaw) of the IMU in the vehicle, R_BV = euler312(roll, pitch, yaw).
-// Every R has two such triples, (r, p, y) and (pi - r, p + pi, y + pi); MountingRpyFromR_VB returns the one with
-// |pitch| <= pi/2 and roll, yaw in (-pi, pi], so that an IMU upside down about its x axis reads roll = 180 deg.
+// Mounting angles shown to users: (roll, pitch, yaw) of the IMU in the vehicle, R_BV =
+// euler312(roll, pitch, yaw). Every R has two such triples, (r, p, y) and (pi - r, p + pi, y + pi);
+// MountingRpyFromR_VB returns the one with |pitch| <= pi/2 and roll, yaw in (-pi, pi], so that an
+// IMU upside down about its x axis reads roll = 180 deg.
 Eigen::Matrix3d R_VB_FromMountingRpy(const Eigen::Vector3d& rpy_rad);
 Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB);
 
-// Small rotation angles e about the axes of frame A with R_AB_est = Euler312(e) * R_AB_true, i.e. the error of an
-// estimate expressed as the seed's correction (e = Euler312Angles(R_AB_est * R_AB_true^T)).
-Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est, const Eigen::Matrix3d& R_AB_true);
+// Small rotation angles e about the axes of frame A with R_AB_est = Euler312(e) * R_AB_true, i.e.
+// the error of an estimate expressed as the seed's correction (e = Euler312Angles(R_AB_est *
+// R_AB_true^T)).
+Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est,
+                                    const Eigen::Matrix3d& R_AB_true);
 
-// MuJoCo stores quaternions as (w, x, y, z) with the active convention: mju_quat2Mat(q) gives the matrix that maps
-// body-frame components to parent-frame components, i.e. R_PC for a child C in parent P.
+// MuJoCo stores quaternions as (w, x, y, z) with the active convention: mju_quat2Mat(q) gives the
+// matrix that maps body-frame components to parent-frame components, i.e. R_PC for a child C in
+// parent P.
 Eigen::Matrix3d RotationFromMujocoQuat(const double q_wxyz[4]);
 void MujocoQuatFromRotation(const Eigen::Matrix3d& R_PC, double q_wxyz[4]);
 

@@ -13,7 +13,8 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kTight = 1e-15;
 
 TEST(RotationTest, ElementaryRotationsArePassive) {
-  // R3(90 deg) maps components in the old frame to a frame turned +90 deg about z: the old x axis is the new -y.
+  // R3(90 deg) maps components in the old frame to a frame turned +90 deg about z: the old x axis
+  // is the new -y.
   const Eigen::Vector3d x_new = R3(90 * kDeg) * Eigen::Vector3d::UnitX();
   EXPECT_TRUE(x_new.isApprox(Eigen::Vector3d(0, -1, 0), kTight)) << x_new.transpose();
   EXPECT_NEAR(R1(0.3)(1, 2), std::sin(0.3), kTight);
@@ -29,7 +30,8 @@ TEST(RotationTest, Euler312IsR2R1R3AndSmallAngleIsIMinusSkew) {
   Eigen::Matrix3d seed;
   seed << 1, small[2], -small[1], -small[2], 1, small[0], small[1], -small[0], 1;
   EXPECT_LT((Euler312(small) - seed).cwiseAbs().maxCoeff(), 1e-11);
-  EXPECT_LT((Euler312(small) - (Eigen::Matrix3d::Identity() - Skew(small))).cwiseAbs().maxCoeff(), 1e-11);
+  EXPECT_LT((Euler312(small) - (Eigen::Matrix3d::Identity() - Skew(small))).cwiseAbs().maxCoeff(),
+            1e-11);
 }
 
 TEST(RotationTest, Euler312AnglesInvertsEuler312) {
@@ -49,7 +51,8 @@ TEST(RotationTest, MountingYawPlus90MeansImuXPointsLeft) {
 }
 
 TEST(RotationTest, MountingRoll180IsUpsideDownAboutX) {
-  // CONVENTIONS: mounted upside down about its x axis has roll = 180 deg: IMU z points down, IMU x still forward.
+  // CONVENTIONS: mounted upside down about its x axis has roll = 180 deg: IMU z points down, IMU x
+  // still forward.
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(180 * kDeg, 0, 0));
   EXPECT_LT((R_VB * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm(), kTight * 4);
   EXPECT_LT((R_VB * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX()).norm(), kTight * 4);
@@ -63,7 +66,8 @@ TEST(RotationTest, MountingAnglesRoundTripWithPitchWithin90Deg) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < 1000; ++i) {
-    const Eigen::Vector3d rpy(u(rng) * 3.1, u(rng) * 1.5, u(rng) * 3.1);  // roll beyond 90 deg: upside-down mounts
+    const Eigen::Vector3d rpy(u(rng) * 3.1, u(rng) * 1.5,
+                              u(rng) * 3.1);  // roll beyond 90 deg: upside-down mounts
     const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(rpy);
     const Eigen::Vector3d back = MountingRpyFromR_VB(R_VB);
     EXPECT_LE(std::abs(back[1]), M_PI / 2 + 1e-12);
@@ -73,9 +77,11 @@ TEST(RotationTest, MountingAnglesRoundTripWithPitchWithin90Deg) {
 }
 
 TEST(RotationTest, MountingPitchPositiveTiltsImuXUp) {
-  // R_BV = R2(p): the IMU x axis in V is R_VB e_x = first row of R2(p) = (cos p, 0, -sin p)... written as a column.
+  // R_BV = R2(p): the IMU x axis in V is R_VB e_x = first row of R2(p) = (cos p, 0, -sin p)...
+  // written as a column.
   const double p = 10 * kDeg;
-  const Eigen::Vector3d x_V = R_VB_FromMountingRpy(Eigen::Vector3d(0, p, 0)) * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d x_V =
+      R_VB_FromMountingRpy(Eigen::Vector3d(0, p, 0)) * Eigen::Vector3d::UnitX();
   EXPECT_TRUE(x_V.isApprox(Eigen::Vector3d(std::cos(p), 0, -std::sin(p)), kTight));
 }
 
@@ -86,7 +92,8 @@ TEST(RotationTest, RotationErrorAnglesIsTheSeedsCorrection) {
 }
 
 TEST(RotationTest, MujocoQuaternionIsActiveWxyz) {
-  // MuJoCo's (w, x, y, z) for +90 deg about z: a child whose x axis points along the parent's y axis.
+  // MuJoCo's (w, x, y, z) for +90 deg about z: a child whose x axis points along the parent's y
+  // axis.
   const double q[4] = {std::cos(M_PI / 4), 0.0, 0.0, std::sin(M_PI / 4)};
   const Eigen::Matrix3d R_PC = RotationFromMujocoQuat(q);
   EXPECT_TRUE((R_PC * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-15));

@@ -8,7 +8,8 @@ namespace {
 
 constexpr int kLanes = 4;   // samples per SIMD register (AVX2: 4 doubles)
 constexpr int kPairs = 21;  // upper triangle of a 6x6 moment
-constexpr int kTile = 256;  // samples per tile: its weighted rows (6 x 256 x 8 B = 12 KB) stay in L1
+constexpr int kTile =
+    256;  // samples per tile: its weighted rows (6 x 256 x 8 B = 12 KB) stay in L1
 
 constexpr int kPairRow[kPairs] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
 constexpr int kPairCol[kPairs] = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
@@ -25,11 +26,12 @@ Matrix6d FromPairs(const Lanes (&acc)[kPairs]) {
   return S;
 }
 
-// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 21 pairs are split in 3 groups so that
-// 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing spills in the inner loop.
+// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 21 pairs are split in
+// 3 groups so that 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing
+// spills in the inner loop.
 template <int kGroup>
-inline void AccumulateGroup(const double* const (&rows)[6], const double* const (&cols)[6], std::size_t len,
-                            Lanes (&acc)[kPairs]) {
+inline void AccumulateGroup(const double* const (&rows)[6], const double* const (&cols)[6],
+                            std::size_t len, Lanes (&acc)[kPairs]) {
   Lanes a[7];
   for (int q = 0; q < 7; ++q) a[q] = acc[kGroup * 7 + q];
   for (std::size_t i = 0; i < len; i += kLanes) {
@@ -41,8 +43,8 @@ inline void AccumulateGroup(const double* const (&rows)[6], const double* const 
   for (int q = 0; q < 7; ++q) acc[kGroup * 7 + q] = a[q];
 }
 
-inline void AccumulatePairs(const double* const (&rows)[6], const double* const (&cols)[6], std::size_t len,
-                            Lanes (&acc)[kPairs]) {
+inline void AccumulatePairs(const double* const (&rows)[6], const double* const (&cols)[6],
+                            std::size_t len, Lanes (&acc)[kPairs]) {
   AccumulateGroup<0>(rows, cols, len, acc);
   AccumulateGroup<1>(rows, cols, len, acc);
   AccumulateGroup<2>(rows, cols, len, acc);
@@ -58,7 +60,9 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, std::string* err
     const ImuSample& s = log[i];
     const double v0 = s.v_B[0], v1 = s.v_B[1], v2 = s.v_B[2];
     if (!std::isfinite(v0 + v1 + v2 + s.w_B[0] + s.w_B[1] + s.w_B[2] + s.t)) {
-      if (error) *error = "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) + " s) is not finite";
+      if (error)
+        *error =
+            "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) + " s) is not finite";
       return false;
     }
     columns_[0][n] = v0;
@@ -67,13 +71,15 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, std::string* err
     columns_[3][n] = s.w_B[0];
     columns_[4][n] = s.w_B[1];
     columns_[5][n] = s.w_B[2];
-    n += (v0 * v0 + v1 * v1 + v2 * v2 >= min_speed2) ? 1 : 0;  // keep the moving samples, branch-free
+    n += (v0 * v0 + v1 * v1 + v2 * v2 >= min_speed2) ? 1
+                                                     : 0;  // keep the moving samples, branch-free
   }
   size_ = n;
   // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
   for (auto& c : columns_) {
-    std::fill(c.begin() + static_cast<std::ptrdiff_t>(n), c.begin() + static_cast<std::ptrdiff_t>(padded), 0.0);
+    std::fill(c.begin() + static_cast<std::ptrdiff_t>(n),
+              c.begin() + static_cast<std::ptrdiff_t>(padded), 0.0);
     c.resize(padded);
   }
   return true;
@@ -86,8 +92,9 @@ Matrix6d SampleSet::SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z) const {
   const std::size_t padded = columns_[0].size();
   for (std::size_t start = 0; start < padded; start += kTile) {
     const std::size_t len = std::min<std::size_t>(kTile, padded - start);
-    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start, columns_[2].data() + start,
-                                columns_[3].data() + start, columns_[4].data() + start, columns_[5].data() + start};
+    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start,
+                                columns_[2].data() + start, columns_[3].data() + start,
+                                columns_[4].data() + start, columns_[5].data() + start};
     AccumulatePairs(z, z, len, acc);
     if (sum_z) {
       for (int q = 0; q < 6; ++q)
@@ -100,7 +107,8 @@ Matrix6d SampleSet::SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z) const {
   return FromPairs(acc);
 }
 
-WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W, double k,
+WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz,
+                                        const Eigen::Matrix2d& W, double k,
                                         bool with_squared) const {
   Lanes acc[kPairs], acc2[kPairs];
   for (int p = 0; p < kPairs; ++p) acc[p].setZero(), acc2[p].setZero();
@@ -108,12 +116,14 @@ WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, 
   const double w00 = W(0, 0), w01 = 2.0 * W(0, 1), w11 = W(1, 1), tiny = k * k * 1e-300;
   alignas(32) double rho[kTile];
   alignas(32) double weighted[6][kTile];
-  const double* const y[6] = {weighted[0], weighted[1], weighted[2], weighted[3], weighted[4], weighted[5]};
+  const double* const y[6] = {weighted[0], weighted[1], weighted[2],
+                              weighted[3], weighted[4], weighted[5]};
   const std::size_t padded = columns_[0].size();
   for (std::size_t start = 0; start < padded; start += kTile) {
     const std::size_t len = std::min<std::size_t>(kTile, padded - start);
-    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start, columns_[2].data() + start,
-                                columns_[3].data() + start, columns_[4].data() + start, columns_[5].data() + start};
+    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start,
+                                columns_[2].data() + start, columns_[3].data() + start,
+                                columns_[4].data() + start, columns_[5].data() + start};
     for (std::size_t i = 0; i < len; i += kLanes) {
       Lanes r0 = Tyz(0, 0) * Lanes::Map(z[0] + i), r1 = Tyz(1, 0) * Lanes::Map(z[0] + i);
       for (int q = 1; q < 6; ++q) {

@@ -1,9 +1,11 @@
-// The moving samples of a log in structure-of-arrays form, and the one-pass moments the normal equations need.
+// The moving samples of a log in structure-of-arrays form, and the one-pass moments the normal
+// equations need.
 //
-// With z = (v_B, w_B), the seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B) = Tyz z are linear in z, and so are
-// the Jacobians H1, H2. For weights that are the same for every sample, the stacked normal equations therefore
-// depend on the data only through the 6x6 second moment sum(z z^T) (nhc_normal_equations.h). Robust (Huber)
-// weights differ per sample, so each iteration rebuilds the weighted moment in one pass.
+// With z = (v_B, w_B), the seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B) = Tyz z are linear
+// in z, and so are the Jacobians H1, H2. For weights that are the same for every sample, the
+// stacked normal equations therefore depend on the data only through the 6x6 second moment sum(z
+// z^T) (nhc_normal_equations.h). Robust (Huber) weights differ per sample, so each iteration
+// rebuilds the weighted moment in one pass.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,7 +29,8 @@ struct WeightedMoments {
 
 class SampleSet {
  public:
-  // Keeps the samples with |v_B| >= min_speed_mps. Returns false and names the first non-finite sample in *error.
+  // Keeps the samples with |v_B| >= min_speed_mps. Returns false and names the first non-finite
+  // sample in *error.
   bool Assign(const ImuLog& log, double min_speed_mps, std::string* error);
 
   std::size_t size() const { return size_; }
@@ -36,9 +39,10 @@ class SampleSet {
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
   Matrix6d SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z = nullptr) const;
 
-  // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the weighted moments.
-  WeightedMoments HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W, double k,
-                               bool with_squared) const;
+  // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
+  // weighted moments.
+  WeightedMoments HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W,
+                               double k, bool with_squared) const;
 
  private:
   std::size_t size_ = 0;

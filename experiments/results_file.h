@@ -27,7 +27,8 @@ struct ResultsHeader {
   std::uint64_t master_seed = 0;
   std::int64_t trials_per_point = 0;
   std::int64_t n_points = 0;
-  double run_time_s = 0.0;  // wall time spent running trials into this file, summed over resumed runs
+  double run_time_s =
+      0.0;  // wall time spent running trials into this file, summed over resumed runs
   std::vector<std::string> swept_keys;
   // Per swept key: numeric values (float64 dataset) or, when the key is not numeric, text values
   // (string dataset).

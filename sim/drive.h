@@ -1,4 +1,5 @@
-// The output of a simulated drive: the true motion of the vehicle frame V, sampled uniformly in time.
+// The output of a simulated drive: the true motion of the vehicle frame V, sampled uniformly in
+// time.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,10 +9,11 @@
 namespace vfe::sim {
 
 struct VehicleState {
-  double t = 0.0;                                   // s
-  Eigen::Vector3d p_WVo_W = Eigen::Vector3d::Zero();  // position of the reference point Vo in W, m
+  double t = 0.0;                                      // s
+  Eigen::Vector3d p_WVo_W = Eigen::Vector3d::Zero();   // position of the reference point Vo in W, m
   Eigen::Matrix3d R_WV = Eigen::Matrix3d::Identity();  // attitude of the vehicle frame V in W
-  Eigen::Vector3d v_V = Eigen::Vector3d::Zero();  // v_WVo_V: velocity of Vo in W, in V, m/s; y, z = NHC violation
+  Eigen::Vector3d v_V =
+      Eigen::Vector3d::Zero();  // v_WVo_V: velocity of Vo in W, in V, m/s; y, z = NHC violation
   Eigen::Vector3d w_V = Eigen::Vector3d::Zero();  // w_WV_V: angular velocity of V in W, in V, rad/s
 };
 

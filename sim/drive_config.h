@@ -1,4 +1,5 @@
-// Everything that defines one simulated drive. Plain struct with defaults; experiments/ parses and writes it.
+// Everything that defines one simulated drive. Plain struct with defaults; experiments/ parses and
+// writes it.
 #pragma once
 
 #include <string>
@@ -34,8 +35,8 @@ struct DriveConfig {
   std::string vehicle = "car";     // "car", "suv"
   std::string terrain = "flat";    // "flat", "banked", "grade", "bumpy"
   double duration_s = 120.0;
-  double timestep_s = 0.005;       // physics step
-  double sample_period_s = 0.01;   // recorded drive sample period (100 Hz)
+  double timestep_s = 0.005;      // physics step
+  double sample_period_s = 0.01;  // recorded drive sample period (100 Hz)
   ManoeuvreConfig manoeuvre;
   KinematicConfig kinematic;
 };

@@ -14,8 +14,9 @@ struct DriveConfigError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// Simulates one drive. Thread-safe: MuJoCo models are loaded once per (vehicle, terrain) and shared read-only; each
-// call uses its own mjData. `seed` feeds the random parts of the drive (random manoeuvre, road roughness).
+// Simulates one drive. Thread-safe: MuJoCo models are loaded once per (vehicle, terrain) and shared
+// read-only; each call uses its own mjData. `seed` feeds the random parts of the drive (random
+// manoeuvre, road roughness).
 Drive SimulateDrive(const DriveConfig& config, std::uint64_t seed);
 
 }  // namespace vfe::sim

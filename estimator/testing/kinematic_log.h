@@ -1,6 +1,7 @@
-// Test support: IMU logs from an analytic drive on which the NHC hold exactly at Vo (v_V = (speed, 0, 0)), with
-// sinusoidal yaw, pitch and roll rates, mapped into B by rigid-body kinematics (CONVENTIONS):
-// w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Independent of sim/ so that estimator tests depend on Eigen only.
+// Test support: IMU logs from an analytic drive on which the NHC hold exactly at Vo (v_V = (speed,
+// 0, 0)), with sinusoidal yaw, pitch and roll rates, mapped into B by rigid-body kinematics
+// (CONVENTIONS): w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Independent of sim/ so that
+// estimator tests depend on Eigen only.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,8 +28,9 @@ struct KinematicNoise {
   double nhc_sigma_mps = 0.0;       // white NHC violation on v_V y and z
 };
 
-inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R_VB, const Eigen::Vector3d& l_B,
-                               const KinematicNoise& noise = {}, unsigned long long seed = 1) {
+inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R_VB,
+                               const Eigen::Vector3d& l_B, const KinematicNoise& noise = {},
+                               unsigned long long seed = 1) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   const int n = static_cast<int>(std::lround(d.duration_s * d.rate_hz));
@@ -36,11 +38,13 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
   ImuLog log(n);
   for (int i = 0; i < n; ++i) {
     const double t = i / d.rate_hz;
-    Eigen::Vector3d v_V(d.speed_mps + d.speed_amplitude_mps * std::sin(two_pi * t / d.speed_period_s), 0.0, 0.0);
-    const Eigen::Vector3d w_V(d.roll_rate_amplitude_radps * std::sin(two_pi * t / d.roll_rate_period_s),
-                              d.pitch_rate_amplitude_radps * std::sin(two_pi * t / d.pitch_rate_period_s),
-                              d.yaw_rate_offset_radps +
-                                  d.yaw_rate_amplitude_radps * std::sin(two_pi * t / d.yaw_rate_period_s));
+    Eigen::Vector3d v_V(
+        d.speed_mps + d.speed_amplitude_mps * std::sin(two_pi * t / d.speed_period_s), 0.0, 0.0);
+    const Eigen::Vector3d w_V(
+        d.roll_rate_amplitude_radps * std::sin(two_pi * t / d.roll_rate_period_s),
+        d.pitch_rate_amplitude_radps * std::sin(two_pi * t / d.pitch_rate_period_s),
+        d.yaw_rate_offset_radps +
+            d.yaw_rate_amplitude_radps * std::sin(two_pi * t / d.yaw_rate_period_s));
     v_V.y() += noise.nhc_sigma_mps * gauss(rng);
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);
     ImuSample& s = log[i];

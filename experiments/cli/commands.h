@@ -1,6 +1,6 @@
-// The subcommands of the `vfe` executable. Each Add*Command registers its options and callback on the app; the
-// callbacks only parse arguments and call the libraries. A callback reports bad user input by throwing UsageError
-// (exit status 2, message printed as "vfe: error: ...").
+// The subcommands of the `vfe` executable. Each Add*Command registers its options and callback on
+// the app; the callbacks only parse arguments and call the libraries. A callback reports bad user
+// input by throwing UsageError (exit status 2, message printed as "vfe: error: ...").
 #pragma once
 
 #include <CLI/CLI.hpp>

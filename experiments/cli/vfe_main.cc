@@ -5,7 +5,8 @@
 #include "experiments/cli/commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"vfe: vehicle-frame extrinsics test bench (IMU mounting R_VB and lever arm l_B from NHC)"};
+  CLI::App app{
+      "vfe: vehicle-frame extrinsics test bench (IMU mounting R_VB and lever arm l_B from NHC)"};
   app.require_subcommand(1);
   vfe::cli::AddEstimateCommand(app);
   vfe::cli::AddImportCommand(app);
