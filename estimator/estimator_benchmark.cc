@@ -119,10 +119,10 @@ void ReportPerSampleIteration(benchmark::State& state, int n, int iterations) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_EstimatorSolve(benchmark::State& state) {
+void RunSolve(benchmark::State& state, bool robust) {
   const int n = static_cast<int>(state.range(0));
   const ImuLog log = MakeLog(n);
-  const EstimatorOptions options = Options(false);
+  const EstimatorOptions options = Options(robust);
   int iterations = 0;
   for (auto _ : state) {
     const EstimatorSummary s = Solve(options, log);
@@ -131,20 +131,11 @@ void BM_EstimatorSolve(benchmark::State& state) {
   }
   ReportPerSampleIteration(state, n, iterations);
 }
+
+void BM_EstimatorSolve(benchmark::State& state) { RunSolve(state, false); }
 BENCHMARK(BM_EstimatorSolve)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
-void BM_EstimatorSolveRobust(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const ImuLog log = MakeLog(n);
-  const EstimatorOptions options = Options(true);
-  int iterations = 0;
-  for (auto _ : state) {
-    const EstimatorSummary s = Solve(options, log);
-    iterations = s.iterations;
-    benchmark::DoNotOptimize(s.R_VB.data());
-  }
-  ReportPerSampleIteration(state, n, iterations);
-}
+void BM_EstimatorSolveRobust(benchmark::State& state) { RunSolve(state, true); }
 BENCHMARK(BM_EstimatorSolveRobust)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 // One weighted pass over the data (residual, Huber weight, weighted moment): the per-iteration work
