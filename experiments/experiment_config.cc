@@ -54,6 +54,7 @@ constexpr Range kAnyFinite{};
 constexpr Range kPositive{0.0, kInf, true, true};
 constexpr Range kPositiveOrInf{0.0, kInf, true, false};
 constexpr Range kNonNegative{0.0, kInf, false, true};
+constexpr Range kAtLeastOne{1.0, kInf, false, true};
 constexpr Range kAngleDeg{-360.0, 360.0, false, false};
 
 // THE field list: every key of a sweep point, its unit, allowed range and meaning. Readers and
@@ -181,6 +182,9 @@ void VisitFields(Archive& a, PointConfig& c) {
               "fewer moving samples: not_enough_motion");
     a.Number("excitation_sigmas", o.excitation_sigmas, kOne, kNonNegative,
              "lever-arm direction determined when its excitation exceeds this many noise sigmas");
+    a.Number("max_variance_inflation", o.max_variance_inflation, kOne, kAtLeastOne,
+             "lever-arm direction confounded with pitch/yaw (held) when estimating them alongside inflates "
+             "its variance more than this");
     a.Number("weak_angle_sigma_deg", o.weak_angle_sigma_rad, kDeg, kPositiveOrInf,
              "angle reported weak above");
     a.Number("weak_lever_arm_sigma_m", o.weak_lever_arm_sigma_m, kMeters, kPositiveOrInf,
