@@ -183,7 +183,8 @@ void VisitFields(Archive& a, PointConfig& c) {
     a.Number("excitation_sigmas", o.excitation_sigmas, kOne, kNonNegative,
              "lever-arm direction determined when its excitation exceeds this many noise sigmas");
     a.Number("max_variance_inflation", o.max_variance_inflation, kOne, kAtLeastOne,
-             "lever-arm direction confounded with pitch/yaw (held) when estimating them alongside inflates "
+             "lever-arm direction confounded with pitch/yaw (held) when estimating them alongside "
+             "inflates "
              "its variance more than this");
     a.Number("weak_angle_sigma_deg", o.weak_angle_sigma_rad, kDeg, kPositiveOrInf,
              "angle reported weak above");
