@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "experiments/testing/source_tree.h"
+
 namespace {
 
 std::string VfeBinary() {
@@ -22,11 +24,7 @@ std::string VfeBinary() {
   return dir.substr(0, dir.rfind('/')) + "/vfe";
 }
 
-std::string DataDir() {
-  const char* source = std::getenv("VFE_SOURCE_DIR");
-  EXPECT_NE(source, nullptr) << "VFE_SOURCE_DIR is not set (ctest sets it)";
-  return std::string(source ? source : ".") + "/data";
-}
+std::string DataDir() { return vfe::testing::SourceDir() + "/data"; }
 
 std::string Temp(const std::string& name) {
   return ::testing::TempDir() + "estimate_command_test_" + std::to_string(::getpid()) + "_" + name;

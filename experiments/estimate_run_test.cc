@@ -16,17 +16,14 @@
 #include "experiments/estimate_output.h"
 #include "experiments/imu_log_io.h"
 #include "experiments/log_import_frames.h"
+#include "experiments/testing/source_tree.h"
 
 namespace vfe {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string DataDir() {
-  const char* source = std::getenv("VFE_SOURCE_DIR");
-  EXPECT_NE(source, nullptr) << "VFE_SOURCE_DIR is not set (ctest sets it)";
-  return std::string(source ? source : ".") + "/data";
-}
+std::string DataDir() { return testing::SourceDir() + "/data"; }
 
 // The same motion seen by an IMU B' mounted differently on the same vehicle: B' has axes R_BpB
 // (x_B' = R_BpB x_B) and sits at Bo' = Bo + p_BoBop_B. Rigid-body kinematics (CONVENTIONS):

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <functional>
 
+#include "experiments/testing/source_tree.h"
+
 namespace vfe::experiments {
 namespace {
 
@@ -148,12 +150,7 @@ TEST(ExperimentConfigTest, KeyUnitsComeFromTheFieldList) {
 
 // Every shipped experiment parses (and so names only known keys with valid values).
 TEST(ExperimentConfigTest, ShippedExperimentsParse) {
-  std::string dir;
-  if (const char* env = std::getenv("VFE_SOURCE_DIR")) {
-    dir = env;
-  } else {
-    dir = std::string(__FILE__).substr(0, std::string(__FILE__).rfind("/experiments/"));
-  }
+  const std::string dir = testing::SourceDir();
   for (const char* name : {"default", "velocity_noise_sweep", "manoeuvres", "duration_sweep",
                            "vehicles", "initial_error", "kinematic_control"}) {
     SCOPED_TRACE(name);

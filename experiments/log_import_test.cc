@@ -16,17 +16,14 @@
 #include "experiments/log_import_kitti.h"
 #include "experiments/log_import_novatel.h"
 #include "experiments/log_import_npy.h"
+#include "experiments/testing/source_tree.h"
 
 namespace vfe {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-std::string DataDir() {
-  const char* source = std::getenv("VFE_SOURCE_DIR");
-  EXPECT_NE(source, nullptr) << "VFE_SOURCE_DIR is not set (ctest sets it)";
-  return std::string(source ? source : ".") + "/data";
-}
+std::string DataDir() { return testing::SourceDir() + "/data"; }
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "log_import_test_" + std::to_string(::getpid()) + "_" + name;

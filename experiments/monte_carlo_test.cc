@@ -10,6 +10,7 @@
 
 #include "estimator/rotation.h"
 #include "experiments/point_statistics.h"
+#include "experiments/testing/source_tree.h"
 
 namespace vfe::experiments {
 namespace {
@@ -185,12 +186,7 @@ TEST(MonteCarloTest, NominalModesAndMountingDraws) {
   EXPECT_NEAR((plus->R_VB - Euler312(Eigen::Vector3d(0, 0, 0.1)) * truth.R_VB).norm(), 0.0, 1e-15);
 }
 
-// The source tree: ctest sets VFE_SOURCE_DIR; otherwise this file's own location.
-std::string SourceDir() {
-  if (const char* dir = std::getenv("VFE_SOURCE_DIR")) return dir;
-  const std::string file = __FILE__;
-  return file.substr(0, file.rfind("/experiments/"));
-}
+using testing::SourceDir;
 
 // Issue 5's statistical acceptance test on the shipped control experiment (500 trials of a 60 s
 // kinematic drive): the estimator's model is exactly true there, so its reported uncertainty must
