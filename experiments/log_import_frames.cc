@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "estimator/rotation.h"
+
 namespace vfe {
 
 Eigen::Matrix3d ActiveRx(double a) {
@@ -19,12 +21,9 @@ Eigen::Matrix3d ActiveRz(double a) {
 Eigen::Matrix3d RotationFromHamiltonQuatWxyz(const Eigen::Vector4d& q_wxyz) {
   const double n = q_wxyz.norm();
   if (!(n > 0.0)) throw std::invalid_argument("RotationFromHamiltonQuatWxyz: zero quaternion");
-  const double w = q_wxyz[0] / n, x = q_wxyz[1] / n, y = q_wxyz[2] / n, z = q_wxyz[3] / n;
-  Eigen::Matrix3d R;
-  R << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
-  return R;
+  // The same (w, x, y, z) Hamilton convention as MuJoCo's quaternions (estimator/rotation.h).
+  const double q[4] = {q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]};
+  return RotationFromMujocoQuat(q);
 }
 
 Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {
