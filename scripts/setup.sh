@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages vfe needs, only those missing. Run as root (or with sudo available).
 set -euo pipefail
 packages=(
-  build-essential cmake clang-format
+  build-essential cmake ccache clang-format
   libeigen3-dev libmujoco-dev libqhull-dev libhdf5-dev hdf5-tools libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libceres-dev libomp-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
