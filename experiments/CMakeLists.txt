@@ -1,28 +1,38 @@
+# experiments/: one folder per concern, each one library (vfe::NAME) with its tests beside the code.
+# Layering (a folder includes only the folders before it, and estimator/ and sim/):
+#   io (HDF5 layer, IMU log formats, provenance)  <- import (real-log importers)  <- estimate (single-log tool)
+#   io  <- results (trial rows, statistics, results file, merge)  <- sweep (experiment config, Monte Carlo)
+#   cli (the `vfe` executable: commands only) uses them all.
+# vfe::io, vfe::import and vfe::estimate do not link MuJoCo, OpenMP or toml++ (layering_check below).
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-file(GLOB vfe_experiments_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-list(FILTER vfe_experiments_sources EXCLUDE REGEX "(_test|_benchmark)\\.cc$")
-add_library(vfe_experiments ${vfe_experiments_sources})
-add_library(vfe::experiments ALIAS vfe_experiments)
-target_include_directories(vfe_experiments PUBLIC ${PROJECT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_features(vfe_experiments PUBLIC cxx_std_17)
-target_compile_definitions(vfe_experiments PRIVATE VFE_VERSION="${PROJECT_VERSION}"
-                                                   VFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(vfe_experiments PUBLIC vfe::sim vfe::estimator ${HDF5_C_LIBRARIES}
-                                             tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX
-                                             nlohmann_json::nlohmann_json)
+# vfe_module(NAME DEPS...): the library vfe::NAME of the calling folder's .cc files (tests and
+# benchmarks aside), linked to DEPS, and one ctest per NAME/*_test.cc linked to vfe::NAME.
+function(vfe_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+  list(FILTER sources EXCLUDE REGEX "(_test|_benchmark)\\.cc$")
+  add_library(vfe_${name} ${sources})
+  add_library(vfe::${name} ALIAS vfe_${name})
+  target_include_directories(vfe_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_features(vfe_${name} PUBLIC cxx_std_17)
+  target_compile_definitions(vfe_${name} PRIVATE VFE_VERSION="${PROJECT_VERSION}"
+                                                 VFE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(vfe_${name} PUBLIC ${ARGN})
+  file(GLOB tests CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+       ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+  foreach(test_source ${tests})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    vfe_test(${test_name} vfe::${name})
+  endforeach()
+endfunction()
 
-file(GLOB vfe_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
-add_executable(vfe ${vfe_cli_sources})
-target_link_libraries(vfe PRIVATE vfe::experiments CLI11::CLI11)
-
-file(GLOB vfe_experiments_tests CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
-     ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-foreach(test_source ${vfe_experiments_tests})
-  get_filename_component(test_name ${test_source} NAME_WE)
-  vfe_test(${test_name} vfe::experiments)
-endforeach()
+add_subdirectory(io)
+add_subdirectory(import)
+add_subdirectory(estimate)
+add_subdirectory(results)
+add_subdirectory(sweep)
+add_subdirectory(cli)

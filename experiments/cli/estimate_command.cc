@@ -1,6 +1,6 @@
 // `vfe estimate LOG [options]`: the mounting (R_VB, l_B) of the IMU of a logged drive, with what
 // the drive could not determine. Parses arguments, maps them onto vfe::EstimatorOptions and calls
-// the libraries (experiments/estimate_run.h, experiments/estimate_output.h). Bad input: UsageError,
+// the libraries (experiments/estimate/estimate_run.h, experiments/estimate/estimate_output.h). Bad input: UsageError,
 // exit status 2.
 #include <cmath>
 #include <cstdio>
@@ -12,9 +12,9 @@
 
 #include "estimator/rotation.h"
 #include "experiments/cli/commands.h"
-#include "experiments/estimate_output.h"
-#include "experiments/estimate_run.h"
-#include "experiments/log_import_text.h"
+#include "experiments/estimate/estimate_output.h"
+#include "experiments/estimate/estimate_run.h"
+#include "experiments/import/log_import_text.h"
 
 namespace vfe::cli {
 namespace {

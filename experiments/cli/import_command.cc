@@ -1,17 +1,17 @@
 // `vfe import SOURCE INPUT -o OUTPUT`: converts a real log recorded by others into vfe's ImuLog
-// (CSV or HDF5, experiments/imu_log_io.h). Sources: kitti-oxts, comma2k19, novatel-enu
-// (experiments/log_import_*.h).
+// (CSV or HDF5, experiments/io/imu_log_io.h). Sources: kitti-oxts, comma2k19, novatel-enu
+// (experiments/import/log_import_*.h).
 #include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
 
 #include "experiments/cli/commands.h"
-#include "experiments/imu_log_io.h"
-#include "experiments/log_import.h"
-#include "experiments/log_import_comma2k19.h"
-#include "experiments/log_import_kitti.h"
-#include "experiments/log_import_novatel.h"
+#include "experiments/io/imu_log_io.h"
+#include "experiments/import/log_import.h"
+#include "experiments/import/log_import_comma2k19.h"
+#include "experiments/import/log_import_kitti.h"
+#include "experiments/import/log_import_novatel.h"
 
 namespace vfe::cli {
 namespace {

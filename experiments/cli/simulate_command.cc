@@ -1,6 +1,6 @@
 // `vfe simulate`: one simulated drive with a known IMU mounting and sensor errors, written as
 //   PREFIX.csv          the IMU log t, v_B, w_B: the exact input of `vfe estimate`
-//                       (experiments/imu_log_io.h)
+//                       (experiments/io/imu_log_io.h)
 //   PREFIX_truth.json   the true mounting (R_VB, rpy_deg, lever_arm_B) and every option used
 //   PREFIX_truth.csv    per output sample: t, true v_V at Vo, true w_V, noise-free v_B and w_B
 // The callback only parses and checks arguments, then calls sim/ (SimulateDrive, MakeImuLog).
@@ -24,7 +24,7 @@
 
 #include "estimator/rotation.h"
 #include "experiments/cli/commands.h"
-#include "experiments/imu_log_io.h"
+#include "experiments/io/imu_log_io.h"
 #include "sim/drive.h"
 #include "sim/drive_config.h"
 #include "sim/drive_simulator.h"

@@ -1,4 +1,4 @@
-// `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/monte_carlo.h) and
+// `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h) and
 // `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "experiments/cli/commands.h"
-#include "experiments/experiment_config.h"
-#include "experiments/monte_carlo.h"
+#include "experiments/sweep/experiment_config.h"
+#include "experiments/sweep/monte_carlo.h"
 
 namespace vfe::cli {
 namespace {

@@ -1,0 +1,279 @@
+#include "experiments/estimate/estimate_output.h"
+
+#include <array>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "estimator/rotation.h"
+
+namespace vfe {
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+
+std::string Format(const char* format, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+// JSON number, or null where not finite (JSON has no Inf/NaN).
+nlohmann::json NumberOrNull(double x) {
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+template <typename Derived>
+nlohmann::json VectorJson(const Eigen::MatrixBase<Derived>& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(NumberOrNull(v(i)));
+  return out;
+}
+
+template <typename Derived>
+nlohmann::json MatrixJson(const Eigen::MatrixBase<Derived>& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) out.push_back(VectorJson(m.row(i)));
+  return out;
+}
+
+std::string Sigma(double sigma, double scale, const char* unit) {
+  if (!std::isfinite(sigma)) return "not determined";
+  return Format("+/- %.3g %s", sigma * scale, unit);
+}
+
+// A note after a lever-arm component that the data do not determine.
+const char* LeverSource(const Observability& obs, int k) {
+  if (!obs.determined[k]) return "  (has a component along an undetermined direction)";
+  if (!obs.from_data[k]) return "  (prior only)";
+  return "";
+}
+
+// A note after mounting angle k: which rotations about the V axes it depends on (J =
+// MountingRpyJacobian) that the data do not determine. For a sideways IMU the vehicle's
+// (unobservable) roll is the mounting pitch.
+std::string AngleSource(const Observability& obs, const Eigen::Matrix3d& J, int k) {
+  static const char* kAxis[3] = {"vehicle roll", "vehicle pitch", "vehicle yaw"};
+  std::string held;
+  for (int i = 0; i < 3; ++i) {
+    if (obs.from_data[i] || std::abs(J(k, i)) < 0.1) continue;
+    held +=
+        std::string(held.empty() ? "" : ", ") + kAxis[i] + (obs.determined[i] ? " prior" : " held");
+  }
+  return held.empty() ? "" : "  (from the " + held + ")";
+}
+
+nlohmann::json OptionsJson(const EstimatorOptions& o) {
+  nlohmann::json j;
+  j["velocity_noise_mps"] = o.noise.velocity_sigma_mps;
+  j["gyro_noise_radps"] = o.noise.gyro_sigma_radps;
+  j["nhc_sigma_mps"] = o.noise.nhc_sigma_mps;
+  j["roll_prior_rad"] = NumberOrNull(o.prior.roll_sigma_rad);
+  j["pitch_prior_rad"] = NumberOrNull(o.prior.pitch_sigma_rad);
+  j["yaw_prior_rad"] = NumberOrNull(o.prior.yaw_sigma_rad);
+  j["lever_arm_prior_m"] = VectorJson(o.prior.lever_arm_sigma_m);
+  if (o.nominal_R_VB) {
+    j["nominal_R_VB"] = MatrixJson(*o.nominal_R_VB);
+    j["nominal_rpy_deg"] = VectorJson(MountingRpyFromR_VB(*o.nominal_R_VB) * kDegPerRad);
+  } else {
+    j["nominal_R_VB"] = nullptr;
+    j["nominal_rpy_deg"] = nullptr;
+  }
+  j["nominal_lever_arm_B"] = VectorJson(o.nominal_l_B);
+  j["min_speed_mps"] = o.min_speed_mps;
+  j["robust"] = o.robust;
+  j["huber_threshold"] = o.huber_threshold;
+  j["max_iterations"] = o.max_iterations;
+  j["min_samples"] = o.min_samples;
+  return j;
+}
+
+}  // namespace
+
+Eigen::Matrix3d MountingRpyJacobian(const Eigen::Matrix3d& R_VB) {
+  // rpy is smooth away from |roll| = 90 deg; step 1e-6 rad keeps the truncation error ~1e-12
+  // relative.
+  constexpr double kStep = 1e-6;
+  Eigen::Matrix3d J;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d::Unit(i) * kStep;
+    Eigen::Vector3d diff =
+        MountingRpyFromR_VB(Euler312(d) * R_VB) - MountingRpyFromR_VB(Euler312(-d) * R_VB);
+    for (int k = 0; k < 3; ++k)
+      diff[k] = std::remainder(diff[k], 2.0 * M_PI);  // across the +-pi cut
+    J.col(i) = diff / (2.0 * kStep);
+  }
+  return J;
+}
+
+Eigen::Vector3d MountingRpySigma(const Eigen::Matrix3d& R_VB, const Eigen::Matrix3d& covariance_e) {
+  const Eigen::Matrix3d J = MountingRpyJacobian(R_VB);
+  Eigen::Matrix3d finite = covariance_e;
+  std::array<bool, 3> infinite{};
+  for (int i = 0; i < 3; ++i) {
+    infinite[i] = !std::isfinite(covariance_e(i, i));
+    if (infinite[i]) {
+      finite.row(i).setZero();
+      finite.col(i).setZero();
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (!std::isfinite(finite(i, j))) finite(i, j) = 0.0;
+    }
+  }
+  Eigen::Vector3d sigma = (J * finite * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+  for (int i = 0; i < 3; ++i) {
+    if (!infinite[i]) continue;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(J(k, i)) > 1e-6) sigma[k] = std::numeric_limits<double>::infinity();
+    }
+  }
+  return sigma;
+}
+
+double ExpectedResidualSigma(const NoiseModel& noise, const Eigen::Matrix3d& R_VB,
+                             const Eigen::Vector3d& l_B) {
+  const Eigen::Matrix3d L = Skew(l_B);
+  const Eigen::Matrix3d S_B =
+      noise.velocity_sigma_mps * noise.velocity_sigma_mps * Eigen::Matrix3d::Identity() +
+      noise.gyro_sigma_radps * noise.gyro_sigma_radps * L * L.transpose();
+  const Eigen::Matrix3d S_V = R_VB * S_B * R_VB.transpose();
+  return std::sqrt(0.5 * (S_V(1, 1) + S_V(2, 2)) + noise.nhc_sigma_mps * noise.nhc_sigma_mps);
+}
+
+std::string FormatEstimateText(const EstimateRun& run) {
+  const EstimatorSummary& s = run.summary;
+  const Observability& obs = s.observability;
+  std::string out;
+  out += Format("vfe estimate: %s (%s, %zu rows", run.path.c_str(), run.read.format.c_str(),
+                run.read.rows_total);
+  if (run.read.rows_skipped > 0) out += Format(", %zu bad rows skipped", run.read.rows_skipped);
+  out += ")\n";
+  for (const std::string& m : run.read.skip_messages) out += "  skipped: " + m + "\n";
+  if (run.read.rows_skipped > run.read.skip_messages.size()) {
+    out += Format("  ... and %zu more skipped rows\n",
+                  run.read.rows_skipped - run.read.skip_messages.size());
+  }
+  out += Format("status: %s: %s\n", StatusName(s.status), s.message.c_str());
+  if (!s.IsSolutionUsable()) out += "WARNING: the solution is not usable.\n";
+
+  const Eigen::Matrix3d cov_e = s.covariance.topLeftCorner<3, 3>();
+  const Eigen::Vector3d rpy_sigma = MountingRpySigma(s.R_VB, cov_e);
+  const Eigen::Matrix3d J = MountingRpyJacobian(s.R_VB);
+  static const char* kAngle[3] = {"roll ", "pitch", "yaw  "};
+  out +=
+      "\nMounting of the IMU in the vehicle, R_BV = euler312(roll, pitch, yaw) (CONVENTIONS.md):\n";
+  for (int k = 0; k < 3; ++k) {
+    out += Format("  %s %9.4f deg  %-22s%s\n", kAngle[k], s.mounting_rpy_rad[k] * kDegPerRad,
+                  Sigma(rpy_sigma[k], kDegPerRad, "deg").c_str(), AngleSource(obs, J, k).c_str());
+  }
+  out += Format("  1 sigma as rotations about the vehicle axes x, y, z: %s, %s, %s\n",
+                Sigma(s.sigma[0], kDegPerRad, "deg").c_str(),
+                Sigma(s.sigma[1], kDegPerRad, "deg").c_str(),
+                Sigma(s.sigma[2], kDegPerRad, "deg").c_str());
+  out += "\nLever arm l_B = p_BoVo_B, from the IMU to the vehicle reference point, in IMU axes:\n";
+  static const char* kAxis[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; ++k) {
+    out += Format("  %s     %9.4f m    %-22s%s\n", kAxis[k], s.l_B[k],
+                  Sigma(s.sigma[3 + k], 1.0, "m").c_str(), LeverSource(obs, 3 + k));
+  }
+  out += "\nR_VB (maps IMU components to vehicle components, x_V = R_VB x_B):\n";
+  for (int i = 0; i < 3; ++i) {
+    out += Format("  [%10.7f %10.7f %10.7f]\n", s.R_VB(i, 0), s.R_VB(i, 1), s.R_VB(i, 2));
+  }
+
+  out += "\nWhat this drive does not determine:\n";
+  if (obs.unobservable.empty()) out += "  (nothing: every parameter is determined by the data)\n";
+  for (const std::string& u : obs.unobservable) out += "  - " + u + "\n";
+  if (!obs.weak.empty()) {
+    out += "Weakly determined:\n";
+    for (const std::string& w : obs.weak) out += "  - " + w + "\n";
+  }
+  out += Format("Information: rank %d of 6, condition number %.3g (pitch, yaw, lever arm)\n",
+                obs.rank, obs.condition_number);
+
+  const double expected = ExpectedResidualSigma(run.options.noise, s.R_VB, s.l_B);
+  out += Format(
+      "\nResidual RMS %.4f m/s per component (y, z); the noise model expects %.4f m/s (NHC %g, "
+      "velocity %g "
+      "m/s, gyro %g rad/s)\n",
+      s.residual_rms_mps, expected, run.options.noise.nhc_sigma_mps,
+      run.options.noise.velocity_sigma_mps, run.options.noise.gyro_sigma_radps);
+  if (s.residual_rms_mps > 1.5 * expected) {
+    out += Format(
+        "  the residuals are %.2gx the assumed noise: real NHC violations; sigmas are scaled up by "
+        "that "
+        "factor (--nhc-sigma-mps %.2g would match)\n",
+        s.residual_rms_mps / expected, s.residual_rms_mps);
+  }
+  const std::size_t not_used = static_cast<std::size_t>(s.samples_total - s.samples_used);
+  out += Format("Samples: %d used of %d; %zu not used (%zu slower than %g m/s", s.samples_used,
+                s.samples_total, not_used, run.samples_slow, run.options.min_speed_mps);
+  if (not_used > run.samples_slow)
+    out += Format(", %zu rejected by the estimator", not_used - run.samples_slow);
+  out += ")\n";
+  out += Format("Time: read %.3f s, solve %.3f s\n", run.read_seconds, run.solve_seconds);
+  return out;
+}
+
+nlohmann::json EstimateToJson(const EstimateRun& run) {
+  const EstimatorSummary& s = run.summary;
+  const Observability& obs = s.observability;
+  nlohmann::json j;
+  j["vfe_version"] = VFE_VERSION;
+  j["input"] = {{"path", run.path},
+                {"format", run.read.format},
+                {"rows_total", run.read.rows_total},
+                {"rows_skipped", run.read.rows_skipped},
+                {"skip_messages", run.read.skip_messages}};
+  j["parameters"] = {kParameterNames[0], kParameterNames[1], kParameterNames[2],
+                     kParameterNames[3], kParameterNames[4], kParameterNames[5]};
+  j["R_VB"] = MatrixJson(s.R_VB);
+  j["rpy_deg"] = VectorJson(s.mounting_rpy_rad * kDegPerRad);
+  j["rpy_std_deg"] =
+      VectorJson(MountingRpySigma(s.R_VB, s.covariance.topLeftCorner<3, 3>()) * kDegPerRad);
+  j["lever_arm_B"] = VectorJson(s.l_B);
+  j["std"] = VectorJson(s.sigma);
+  j["covariance"] = MatrixJson(s.covariance);
+  j["converged"] = s.status == Status::kConverged;
+  j["usable"] = s.IsSolutionUsable();
+  j["status"] = StatusName(s.status);
+  j["message"] = s.message;
+  j["iterations"] = s.iterations;
+  j["samples_used"] = s.samples_used;
+  j["samples_total"] = s.samples_total;
+  j["samples_slow"] = run.samples_slow;
+  j["rows_skipped"] = run.read.rows_skipped;
+  j["residual_rms_mps"] = NumberOrNull(s.residual_rms_mps);
+  j["residual_rms_expected_mps"] =
+      NumberOrNull(ExpectedResidualSigma(run.options.noise, s.R_VB, s.l_B));
+  j["final_cost"] = NumberOrNull(s.final_cost);
+  nlohmann::json o;
+  o["eigenvalues"] = VectorJson(obs.eigenvalues);
+  o["condition_number"] = NumberOrNull(obs.condition_number);
+  o["rank"] = obs.rank;
+  o["determined"] = obs.determined;
+  o["from_data"] = obs.from_data;
+  o["unobservable"] = obs.unobservable;
+  o["weak"] = obs.weak;
+  j["observability"] = o;
+  j["options"] = OptionsJson(run.options);
+  j["timing_s"] = {{"read", run.read_seconds}, {"solve", run.solve_seconds}};
+  return j;
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& json) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << json.dump(2) << "\n";
+  if (!out) throw std::runtime_error(path + ": write error");
+}
+
+}  // namespace vfe

@@ -1,0 +1,692 @@
+#include "experiments/results/results_file.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
+
+namespace vfe::experiments {
+
+static_assert(std::is_same_v<hid_t, std::int64_t>, "ResultsWriter stores hid_t as int64");
+
+namespace {
+
+constexpr hsize_t kChunkRows = 256;
+constexpr int kGzipLevel = 4;
+constexpr const char* kParameterUnits = "rad,rad,rad,m,m,m";
+constexpr const char* kStatusNames =
+    "converged,max_iterations,not_enough_motion,diverged,bad_input";
+
+[[noreturn]] void Fail(const std::string& what) { throw std::runtime_error("HDF5: " + what); }
+
+hid_t Check(hid_t id, const std::string& what) {
+  if (id < 0) Fail(what);
+  return id;
+}
+void Check(herr_t status, const char* what, const std::string& name) {
+  if (status < 0) Fail(std::string(what) + " " + name);
+}
+
+// Closes an HDF5 identifier with its own close function.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle& operator=(Handle&&) = delete;
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void QuietHdf5Errors() {
+  static const bool once = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)once;
+}
+
+Handle StringType() {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+// ---- attributes ----
+
+void WriteAttribute(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, const void* data,
+                    hsize_t count = 0) {
+  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
+  Handle space(count == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr), H5Sclose);
+  Handle attr(Check(H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT),
+                    std::string("attr ") + name),
+              H5Aclose);
+  Check(H5Awrite(attr, mem_type, data), "write attribute", name);
+}
+
+void WriteStringAttribute(hid_t loc, const char* name, const std::string& value) {
+  Handle t = StringType();
+  const char* p = value.c_str();
+  WriteAttribute(loc, name, t, t, &p);
+}
+
+void WriteStringListAttribute(hid_t loc, const char* name, const std::vector<std::string>& values) {
+  Handle t = StringType();
+  std::vector<const char*> p;
+  for (const std::string& v : values) p.push_back(v.c_str());
+  WriteAttribute(loc, name, t, t, p.data(), p.size());
+}
+
+std::string ReadStringAttribute(hid_t loc, const char* name) {
+  if (H5Aexists(loc, name) <= 0) return "";
+  Handle attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+  Handle t = StringType();
+  char* p = nullptr;
+  Check(H5Aread(attr, t, &p), "read attribute", name);
+  std::string value = p ? p : "";
+  H5free_memory(p);
+  return value;
+}
+
+template <typename T>
+T ReadScalarAttribute(hid_t loc, const char* name, hid_t mem_type, T fallback) {
+  if (H5Aexists(loc, name) <= 0) return fallback;
+  Handle attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+  T value = fallback;
+  Check(H5Aread(attr, mem_type, &value), "read attribute", name);
+  return value;
+}
+
+// ---- datasets ----
+
+// Writes (creating or overwriting) a fixed-shape dataset with a `units` attribute.
+void WriteDataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                  const std::vector<hsize_t>& dims, const void* data, const char* units) {
+  hid_t id =
+      H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0 ? H5Dopen2(loc, name.c_str(), H5P_DEFAULT) : -1;
+  if (id < 0) {
+    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+    id = Check(
+        H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+        "create dataset " + name);
+  }
+  Handle dataset(id, H5Dclose);
+  hsize_t n = 1;
+  for (hsize_t d : dims) n *= d;
+  if (n > 0) Check(H5Dwrite(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write", name);
+  if (units != nullptr) WriteStringAttribute(dataset, "units", units);
+}
+
+void WriteStrings(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
+  Handle t = StringType();
+  std::vector<const char*> p;
+  for (const std::string& v : values) p.push_back(v.c_str());
+  WriteDataset(loc, name, t, t, {values.size()}, p.data(), "");
+}
+
+std::vector<hsize_t> Dims(hid_t dataset) {
+  Handle space(H5Dget_space(dataset), H5Sclose);
+  const int rank = H5Sget_simple_extent_ndims(space);
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  return dims;
+}
+
+std::vector<std::string> ReadStrings(hid_t loc, const std::string& name) {
+  if (H5Lexists(loc, name.c_str(), H5P_DEFAULT) <= 0) return {};
+  Handle dataset(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+  const std::vector<hsize_t> dims = Dims(dataset);
+  const hsize_t n = dims.empty() ? 0 : dims[0];
+  std::vector<char*> p(n, nullptr);
+  Handle t = StringType();
+  if (n > 0) Check(H5Dread(dataset, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "read", name);
+  std::vector<std::string> out;
+  for (char* s : p) {
+    out.emplace_back(s ? s : "");
+    H5free_memory(s);
+  }
+  return out;
+}
+
+template <typename T>
+std::vector<T> ReadNumbers(hid_t loc, const std::string& name, hid_t mem_type,
+                           std::vector<hsize_t>* dims_out) {
+  Handle dataset(Check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open " + name), H5Dclose);
+  const std::vector<hsize_t> dims = Dims(dataset);
+  hsize_t n = 1;
+  for (hsize_t d : dims) n *= d;
+  std::vector<T> data(n);
+  if (n > 0)
+    Check(H5Dread(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "read", name);
+  if (dims_out) *dims_out = dims;
+  return data;
+}
+
+// ---- the /trials columns: ONE list for writing and reading ----
+
+enum class Elem { kF64, kI64, kI8 };
+hid_t MemType(Elem e) {
+  return e == Elem::kF64 ? H5T_NATIVE_DOUBLE : e == Elem::kI64 ? H5T_NATIVE_INT64 : H5T_NATIVE_INT8;
+}
+hid_t FileType(Elem e) {
+  return e == Elem::kF64 ? H5T_IEEE_F64LE : e == Elem::kI64 ? H5T_STD_I64LE : H5T_STD_I8LE;
+}
+std::size_t ElemSize(Elem e) { return e == Elem::kF64 ? 8 : e == Elem::kI64 ? 8 : 1; }
+
+struct Column {
+  const char* name;
+  const char* units;
+  Elem elem;
+  std::vector<hsize_t> shape;  // per row
+  std::function<void(const TrialRow&, unsigned char*)> get;
+  std::function<void(TrialRow&, const unsigned char*)> set;
+  std::size_t count() const {
+    std::size_t n = 1;
+    for (hsize_t d : shape) n *= d;
+    return n;
+  }
+};
+
+// Element layout of a member: scalars, Eigen vectors, Eigen matrices stored row-major ([i][j] =
+// M(i, j)).
+template <typename T>
+struct Layout;
+template <>
+struct Layout<double> {
+  static constexpr Elem elem = Elem::kF64;
+  static std::vector<hsize_t> Shape() { return {}; }
+  static void Get(const double& v, unsigned char* out) { std::memcpy(out, &v, 8); }
+  static void Set(double& v, const unsigned char* in) { std::memcpy(&v, in, 8); }
+};
+template <>
+struct Layout<std::int64_t> {
+  static constexpr Elem elem = Elem::kI64;
+  static std::vector<hsize_t> Shape() { return {}; }
+  static void Get(const std::int64_t& v, unsigned char* out) { std::memcpy(out, &v, 8); }
+  static void Set(std::int64_t& v, const unsigned char* in) { std::memcpy(&v, in, 8); }
+};
+template <>
+struct Layout<std::int8_t> {
+  static constexpr Elem elem = Elem::kI8;
+  static std::vector<hsize_t> Shape() { return {}; }
+  static void Get(const std::int8_t& v, unsigned char* out) { std::memcpy(out, &v, 1); }
+  static void Set(std::int8_t& v, const unsigned char* in) { std::memcpy(&v, in, 1); }
+};
+template <>
+struct Layout<std::array<std::int8_t, 6>> {
+  static constexpr Elem elem = Elem::kI8;
+  static std::vector<hsize_t> Shape() { return {6}; }
+  static void Get(const std::array<std::int8_t, 6>& v, unsigned char* out) {
+    std::memcpy(out, v.data(), 6);
+  }
+  static void Set(std::array<std::int8_t, 6>& v, const unsigned char* in) {
+    std::memcpy(v.data(), in, 6);
+  }
+};
+template <int R, int C>
+struct Layout<Eigen::Matrix<double, R, C>> {
+  static constexpr Elem elem = Elem::kF64;
+  static std::vector<hsize_t> Shape() {
+    return C == 1 ? std::vector<hsize_t>{R} : std::vector<hsize_t>{R, C};
+  }
+  static void Get(const Eigen::Matrix<double, R, C>& m, unsigned char* out) {
+    for (int i = 0; i < R; ++i) {
+      for (int j = 0; j < C; ++j) std::memcpy(out + 8 * (i * C + j), &m(i, j), 8);
+    }
+  }
+  static void Set(Eigen::Matrix<double, R, C>& m, const unsigned char* in) {
+    for (int i = 0; i < R; ++i) {
+      for (int j = 0; j < C; ++j) std::memcpy(&m(i, j), in + 8 * (i * C + j), 8);
+    }
+  }
+};
+
+template <typename M>
+Column Col(const char* name, M TrialRow::*member, const char* units) {
+  return Column{name,
+                units,
+                Layout<M>::elem,
+                Layout<M>::Shape(),
+                [member](const TrialRow& r, unsigned char* out) { Layout<M>::Get(r.*member, out); },
+                [member](TrialRow& r, const unsigned char* in) { Layout<M>::Set(r.*member, in); }};
+}
+
+const std::vector<Column>& TrialColumns() {
+  static const std::vector<Column> columns = {
+      Col("point_index", &TrialRow::point_index, "1"),
+      Col("trial_index", &TrialRow::trial_index, "1"),
+      Col("drive_index", &TrialRow::drive_index, "1"),
+      Col("status", &TrialRow::status, "1"),
+      Col("converged", &TrialRow::converged, "1"),
+      Col("iterations", &TrialRow::iterations, "1"),
+      Col("samples_used", &TrialRow::samples_used, "1"),
+      Col("R_VB_true", &TrialRow::R_VB_true, "1"),
+      Col("R_VB_nominal", &TrialRow::R_VB_nominal, "1"),
+      Col("R_VB_est", &TrialRow::R_VB_est, "1"),
+      Col("rpy_true", &TrialRow::rpy_true, "rad"),
+      Col("rpy_nominal", &TrialRow::rpy_nominal, "rad"),
+      Col("rpy_est", &TrialRow::rpy_est, "rad"),
+      Col("l_B_true", &TrialRow::l_B_true, "m"),
+      Col("l_B_nominal", &TrialRow::l_B_nominal, "m"),
+      Col("l_B_est", &TrialRow::l_B_est, "m"),
+      Col("error", &TrialRow::error, kParameterUnits),
+      Col("lever_arm_error_V", &TrialRow::lever_arm_error_V, "m"),
+      Col("sigma", &TrialRow::sigma, kParameterUnits),
+      Col("covariance", &TrialRow::covariance, "rad,rad,rad,m,m,m (row) x (column)"),
+      Col("determined", &TrialRow::determined, "1"),
+      Col("from_data", &TrialRow::from_data, "1"),
+      Col("nees", &TrialRow::nees, "1"),
+      Col("nees_dof", &TrialRow::nees_dof, "1"),
+      Col("condition_number", &TrialRow::condition_number, "1"),
+      Col("info_eigenvalues", &TrialRow::info_eigenvalues, "SI (1/rad^2, 1/m^2)"),
+      Col("residual_rms_mps", &TrialRow::residual_rms_mps, "m/s"),
+      Col("initial_error", &TrialRow::initial_error, kParameterUnits),
+      Col("speed_mean_mps", &TrialRow::speed_mean_mps, "m/s"),
+      Col("yaw_rate_rms_radps", &TrialRow::yaw_rate_rms_radps, "rad/s"),
+      Col("pitch_rate_rms_radps", &TrialRow::pitch_rate_rms_radps, "rad/s"),
+      Col("roll_rate_rms_radps", &TrialRow::roll_rate_rms_radps, "rad/s"),
+      Col("nhc_violation_rms_mps", &TrialRow::nhc_violation_rms_mps, "m/s"),
+  };
+  return columns;
+}
+
+std::vector<std::string> ParameterNames() {
+  return std::vector<std::string>(kParameterNames, kParameterNames + 6);
+}
+
+void CreateTrials(hid_t file) {
+  Handle group(
+      Check(H5Gcreate2(file, "trials", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /trials"),
+      H5Gclose);
+  WriteStringListAttribute(group, "parameters", ParameterNames());
+  for (const Column& c : TrialColumns()) {
+    std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{kChunkRows};
+    for (hsize_t d : c.shape) {
+      dims.push_back(d);
+      max.push_back(d);
+      chunk.push_back(d);
+    }
+    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data()),
+                 H5Sclose);
+    Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, kGzipLevel);
+    Handle dataset(
+        Check(H5Dcreate2(group, c.name, FileType(c.elem), space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+              std::string("create /trials/") + c.name),
+        H5Dclose);
+    WriteStringAttribute(dataset, "units", c.units);
+    if (std::strcmp(c.name, "status") == 0) WriteStringAttribute(dataset, "names", kStatusNames);
+  }
+}
+
+void WriteHeader(hid_t file, const ResultsHeader& h) {
+  WriteStringAttribute(file, "vfe_version", h.vfe_version);
+  WriteStringAttribute(file, "git_revision", h.git_revision);
+  WriteStringAttribute(file, "created_utc", h.created_utc);
+  WriteStringAttribute(file, "experiment_name", h.experiment_name);
+  WriteStringAttribute(file, "experiment_toml", h.experiment_toml);
+  WriteStringAttribute(file, "resolved_config", h.resolved_config);
+  WriteStringAttribute(file, "overrides", h.overrides);
+  WriteStringAttribute(file, "shard", h.shard);
+  WriteAttribute(file, "master_seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, &h.master_seed);
+  WriteAttribute(file, "trials_per_point", H5T_STD_I64LE, H5T_NATIVE_INT64, &h.trials_per_point);
+  WriteAttribute(file, "run_time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &h.run_time_s);
+  const std::int8_t complete = 0;
+  WriteAttribute(file, "complete", H5T_STD_I8LE, H5T_NATIVE_INT8, &complete);
+
+  Handle points(
+      Check(H5Gcreate2(file, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /points"),
+      H5Gclose);
+  WriteStringListAttribute(points, "parameters", ParameterNames());
+  WriteStrings(points, "swept_keys", h.swept_keys);
+  WriteStrings(points, "label", h.labels);
+  Handle values(
+      Check(H5Gcreate2(points, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create values"),
+      H5Gclose);
+  for (std::size_t k = 0; k < h.swept_keys.size(); ++k) {
+    if (!h.swept_numbers[k].empty()) {
+      const std::string units = k < h.swept_units.size() ? h.swept_units[k] : "";
+      WriteDataset(values, h.swept_keys[k], H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                   {h.swept_numbers[k].size()}, h.swept_numbers[k].data(), units.c_str());
+    } else {
+      WriteStrings(values, h.swept_keys[k], h.swept_texts[k]);
+    }
+  }
+}
+
+ResultsHeader ReadHeader(hid_t file) {
+  ResultsHeader h;
+  h.vfe_version = ReadStringAttribute(file, "vfe_version");
+  h.git_revision = ReadStringAttribute(file, "git_revision");
+  h.created_utc = ReadStringAttribute(file, "created_utc");
+  h.experiment_name = ReadStringAttribute(file, "experiment_name");
+  h.experiment_toml = ReadStringAttribute(file, "experiment_toml");
+  h.resolved_config = ReadStringAttribute(file, "resolved_config");
+  h.overrides = ReadStringAttribute(file, "overrides");
+  h.shard = ReadStringAttribute(file, "shard");
+  h.master_seed = ReadScalarAttribute<std::uint64_t>(file, "master_seed", H5T_NATIVE_UINT64, 0);
+  h.trials_per_point =
+      ReadScalarAttribute<std::int64_t>(file, "trials_per_point", H5T_NATIVE_INT64, 0);
+  h.run_time_s = ReadScalarAttribute<double>(file, "run_time_s", H5T_NATIVE_DOUBLE, 0.0);
+  if (H5Lexists(file, "points", H5P_DEFAULT) <= 0) Fail("no /points group: not a vfe results file");
+  Handle points(H5Gopen2(file, "points", H5P_DEFAULT), H5Gclose);
+  h.swept_keys = ReadStrings(points, "swept_keys");
+  h.labels = ReadStrings(points, "label");
+  h.n_points = static_cast<std::int64_t>(h.labels.size());
+  Handle values(H5Gopen2(points, "values", H5P_DEFAULT), H5Gclose);
+  for (const std::string& key : h.swept_keys) {
+    Handle dataset(Check(H5Dopen2(values, key.c_str(), H5P_DEFAULT), "open values/" + key),
+                   H5Dclose);
+    Handle type(H5Dget_type(dataset), H5Tclose);
+    h.swept_units.push_back(ReadStringAttribute(dataset, "units"));
+    if (H5Tget_class(type) == H5T_STRING) {
+      h.swept_numbers.emplace_back();
+      h.swept_texts.push_back(ReadStrings(values, key));
+    } else {
+      h.swept_numbers.push_back(ReadNumbers<double>(values, key, H5T_NATIVE_DOUBLE, nullptr));
+      h.swept_texts.emplace_back();
+    }
+  }
+  return h;
+}
+
+}  // namespace
+
+bool ResultsHeader::SameExperimentAs(const ResultsHeader& o, std::string* why) const {
+  auto differ = [&](const std::string& what) {
+    if (why) *why = what + " differs";
+    return false;
+  };
+  if (resolved_config != o.resolved_config) return differ("the resolved config");
+  if (master_seed != o.master_seed)
+    return differ("the master seed (" + std::to_string(master_seed) + " vs " +
+                  std::to_string(o.master_seed) + ")");
+  if (trials_per_point != o.trials_per_point) return differ("trials per point");
+  if (n_points != o.n_points) return differ("the number of sweep points");
+  return true;
+}
+
+ResultsWriter ResultsWriter::Create(const std::string& path, const ResultsHeader& header) {
+  QuietHdf5Errors();
+  ResultsWriter w;
+  w.path_ = path;
+  w.file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (w.file_ < 0) throw std::runtime_error(path + ": cannot create the results file");
+  WriteHeader(w.file_, header);
+  CreateTrials(w.file_);
+  w.WritePoints(ComputePointStatistics({}, header.n_points));
+  H5Fflush(w.file_, H5F_SCOPE_GLOBAL);
+  return w;
+}
+
+ResultsWriter ResultsWriter::OpenForAppend(const std::string& path) {
+  QuietHdf5Errors();
+  ResultsWriter w;
+  w.path_ = path;
+  w.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (w.file_ < 0) throw std::runtime_error(path + ": cannot open the results file for appending");
+  Handle dataset(Check(H5Dopen2(w.file_, "trials/point_index", H5P_DEFAULT), path + ": no /trials"),
+                 H5Dclose);
+  w.rows_ = static_cast<std::int64_t>(Dims(dataset)[0]);
+  // A run killed between two column writes leaves columns of different lengths: keep the common
+  // length.
+  for (const Column& c : TrialColumns()) {
+    Handle d(
+        Check(H5Dopen2(w.file_, (std::string("trials/") + c.name).c_str(), H5P_DEFAULT), c.name),
+        H5Dclose);
+    w.rows_ = std::min<std::int64_t>(w.rows_, static_cast<std::int64_t>(Dims(d)[0]));
+  }
+  return w;
+}
+
+ResultsWriter::ResultsWriter(ResultsWriter&& o) noexcept
+    : file_(o.file_), rows_(o.rows_), path_(o.path_) {
+  o.file_ = -1;
+}
+
+ResultsWriter& ResultsWriter::operator=(ResultsWriter&& o) noexcept {
+  if (this != &o) {
+    Close();
+    file_ = o.file_;
+    rows_ = o.rows_;
+    path_ = o.path_;
+    o.file_ = -1;
+  }
+  return *this;
+}
+
+ResultsWriter::~ResultsWriter() {
+  try {
+    Close();
+  } catch (...) {
+  }
+}
+
+void ResultsWriter::Close() {
+  if (file_ >= 0) {
+    H5Fflush(file_, H5F_SCOPE_GLOBAL);
+    H5Fclose(file_);
+    file_ = -1;
+  }
+}
+
+void ResultsWriter::Append(const std::vector<TrialRow>& rows) {
+  if (rows.empty()) return;
+  const hsize_t n = rows.size();
+  std::vector<unsigned char> buffer;
+  for (const Column& c : TrialColumns()) {
+    const std::size_t stride = c.count() * ElemSize(c.elem);
+    buffer.assign(n * stride, 0);
+    for (hsize_t i = 0; i < n; ++i) c.get(rows[i], buffer.data() + i * stride);
+    Handle dataset(
+        Check(H5Dopen2(file_, (std::string("trials/") + c.name).c_str(), H5P_DEFAULT), c.name),
+        H5Dclose);
+    std::vector<hsize_t> dims{static_cast<hsize_t>(rows_) + n}, start{static_cast<hsize_t>(rows_)},
+        count{n};
+    for (hsize_t d : c.shape) {
+      dims.push_back(d);
+      start.push_back(0);
+      count.push_back(d);
+    }
+    Check(H5Dset_extent(dataset, dims.data()), "extend", c.name);
+    Handle file_space(H5Dget_space(dataset), H5Sclose);
+    H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+    Handle mem_space(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr),
+                     H5Sclose);
+    Check(H5Dwrite(dataset, MemType(c.elem), mem_space, file_space, H5P_DEFAULT, buffer.data()),
+          "append", c.name);
+  }
+  rows_ += static_cast<std::int64_t>(n);
+  Check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_);
+}
+
+void ResultsWriter::WriteDriveExample(const DriveExample& example) {
+  hid_t id = H5Lexists(file_, "drives", H5P_DEFAULT) > 0
+                 ? H5Gopen2(file_, "drives", H5P_DEFAULT)
+                 : H5Gcreate2(file_, "drives", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  Handle drives(Check(id, "create /drives"), H5Gclose);
+  id = H5Lexists(drives, "example", H5P_DEFAULT) > 0
+           ? H5Gopen2(drives, "example", H5P_DEFAULT)
+           : H5Gcreate2(drives, "example", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  Handle group(Check(id, "create /drives/example"), H5Gclose);
+  const hsize_t n = example.t.size();
+  std::vector<double> w(3 * n), nhc(2 * n);
+  for (hsize_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) w[3 * i + k] = example.w_V[i][k];
+    for (int k = 0; k < 2; ++k) nhc[2 * i + k] = example.nhc_violation_mps[i][k];
+  }
+  WriteDataset(group, "t", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n}, example.t.data(), "s");
+  WriteDataset(group, "speed_mps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n}, example.speed_mps.data(),
+               "m/s");
+  WriteDataset(group, "w_V", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 3}, w.data(), "rad/s");
+  WriteDataset(group, "nhc_violation_mps", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {n, 2}, nhc.data(),
+               "m/s");
+  WriteStringAttribute(group, "description", example.description);
+  Check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_);
+}
+
+void ResultsWriter::WritePoints(const std::vector<PointStatistics>& stats) {
+  Handle points(Check(H5Gopen2(file_, "points", H5P_DEFAULT), "open /points"), H5Gclose);
+  const hsize_t P = stats.size();
+  auto scalar = [&](const char* name, const char* units, auto field) {
+    std::vector<double> v(P);
+    for (hsize_t p = 0; p < P; ++p) v[p] = field(stats[p]);
+    WriteDataset(points, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {P}, v.data(), units);
+  };
+  auto count = [&](const char* name, auto field) {
+    std::vector<std::int64_t> v(P);
+    for (hsize_t p = 0; p < P; ++p) v[p] = field(stats[p]);
+    WriteDataset(points, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {P}, v.data(), "1");
+  };
+  auto six = [&](const char* name, const char* units, Vector6d PointStatistics::*member) {
+    std::vector<double> v(6 * P);
+    for (hsize_t p = 0; p < P; ++p) {
+      for (int i = 0; i < 6; ++i) v[6 * p + i] = (stats[p].*member)[i];
+    }
+    WriteDataset(points, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {P, 6}, v.data(), units);
+  };
+  count("n_trials", [](const PointStatistics& s) { return s.n_trials; });
+  count("n_converged", [](const PointStatistics& s) { return s.n_converged; });
+  scalar("convergence_rate", "1", [](const PointStatistics& s) { return s.convergence_rate; });
+  std::vector<std::int64_t> used(6 * P);
+  for (hsize_t p = 0; p < P; ++p) {
+    for (int i = 0; i < 6; ++i) used[6 * p + i] = stats[p].n_used[i];
+  }
+  WriteDataset(points, "n_used", H5T_STD_I64LE, H5T_NATIVE_INT64, {P, 6}, used.data(), "1");
+  six("bias", kParameterUnits, &PointStatistics::bias);
+  six("bias_ci95_low", kParameterUnits, &PointStatistics::bias_ci95_low);
+  six("bias_ci95_high", kParameterUnits, &PointStatistics::bias_ci95_high);
+  six("std_empirical", kParameterUnits, &PointStatistics::std_empirical);
+  six("rmse", kParameterUnits, &PointStatistics::rmse);
+  six("sigma_reported_mean", kParameterUnits, &PointStatistics::sigma_reported_mean);
+  six("spread_ratio", "1", &PointStatistics::spread_ratio);
+  six("unobservable_fraction", "1", &PointStatistics::unobservable_fraction);
+  count("lever_arm_n_used_V", [](const PointStatistics& s) { return s.lever_arm_n_used_V; });
+  for (const auto& [name, member] :
+       {std::make_pair("lever_arm_bias_V", &PointStatistics::lever_arm_bias_V),
+        std::make_pair("lever_arm_std_V", &PointStatistics::lever_arm_std_V)}) {
+    std::vector<double> v(3 * P);
+    for (hsize_t p = 0; p < P; ++p) {
+      for (int i = 0; i < 3; ++i) v[3 * p + i] = (stats[p].*member)[i];
+    }
+    WriteDataset(points, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {P, 3}, v.data(), "m");
+  }
+  scalar("nees_mean", "1", [](const PointStatistics& s) { return s.nees_mean; });
+  scalar("nees_dof", "1", [](const PointStatistics& s) { return s.nees_dof; });
+  scalar("nees_ci95_low", "1", [](const PointStatistics& s) { return s.nees_ci95_low; });
+  scalar("nees_ci95_high", "1", [](const PointStatistics& s) { return s.nees_ci95_high; });
+  Check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_);
+}
+
+void ResultsWriter::SetComplete(bool complete) {
+  const std::int8_t value = complete ? 1 : 0;
+  WriteAttribute(file_, "complete", H5T_STD_I8LE, H5T_NATIVE_INT8, &value);
+  Check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_);
+}
+
+ResultsHeader ReadResultsHeader(const std::string& path) {
+  QuietHdf5Errors();
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw std::runtime_error(path + ": cannot open (not an HDF5 file?)");
+  Handle file(id, H5Fclose);
+  try {
+    return ReadHeader(file);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+ResultsContents ReadResults(const std::string& path) {
+  QuietHdf5Errors();
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw std::runtime_error(path + ": cannot open (not an HDF5 file?)");
+  Handle file(id, H5Fclose);
+  ResultsContents out;
+  try {
+    out.header = ReadHeader(file);
+    out.complete = ReadScalarAttribute<std::int8_t>(file, "complete", H5T_NATIVE_INT8, 0) == 1;
+    Handle trials(Check(H5Gopen2(file, "trials", H5P_DEFAULT), "open /trials"), H5Gclose);
+    std::vector<std::vector<unsigned char>> data;
+    hsize_t T = std::numeric_limits<hsize_t>::max();
+    for (const Column& c : TrialColumns()) {
+      Handle dataset(
+          Check(H5Dopen2(trials, c.name, H5P_DEFAULT), std::string("open /trials/") + c.name),
+          H5Dclose);
+      const std::vector<hsize_t> dims = Dims(dataset);
+      std::vector<unsigned char> buffer(dims[0] * c.count() * ElemSize(c.elem));
+      if (dims[0] > 0) {
+        Check(H5Dread(dataset, MemType(c.elem), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()),
+              "read", c.name);
+      }
+      T = std::min(T, dims[0]);
+      data.push_back(std::move(buffer));
+    }
+    out.rows.resize(T);
+    for (std::size_t k = 0; k < TrialColumns().size(); ++k) {
+      const Column& c = TrialColumns()[k];
+      const std::size_t stride = c.count() * ElemSize(c.elem);
+      for (hsize_t i = 0; i < T; ++i) c.set(out.rows[i], data[k].data() + i * stride);
+    }
+    if (H5Lexists(file, "drives", H5P_DEFAULT) > 0 &&
+        H5Lexists(file, "drives/example", H5P_DEFAULT) > 0) {
+      Handle group(H5Gopen2(file, "drives/example", H5P_DEFAULT), H5Gclose);
+      DriveExample ex;
+      ex.description = ReadStringAttribute(group, "description");
+      ex.t = ReadNumbers<double>(group, "t", H5T_NATIVE_DOUBLE, nullptr);
+      ex.speed_mps = ReadNumbers<double>(group, "speed_mps", H5T_NATIVE_DOUBLE, nullptr);
+      const std::vector<double> w = ReadNumbers<double>(group, "w_V", H5T_NATIVE_DOUBLE, nullptr);
+      const std::vector<double> nhc =
+          ReadNumbers<double>(group, "nhc_violation_mps", H5T_NATIVE_DOUBLE, nullptr);
+      for (std::size_t i = 0; i < ex.t.size(); ++i) {
+        ex.w_V.emplace_back(w[3 * i], w[3 * i + 1], w[3 * i + 2]);
+        ex.nhc_violation_mps.emplace_back(nhc[2 * i], nhc[2 * i + 1]);
+      }
+      out.example = std::move(ex);
+    }
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return out;
+}
+
+void WriteResultsFile(const std::string& path, const ResultsHeader& header,
+                      std::vector<TrialRow> rows, const std::optional<DriveExample>& example,
+                      bool complete) {
+  std::sort(rows.begin(), rows.end(), [](const TrialRow& a, const TrialRow& b) {
+    return a.point_index != b.point_index ? a.point_index < b.point_index
+                                          : a.trial_index < b.trial_index;
+  });
+  const std::string tmp = path + ".tmp";
+  {
+    ResultsWriter w = ResultsWriter::Create(tmp, header);
+    for (std::size_t start = 0; start < rows.size(); start += 4096) {
+      const std::size_t end = std::min(rows.size(), start + 4096);
+      w.Append(std::vector<TrialRow>(rows.begin() + start, rows.begin() + end));
+    }
+    if (example) w.WriteDriveExample(*example);
+    w.WritePoints(ComputePointStatistics(rows, header.n_points));
+    w.SetComplete(complete);
+    w.Close();
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));
+  }
+}
+
+}  // namespace vfe::experiments

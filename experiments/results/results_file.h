@@ -1,0 +1,101 @@
+// The HDF5 results file of `vfe sweep` (the README's HDF5 results layout, written with the
+// HDF5 C API).
+//
+// ResultsWriter appends trial rows to the extendible, chunked, gzip-compressed /trials datasets and
+// flushes the file after every batch, so a file is valid and readable at any time (an interrupted
+// run keeps every row it wrote). One writer per file; calls must not overlap (the engine serialises
+// them).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiments/results/point_statistics.h"
+#include "experiments/results/trial_result.h"
+
+namespace vfe::experiments {
+
+// Root attributes and the sweep description (/points metadata).
+struct ResultsHeader {
+  std::string vfe_version, git_revision, created_utc;
+  std::string experiment_name, experiment_toml, resolved_config;
+  std::string overrides;      // the --set arguments, one per line
+  std::string shard = "1/1";  // "K/N": this file holds the trials of shard K of N
+  std::uint64_t master_seed = 0;
+  std::int64_t trials_per_point = 0;
+  std::int64_t n_points = 0;
+  double run_time_s =
+      0.0;  // wall time spent running trials into this file, summed over resumed runs
+  std::vector<std::string> swept_keys;
+  // Per swept key: numeric values (float64 dataset) or, when the key is not numeric, text values
+  // (string dataset).
+  std::vector<std::vector<double>> swept_numbers;
+  std::vector<std::vector<std::string>> swept_texts;
+  std::vector<std::string>
+      swept_units;                  // per swept key, as in the experiment file ("deg", "m/s", "")
+  std::vector<std::string> labels;  // one per point
+
+  // Same experiment (config, seed and trial count): shards of it may be merged and a run of it
+  // resumed.
+  bool SameExperimentAs(const ResultsHeader& other, std::string* why) const;
+};
+
+// /drives/example: one drive of point 0, for the report's time series.
+struct DriveExample {
+  std::string description;
+  std::vector<double> t;                           // s
+  std::vector<double> speed_mps;                   // |v_V|
+  std::vector<Eigen::Vector3d> w_V;                // rad/s
+  std::vector<Eigen::Vector2d> nhc_violation_mps;  // (v_V.y, v_V.z)
+};
+
+class ResultsWriter {
+ public:
+  // Creates (truncates) the file with the header and empty /trials and /points.
+  static ResultsWriter Create(const std::string& path, const ResultsHeader& header);
+  // Opens an existing results file to append more rows (--resume).
+  static ResultsWriter OpenForAppend(const std::string& path);
+
+  ResultsWriter(ResultsWriter&& other) noexcept;
+  ResultsWriter& operator=(ResultsWriter&& other) noexcept;
+  ResultsWriter(const ResultsWriter&) = delete;
+  ResultsWriter& operator=(const ResultsWriter&) = delete;
+  ~ResultsWriter();
+
+  void Append(const std::vector<TrialRow>& rows);  // extends /trials and flushes the file
+  void WriteDriveExample(const DriveExample& example);
+  void WritePoints(const std::vector<PointStatistics>& statistics);  // one per point
+  void SetComplete(bool complete);
+  std::int64_t rows_written() const { return rows_; }
+  void Close();
+
+ private:
+  ResultsWriter() = default;
+  void OpenTrials();
+  std::int64_t file_ = -1;  // hid_t
+  std::int64_t rows_ = 0;
+  std::string path_;
+};
+
+struct ResultsContents {
+  ResultsHeader header;
+  std::vector<TrialRow> rows;  // in file order
+  std::optional<DriveExample> example;
+  bool complete = false;
+};
+
+// Reads a results file written by ResultsWriter (also a partial one). Throws std::runtime_error
+// naming the file.
+ResultsContents ReadResults(const std::string& path);
+ResultsHeader ReadResultsHeader(const std::string& path);
+
+// Writes a whole file at once: rows sorted by (point_index, trial_index), /points from them. Writes
+// to path + ".tmp" and renames it over path, so the old file stays until the new one is complete.
+void WriteResultsFile(const std::string& path, const ResultsHeader& header,
+                      std::vector<TrialRow> rows, const std::optional<DriveExample>& example,
+                      bool complete);
+
+}  // namespace vfe::experiments

@@ -1,0 +1,439 @@
+#include "experiments/sweep/monte_carlo.h"
+
+#include <omp.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "estimator/rotation.h"
+#include "sim/drive_simulator.h"
+#include "sim/random_stream.h"
+
+#ifndef VFE_VERSION
+#define VFE_VERSION "unknown"
+#endif
+#ifndef VFE_SOURCE_DIR
+#define VFE_SOURCE_DIR "."
+#endif
+
+namespace vfe::experiments {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+std::string GitRevision() {
+  std::string out;
+  if (FILE* pipe = popen("git -C '" VFE_SOURCE_DIR "' rev-parse HEAD 2>/dev/null", "r")) {
+    char buffer[128];
+    while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+    pclose(pipe);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out.size() == 40 ? out : "unknown";
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+bool FileExists(const std::string& path) {
+  struct stat st {};
+  return stat(path.c_str(), &st) == 0;
+}
+
+DriveExample MakeDriveExample(const sim::Drive& drive) {
+  DriveExample ex;
+  ex.description = drive.description;
+  const std::size_t stride = std::max<std::size_t>(1, drive.states.size() / 20000 + 1);
+  for (std::size_t i = 0; i < drive.states.size(); i += stride) {
+    const sim::VehicleState& s = drive.states[i];
+    ex.t.push_back(s.t);
+    ex.speed_mps.push_back(s.v_V.norm());
+    ex.w_V.push_back(s.w_V);
+    ex.nhc_violation_mps.emplace_back(s.v_V.y(), s.v_V.z());
+  }
+  return ex;
+}
+
+struct Group {
+  std::int64_t point = 0, drive = 0;
+  std::vector<std::int64_t> trials;  // still to run
+};
+
+std::int64_t NumGroups(const PointConfig& c, std::int64_t trials) {
+  return (trials + c.trials_per_drive - 1) / c.trials_per_drive;
+}
+
+// Collects rows from the worker threads and writes them in batches; one thread writes at a time.
+class RowSink {
+ public:
+  RowSink(ResultsWriter* writer, const RunOptions& options, std::int64_t done_before,
+          std::int64_t total)
+      : writer_(writer),
+        options_(options),
+        done_before_(done_before),
+        total_(total),
+        start_(Clock::now()),
+        last_write_(start_) {}
+
+  void Add(TrialRow row) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.push_back(std::move(row));
+    ++added_;
+    if (static_cast<int>(pending_.size()) >= options_.batch_rows ||
+        Seconds(last_write_, Clock::now()) >= options_.flush_interval_s) {
+      WriteLocked();
+    }
+  }
+  void Example(const DriveExample& example) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writer_->WriteDriveExample(example);
+  }
+  void Flush() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    WriteLocked();
+  }
+  // Reserves one new trial against max_new_trials; false when the limit is reached.
+  bool Reserve() {
+    if (options_.max_new_trials < 0) return true;
+    return reserved_.fetch_add(1) < options_.max_new_trials;
+  }
+  std::int64_t added() const { return added_; }
+
+ private:
+  void WriteLocked() {
+    if (!pending_.empty()) writer_->Append(pending_);
+    written_ += static_cast<std::int64_t>(pending_.size());
+    pending_.clear();
+    last_write_ = Clock::now();
+    if (options_.progress) {
+      RunProgress p;
+      p.done = done_before_ + written_;
+      p.total = total_;
+      p.done_this_run = written_;
+      p.elapsed_s = Seconds(start_, last_write_);
+      options_.progress(p);
+    }
+  }
+
+  std::mutex mutex_;
+  ResultsWriter* writer_;
+  const RunOptions& options_;
+  std::int64_t done_before_, total_;
+  Clock::time_point start_, last_write_;
+  std::vector<TrialRow> pending_;
+  std::int64_t added_ = 0, written_ = 0;
+  std::atomic<std::int64_t> reserved_{0};
+};
+
+}  // namespace
+
+sim::Mounting DrawTrueMounting(const MountingConfig& c, std::uint64_t master_seed,
+                               std::uint64_t point, std::uint64_t trial) {
+  sim::RandomEngine rng = sim::MakeStream(master_seed, point, trial, sim::RandomPurpose::kMounting);
+  Eigen::Vector3d rpy;
+  rpy.x() = c.roll.Sample(rng);
+  rpy.y() = c.pitch.Sample(rng);
+  rpy.z() = c.yaw.Sample(rng);
+  sim::Mounting m;
+  m.R_VB = R_VB_FromMountingRpy(rpy);
+  m.l_B.x() = c.lever_arm_x.Sample(rng);
+  m.l_B.y() = c.lever_arm_y.Sample(rng);
+  m.l_B.z() = c.lever_arm_z.Sample(rng);
+  return m;
+}
+
+std::optional<sim::Mounting> DrawNominal(const PointConfig& c, const sim::Mounting& truth,
+                                         std::uint64_t master_seed, std::uint64_t point,
+                                         std::uint64_t trial) {
+  const NominalConfig& n = c.nominal;
+  if (n.mode == "none") return std::nullopt;
+  sim::Mounting nominal;
+  if (n.mode == "truth_mean") {
+    const MountingConfig& m = c.mounting;
+    nominal.R_VB =
+        R_VB_FromMountingRpy(Eigen::Vector3d(m.roll.Mean(), m.pitch.Mean(), m.yaw.Mean()));
+    nominal.l_B = Eigen::Vector3d(m.lever_arm_x.Mean(), m.lever_arm_y.Mean(), m.lever_arm_z.Mean());
+    return nominal;
+  }
+  // truth_plus_error: R_VB_nominal = euler312(e) R_VB_true (e about the V axes, the seed's
+  // correction).
+  sim::RandomEngine rng = sim::MakeStream(master_seed, point, trial, sim::RandomPurpose::kNominal);
+  Eigen::Vector3d e;
+  e.x() = n.roll_error.Sample(rng);
+  e.y() = n.pitch_error.Sample(rng);
+  e.z() = n.yaw_error.Sample(rng);
+  nominal.R_VB = Euler312(e) * truth.R_VB;
+  nominal.l_B.x() = truth.l_B.x() + n.lever_arm_x_error.Sample(rng);
+  nominal.l_B.y() = truth.l_B.y() + n.lever_arm_y_error.Sample(rng);
+  nominal.l_B.z() = truth.l_B.z() + n.lever_arm_z_error.Sample(rng);
+  return nominal;
+}
+
+ResultsHeader MakeResultsHeader(const Experiment& e, int shard_index, int shard_count) {
+  ResultsHeader h;
+  h.vfe_version = VFE_VERSION;
+  h.git_revision = GitRevision();
+  h.created_utc = UtcNow();
+  h.experiment_name = e.name;
+  h.experiment_toml = e.text;
+  h.resolved_config = e.ResolvedConfigJson();
+  for (const std::string& o : e.overrides) h.overrides += (h.overrides.empty() ? "" : "\n") + o;
+  h.shard = std::to_string(shard_index) + "/" + std::to_string(shard_count);
+  h.master_seed = e.seed;
+  h.trials_per_point = e.trials;
+  h.n_points = static_cast<std::int64_t>(e.points.size());
+  for (const SweepAxis& a : e.axes) {
+    h.swept_keys.push_back(a.key);
+    h.swept_units.push_back(ExperimentKeyUnit(a.key));
+    h.swept_numbers.push_back(a.numeric ? a.numbers : std::vector<double>{});
+    h.swept_texts.push_back(a.numeric ? std::vector<std::string>{} : a.texts);
+  }
+  // Per point values of each axis (first axis slowest), as in ParseExperiment.
+  const std::size_t P = e.points.size();
+  for (std::size_t k = 0; k < e.axes.size(); ++k) {
+    std::size_t inner = 1;
+    for (std::size_t j = k + 1; j < e.axes.size(); ++j) inner *= e.axes[j].texts.size();
+    const std::size_t n = e.axes[k].texts.size();
+    std::vector<double> numbers;
+    std::vector<std::string> texts;
+    for (std::size_t p = 0; p < P; ++p) {
+      const std::size_t i = (p / inner) % n;
+      if (e.axes[k].numeric) numbers.push_back(e.axes[k].numbers[i]);
+      texts.push_back(e.axes[k].texts[i]);
+    }
+    h.swept_numbers[k] = e.axes[k].numeric ? numbers : std::vector<double>{};
+    h.swept_texts[k] = e.axes[k].numeric ? std::vector<std::string>{} : texts;
+  }
+  for (const SweepPoint& p : e.points) h.labels.push_back(p.label);
+  return h;
+}
+
+RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const double cpu_start = ProcessCpuSeconds();
+  if (options.shard_count < 1 || options.shard_index < 1 ||
+      options.shard_index > options.shard_count) {
+    throw std::invalid_argument("shard must be K/N with 1 <= K <= N");
+  }
+  const ResultsHeader fresh =
+      MakeResultsHeader(experiment, options.shard_index, options.shard_count);
+
+  // Trials already on disk (--resume).
+  std::set<std::pair<std::int64_t, std::int64_t>> done;
+  ResultsWriter writer = [&] {
+    if (options.resume && FileExists(options.output_path)) {
+      const ResultsContents existing = ReadResults(options.output_path);
+      std::string why;
+      if (!fresh.SameExperimentAs(existing.header, &why)) {
+        throw ResumeError(options.output_path + ": cannot resume: " + why +
+                          " (the file was made by a different experiment or options)");
+      }
+      if (existing.header.shard != fresh.shard) {
+        throw ResumeError(options.output_path + ": cannot resume: the file is shard " +
+                          existing.header.shard + ", this run is shard " + fresh.shard);
+      }
+      for (const TrialRow& r : existing.rows) done.insert({r.point_index, r.trial_index});
+      return ResultsWriter::OpenForAppend(options.output_path);
+    }
+    return ResultsWriter::Create(options.output_path, fresh);
+  }();
+
+  // The drive groups of this shard and their trials still to run.
+  std::vector<Group> groups;
+  std::int64_t shard_total = 0, done_in_shard = 0;
+  std::int64_t global_group = 0;
+  for (std::size_t p = 0; p < experiment.points.size(); ++p) {
+    const PointConfig& c = experiment.points[p].config;
+    for (std::int64_t g = 0; g < NumGroups(c, experiment.trials); ++g, ++global_group) {
+      if (global_group % options.shard_count != options.shard_index - 1) continue;
+      Group group{static_cast<std::int64_t>(p), g, {}};
+      const std::int64_t end =
+          std::min<std::int64_t>(experiment.trials, (g + 1) * c.trials_per_drive);
+      for (std::int64_t t = g * c.trials_per_drive; t < end; ++t) {
+        ++shard_total;
+        if (done.count({group.point, t})) {
+          ++done_in_shard;
+        } else {
+          group.trials.push_back(t);
+        }
+      }
+      if (!group.trials.empty()) groups.push_back(std::move(group));
+    }
+  }
+
+  RunSummary summary;
+  summary.trials_total = shard_total;
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  RowSink sink(&writer, options, done_in_shard, shard_total);
+  std::atomic<bool> stop{false};
+  std::mutex error_mutex;
+  std::string error;
+  bool config_error = false;
+  double drive_s = 0.0, imu_s = 0.0, solve_s = 0.0;
+  std::int64_t drives = 0;
+  const std::int64_t n_groups = static_cast<std::int64_t>(groups.size());
+  const std::uint64_t seed = experiment.seed;
+
+#pragma omp parallel reduction(+ : drive_s, imu_s, solve_s, drives)
+  {
+#pragma omp single
+    summary.threads = omp_get_num_threads();
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t gi = 0; gi < n_groups; ++gi) {
+      const Group& group = groups[gi];
+      auto cancelled = [&] {
+        return stop.load() || (options.cancel != nullptr && options.cancel->load());
+      };
+      if (cancelled()) continue;
+      const std::uint64_t p = static_cast<std::uint64_t>(group.point);
+      const PointConfig& config = experiment.points[p].config;
+      try {
+        const Clock::time_point t0 = Clock::now();
+        const sim::Drive drive = sim::SimulateDrive(
+            config.drive, sim::StreamSeed(seed, p, static_cast<std::uint64_t>(group.drive),
+                                          sim::RandomPurpose::kDrive));
+        drive_s += Seconds(t0, Clock::now());
+        ++drives;
+        const EstimatorOptions base_options = ResolvedEstimatorOptions(config);
+        const sim::DriveExcitation excitation =
+            sim::ComputeExcitation(drive, base_options.min_speed_mps);
+        if (group.point == 0 && group.drive == 0) sink.Example(MakeDriveExample(drive));
+        for (const std::int64_t trial : group.trials) {
+          if (cancelled()) break;
+          if (!sink.Reserve()) {
+            stop = true;
+            break;
+          }
+          const std::uint64_t t = static_cast<std::uint64_t>(trial);
+          const sim::Mounting truth = DrawTrueMounting(config.mounting, seed, p, t);
+          const std::optional<sim::Mounting> nominal = DrawNominal(config, truth, seed, p, t);
+          EstimatorOptions estimator_options = base_options;
+          if (nominal) {
+            estimator_options.nominal_R_VB = nominal->R_VB;
+            estimator_options.nominal_l_B = nominal->l_B;
+          }
+          const Clock::time_point t1 = Clock::now();
+          const ImuLog log = sim::MakeImuLog(drive, truth, config.imu, seed, p, t);
+          const Clock::time_point t2 = Clock::now();
+          const EstimatorSummary result = Solve(estimator_options, log);
+          imu_s += Seconds(t1, t2);
+          solve_s += Seconds(t2, Clock::now());
+          sink.Add(
+              MakeTrialRow(group.point, trial, group.drive, truth, nominal, result, excitation));
+        }
+      } catch (const std::exception& e) {
+        // A config the simulator or the IMU model rejects (std::invalid_argument) is the user's
+        // error; anything else (a file write) is a failure.
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error.empty()) {
+          error = experiment.source + ": sweep point " + std::to_string(p) + " (" +
+                  experiment.points[p].label + "): " + e.what();
+          config_error = dynamic_cast<const std::invalid_argument*>(&e) != nullptr;
+        }
+        stop = true;
+      }
+    }
+  }
+  sink.Flush();
+  const std::int64_t in_file = writer.rows_written();
+  writer.Close();
+  if (!error.empty()) {
+    if (config_error) throw ConfigError(error);
+    throw std::runtime_error(error);
+  }
+
+  summary.trials_run = sink.added();
+  summary.drives_simulated = drives;
+  summary.drive_s = drive_s;
+  summary.imu_s = imu_s;
+  summary.solve_s = solve_s;
+  summary.shard_complete = done_in_shard + summary.trials_run == shard_total;
+  summary.interrupted = !summary.shard_complete;
+
+  // Rewrite the file sorted by (point, trial) with the statistics of what it holds (also after an
+  // interruption).
+  ResultsContents contents = ReadResults(options.output_path);
+  summary.trials_in_file = static_cast<std::int64_t>(contents.rows.size());
+  summary.complete = summary.trials_in_file == experiment.TotalTrials();
+  (void)in_file;
+  contents.header.run_time_s += Seconds(start, Clock::now());
+  WriteResultsFile(options.output_path, contents.header, std::move(contents.rows), contents.example,
+                   summary.complete);
+  summary.wall_s = Seconds(start, Clock::now());
+  summary.cpu_s = ProcessCpuSeconds() - cpu_start;
+  return summary;
+}
+
+MergeSummary MergeResults(const std::string& output_path,
+                          const std::vector<std::string>& shard_paths) {
+  if (shard_paths.empty()) throw std::invalid_argument("merge: no shard files");
+  std::optional<ResultsHeader> header;
+  std::optional<DriveExample> example;
+  std::map<std::pair<std::int64_t, std::int64_t>, TrialRow> rows;
+  for (const std::string& path : shard_paths) {
+    if (path == output_path)
+      throw std::invalid_argument("merge: the output " + path + " is also an input");
+    ResultsContents c = ReadResults(path);
+    if (!header) {
+      header = c.header;
+    } else {
+      std::string why;
+      if (!header->SameExperimentAs(c.header, &why)) {
+        throw std::runtime_error(path + ": not a shard of the same experiment as " +
+                                 shard_paths[0] + ": " + why);
+      }
+      header->run_time_s += c.header.run_time_s;  // compute time of all shards
+    }
+    if (!example && c.example) example = std::move(c.example);
+    for (TrialRow& r : c.rows) {
+      const auto key = std::make_pair(r.point_index, r.trial_index);
+      if (rows.count(key)) {
+        // A trial present twice must be the same result (same key, same streams): error otherwise.
+        const TrialRow& other = rows.at(key);
+        if (other.error != r.error || other.status != r.status) {
+          throw std::runtime_error(path + ": trial (point " + std::to_string(key.first) +
+                                   ", trial " + std::to_string(key.second) +
+                                   ") differs from another shard's");
+        }
+        continue;
+      }
+      rows.emplace(key, std::move(r));
+    }
+  }
+  header->shard = "1/1";
+  header->created_utc = UtcNow();
+  std::vector<TrialRow> all;
+  all.reserve(rows.size());
+  for (auto& [key, r] : rows) all.push_back(std::move(r));
+  MergeSummary summary;
+  summary.trials = static_cast<std::int64_t>(all.size());
+  summary.trials_total = header->trials_per_point * header->n_points;
+  summary.complete = summary.trials == summary.trials_total;
+  WriteResultsFile(output_path, *header, std::move(all), example, summary.complete);
+  return summary;
+}
+
+}  // namespace vfe::experiments

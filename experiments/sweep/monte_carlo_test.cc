@@ -1,0 +1,288 @@
+#include "experiments/sweep/monte_carlo.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "estimator/rotation.h"
+#include "experiments/results/point_statistics.h"
+#include "experiments/testing/source_tree.h"
+
+namespace vfe::experiments {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/vfe_mc_" + std::to_string(getpid()) + "_" + name;
+}
+
+// A small kinematic experiment: 2 sweep points, 13 trials each in drive groups of 5 (uneven),
+// random mountings, nominal errors and IMU noise, so every random stream is exercised.
+Experiment SmallExperiment() {
+  return ParseExperiment(R"(
+trials = 13
+seed = 99
+trials_per_drive = 5
+[drive]
+backend = "kinematic"
+duration_s = 20
+[mounting]
+yaw_deg = { distribution = "uniform", min = -180, max = 180 }
+pitch_deg = { distribution = "normal", std = 3 }
+lever_arm_x_m = { distribution = "normal", mean = 1, std = 0.3 }
+[nominal]
+yaw_error_deg = { distribution = "normal", std = 2 }
+lever_arm_x_error_m = { distribution = "normal", std = 0.1 }
+[estimator.noise]
+nhc_sigma_mps = 0
+[sweep]
+"imu.velocity_white_sigma_mps" = [0.02, 0.05]
+)",
+                         "small.toml");
+}
+
+template <typename M>
+bool SameBits(const M& a, const M& b) {
+  return std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
+}
+
+// Every column of two row sets, bit for bit.
+void ExpectIdentical(const std::vector<TrialRow>& a, const std::vector<TrialRow>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const TrialRow &x = a[i], &y = b[i];
+    SCOPED_TRACE("row " + std::to_string(i));
+    EXPECT_EQ(x.point_index, y.point_index);
+    EXPECT_EQ(x.trial_index, y.trial_index);
+    EXPECT_EQ(x.drive_index, y.drive_index);
+    EXPECT_EQ(x.status, y.status);
+    EXPECT_EQ(x.iterations, y.iterations);
+    EXPECT_EQ(x.samples_used, y.samples_used);
+    EXPECT_TRUE(SameBits(x.R_VB_true, y.R_VB_true) && SameBits(x.R_VB_nominal, y.R_VB_nominal) &&
+                SameBits(x.R_VB_est, y.R_VB_est) && SameBits(x.l_B_est, y.l_B_est) &&
+                SameBits(x.error, y.error) && SameBits(x.sigma, y.sigma) &&
+                SameBits(x.covariance, y.covariance) &&
+                SameBits(x.info_eigenvalues, y.info_eigenvalues) &&
+                SameBits(x.initial_error, y.initial_error));
+    EXPECT_EQ(std::memcmp(&x.nees, &y.nees, sizeof x.nees), 0);
+    EXPECT_EQ(x.determined, y.determined);
+    EXPECT_EQ(x.residual_rms_mps, y.residual_rms_mps);
+    EXPECT_EQ(x.speed_mean_mps, y.speed_mean_mps);
+  }
+}
+
+RunSummary RunTrials(const Experiment& e, const std::string& path, int threads, int shard = 1,
+                     int shards = 1, bool resume = false, std::int64_t limit = -1) {
+  RunOptions o;
+  o.output_path = path;
+  o.threads = threads;
+  o.shard_index = shard;
+  o.shard_count = shards;
+  o.resume = resume;
+  o.max_new_trials = limit;
+  o.batch_rows = 4;  // many small batches: the batching must not change the results
+  return RunExperiment(e, o);
+}
+
+TEST(MonteCarloTest, ResultsAreIdenticalForAnyThreadCountAndShardSplit) {
+  const Experiment e = SmallExperiment();
+  const std::string one = TempPath("one.h5"), two = TempPath("two.h5"), s1 = TempPath("s1.h5"),
+                    s2 = TempPath("s2.h5"), merged = TempPath("merged.h5");
+  const RunSummary a = RunTrials(e, one, 1);
+  EXPECT_TRUE(a.complete);
+  EXPECT_EQ(a.trials_run, 26);
+  EXPECT_EQ(a.drives_simulated, 6);  // ceil(13 / 5) = 3 drive groups per point
+  EXPECT_TRUE(RunTrials(e, two, 2).complete);
+  const RunSummary first = RunTrials(e, s1, 2, 1, 2);
+  const RunSummary second = RunTrials(e, s2, 1, 2, 2);
+  EXPECT_TRUE(first.shard_complete && second.shard_complete);
+  EXPECT_FALSE(first.complete);
+  EXPECT_EQ(first.trials_run + second.trials_run, 26);
+  const MergeSummary m = MergeResults(merged, {s1, s2});
+  EXPECT_TRUE(m.complete);
+
+  const ResultsContents r1 = ReadResults(one);
+  EXPECT_TRUE(r1.complete);
+  ASSERT_EQ(r1.rows.size(), 26u);
+  // The trials really differ (random mountings and noise), so identity below is not trivial.
+  EXPECT_NE(r1.rows[0].R_VB_true(0, 0), r1.rows[1].R_VB_true(0, 0));
+  EXPECT_NE(r1.rows[0].error[2], r1.rows[1].error[2]);
+  // Trials of one drive group share the drive (same excitation), other groups and points have their
+  // own index.
+  EXPECT_EQ(r1.rows[0].drive_index, 0);
+  EXPECT_EQ(r1.rows[5].drive_index, 1);
+  EXPECT_EQ(r1.rows[0].speed_mean_mps, r1.rows[4].speed_mean_mps);
+  ExpectIdentical(r1.rows, ReadResults(two).rows);
+  const ResultsContents rm = ReadResults(merged);
+  EXPECT_TRUE(rm.complete);
+  ExpectIdentical(r1.rows, rm.rows);
+  ASSERT_TRUE(rm.example.has_value());
+  EXPECT_EQ(rm.example->t.size(), r1.example->t.size());
+  EXPECT_EQ(rm.header.resolved_config, r1.header.resolved_config);
+  for (const std::string& p : {one, two, s1, s2, merged}) std::remove(p.c_str());
+}
+
+TEST(MonteCarloTest, InterruptedRunKeepsItsTrialsAndResumeFinishesIdentically) {
+  const Experiment e = SmallExperiment();
+  const std::string full = TempPath("full.h5"), part = TempPath("part.h5");
+  ASSERT_TRUE(RunTrials(e, full, 2).complete);
+  // Stop after 9 new trials, as an interrupt would: the file is valid and holds exactly those
+  // trials.
+  const RunSummary stopped = RunTrials(e, part, 2, 1, 1, false, 9);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_FALSE(stopped.complete);
+  const ResultsContents partial = ReadResults(part);
+  EXPECT_FALSE(partial.complete);
+  EXPECT_EQ(partial.rows.size(), 9u);
+  // A second interruption, then the resume that finishes.
+  EXPECT_EQ(RunTrials(e, part, 1, 1, 1, true, 5).trials_in_file, 14);
+  const RunSummary resumed = RunTrials(e, part, 2, 1, 1, true);
+  EXPECT_EQ(resumed.trials_run, 12);
+  EXPECT_TRUE(resumed.complete);
+  const ResultsContents done = ReadResults(part);
+  EXPECT_TRUE(done.complete);
+  ExpectIdentical(ReadResults(full).rows, done.rows);
+  // A cancel flag set before the start runs nothing and leaves a valid, empty file.
+  std::atomic<bool> cancel{true};
+  RunOptions o;
+  o.output_path = TempPath("cancelled.h5");
+  o.cancel = &cancel;
+  EXPECT_EQ(RunExperiment(e, o).trials_run, 0);
+  EXPECT_EQ(ReadResults(o.output_path).rows.size(), 0u);
+  // Resuming with a different experiment (another seed) is refused.
+  const Experiment other = ParseExperiment(e.text, "small.toml", {"seed=100"});
+  EXPECT_THROW(RunTrials(other, part, 1, 1, 1, true), ResumeError);
+  for (const std::string& p : {full, part, o.output_path}) std::remove(p.c_str());
+}
+
+TEST(MonteCarloTest, NominalModesAndMountingDraws) {
+  PointConfig c;
+  c.mounting.yaw = Distribution::Fixed(90 * kDeg);
+  c.mounting.lever_arm_y = Distribution::Uniform(1.0, 3.0);
+  const sim::Mounting truth = DrawTrueMounting(c.mounting, 1, 0, 0);
+  // yaw = +90 deg: the IMU's x axis points to the vehicle's left (CONVENTIONS.md), R_VB * x_B =
+  // y_V.
+  EXPECT_NEAR((truth.R_VB * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0.0,
+              1e-15);
+  EXPECT_GE(truth.l_B.y(), 1.0);
+  EXPECT_EQ(DrawTrueMounting(c.mounting, 1, 0, 0).l_B, truth.l_B);
+  EXPECT_NE(DrawTrueMounting(c.mounting, 1, 0, 1).l_B, truth.l_B);
+  c.nominal.mode = "truth_mean";
+  const auto mean = DrawNominal(c, truth, 1, 0, 0);
+  ASSERT_TRUE(mean.has_value());
+  EXPECT_DOUBLE_EQ(mean->l_B.y(), 2.0);
+  c.nominal.mode = "none";
+  EXPECT_FALSE(DrawNominal(c, truth, 1, 0, 0).has_value());
+  c.nominal.mode = "truth_plus_error";
+  c.nominal.roll_error = Distribution::Fixed(0.0);
+  c.nominal.yaw_error = Distribution::Fixed(0.1);
+  const auto plus = DrawNominal(c, truth, 1, 0, 0);
+  // The nominal error is the seed's correction about the V axes: R_nominal = euler312(e) R_true.
+  EXPECT_NEAR((plus->R_VB - Euler312(Eigen::Vector3d(0, 0, 0.1)) * truth.R_VB).norm(), 0.0, 1e-15);
+}
+
+using testing::SourceDir;
+
+// Issue 5's statistical acceptance test on the shipped control experiment (500 trials of a 60 s
+// kinematic drive): the estimator's model is exactly true there, so its reported uncertainty must
+// match the Monte Carlo scatter.
+TEST(MonteCarloTest, KinematicControlCaseIsConsistent) {
+  const Experiment e = LoadExperiment(SourceDir() + "/experiments/configs/kinematic_control.toml");
+  ASSERT_EQ(e.trials, 500);
+  const std::string path = TempPath("control.h5");
+  const RunSummary s = RunTrials(e, path, 0);
+  ASSERT_TRUE(s.complete);
+  const ResultsContents c = ReadResults(path);
+  const std::vector<PointStatistics> stats = ComputePointStatistics(c.rows, 1);
+  const PointStatistics& p = stats[0];
+  EXPECT_EQ(p.n_trials, 500);
+  EXPECT_EQ(p.convergence_rate, 1.0);
+  for (int i = 0; i < 6; ++i) {
+    SCOPED_TRACE(kParameterNames[i]);
+    ASSERT_EQ(p.n_used[i], 500);
+    if (i == 0) {
+      // Roll: unobservable from the NHC (CONVENTIONS fact 1), held at the nominal, whose error is
+      // N(0, 1 deg).
+      EXPECT_EQ(p.unobservable_fraction[0], 1.0);
+      // Its reported sigma is the prior's (the data add no roll information; the prior's angles are
+      // not exactly the e angles of the error, hence 1%, not exact).
+      EXPECT_NEAR(p.sigma_reported_mean[0] / (1 * kDeg), 1.0, 0.01);
+      // The sample std of 500 normal draws has a relative standard error of 1/sqrt(2 * 499) = 3.2%:
+      // 10% is 3 of them.
+      EXPECT_NEAR(p.std_empirical[0] / (1 * kDeg), 1.0, 0.10);
+      continue;
+    }
+    EXPECT_EQ(p.unobservable_fraction[i], 0.0);
+    // Spread within 10% of the reported sigma (3 standard errors of the sample std, see above).
+    EXPECT_NEAR(p.spread_ratio[i], 1.0, 0.10);
+    // No bias: 0 inside the 95% CI of the mean error.
+    EXPECT_LE(p.bias_ci95_low[i], 0.0);
+    EXPECT_GE(p.bias_ci95_high[i], 0.0);
+  }
+  // NEES over the determined parameters (roll via its prior included): inside its chi-square 95%
+  // bounds.
+  EXPECT_EQ(p.nees_dof, 6.0);
+  EXPECT_GE(p.nees_mean, p.nees_ci95_low);
+  EXPECT_LE(p.nees_mean, p.nees_ci95_high);
+  std::printf(
+      "control: spread ratios %s, NEES %.3f in [%.3f, %.3f], %.1f trials/s\n",
+      [&] {
+        std::string t;
+        for (int i = 0; i < 6; ++i) t += std::to_string(p.spread_ratio[i]).substr(0, 5) + " ";
+        return t;
+      }()
+          .c_str(),
+      p.nees_mean, p.nees_ci95_low, p.nees_ci95_high, s.trials_run / s.wall_s);
+  std::remove(path.c_str());
+}
+
+// The MuJoCo case: a short figure-eight of the car. The NHC are violated (tyre slip, suspension),
+// so a bias is expected; it must be computed and stored, not hidden. The stored statistics are
+// checked against numpy's own computation from the stored trial errors.
+TEST(MonteCarloTest, MujocoCaseStoresItsStatistics) {
+  const Experiment e = LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
+                                      {"trials=40", "trials_per_drive=20", "drive.duration_s=40"});
+  const std::string path = TempPath("mujoco.h5");
+  const RunSummary s = RunTrials(e, path, 0);
+  ASSERT_TRUE(s.complete);
+  EXPECT_EQ(s.drives_simulated, 2);
+  const ResultsContents c = ReadResults(path);
+  ASSERT_EQ(c.rows.size(), 40u);
+  const PointStatistics p = ComputePointStatistics(c.rows, 1)[0];
+  EXPECT_GT(c.rows[0].nhc_violation_rms_mps,
+            0.0);                // the MuJoCo car really violates the constraints
+  for (int i = 1; i < 3; ++i) {  // pitch and yaw: determined in every trial
+    EXPECT_EQ(p.n_used[i], 40) << kParameterNames[i];
+    EXPECT_TRUE(std::isfinite(p.bias[i]) && std::isfinite(p.std_empirical[i]) &&
+                std::isfinite(p.spread_ratio[i]));
+  }
+  std::printf(
+      "mujoco: bias pitch %.4f deg [%.4f, %.4f], yaw %.4f deg; spread ratios %.2f %.2f; NEES %.1f "
+      "in [%.2f, %.2f]; lever-arm bias in V %.3f %.3f %.3f m\n",
+      p.bias[1] / kDeg, p.bias_ci95_low[1] / kDeg, p.bias_ci95_high[1] / kDeg, p.bias[2] / kDeg,
+      p.spread_ratio[1], p.spread_ratio[2], p.nees_mean, p.nees_ci95_low, p.nees_ci95_high,
+      p.lever_arm_bias_V[0], p.lever_arm_bias_V[1], p.lever_arm_bias_V[2]);
+  if (std::system("/usr/bin/python3 -c 'import h5py, numpy' 2>/dev/null") != 0)
+    GTEST_SKIP() << "no h5py";
+  const std::string check =
+      "/usr/bin/python3 -c 'import h5py, numpy as np, sys\n"
+      "f = h5py.File(sys.argv[1], \"r\")\n"
+      "e = f[\"trials/error\"][:]; ok = (f[\"trials/status\"][:] <= 1)\n"
+      "b = f[\"points/bias\"][0]; s = f[\"points/std_empirical\"][0]\n"
+      "assert f.attrs[\"complete\"] == 1\n"
+      "assert np.allclose(b[1:3], e[ok, 1:3].mean(axis=0), rtol=1e-12, atol=0), (b, e.mean(0))\n"
+      "assert np.allclose(s[1:3], e[ok, 1:3].std(axis=0, ddof=1), rtol=1e-9, atol=0)\n"
+      "assert np.isfinite(f[\"points/nees_mean\"][0])\n"
+      "assert f[\"drives/example/t\"].shape[0] > 1000\n' " +
+      path;
+  EXPECT_EQ(std::system(check.c_str()), 0);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace vfe::experiments
