@@ -1,4 +1,4 @@
-"""Writes synthetic results files that follow the README's HDF5 results layout, for tests independent of `vfe sweep`.
+"""Writes synthetic results files that follow docs/results.md, for tests independent of `vfe sweep`.
 
 The trials are drawn from Gaussians with known per-point sigmas (plus a chosen bias), so the tests know what the
 report must find. `/points` is filled from the trials the way the layout defines it.

@@ -54,7 +54,7 @@ def test_real_report_numbers_equal_the_file(real_report):
 
 
 def test_writer_points_agree_with_its_trials(real_report):
-    """Cross-check of the C++ writer: /points recomputed from /trials with numpy (the README's HDF5 results layout definitions)."""
+    """Cross-check of the C++ writer: /points recomputed from /trials with numpy (docs/results.md definitions)."""
     h5, _ = real_report
     pts = file_points(h5)
     with h5py.File(h5, "r") as f:

@@ -1,4 +1,4 @@
-"""The report built from synthetic files that follow the README's HDF5 results layout: numbers, marks, figures, edge cases."""
+"""The report built from synthetic files that follow docs/results.md: numbers, marks, figures, edge cases."""
 
 import re
 import subprocess

@@ -1,4 +1,4 @@
-"""Recomputed per-point statistics against direct numpy formulas (the the README's HDF5 results layout definitions)."""
+"""Recomputed per-point statistics against direct numpy formulas (docs/results.md definitions)."""
 
 import math
 

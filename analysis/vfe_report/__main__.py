@@ -12,7 +12,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="vfe report",
         description="Write DIR/index.html, DIR/summary.csv and DIR/summary.json from a `vfe sweep` results file.")
-    parser.add_argument("results", help="HDF5 file written by `vfe sweep` (layout: the README's HDF5 results layout)")
+    parser.add_argument("results", help="HDF5 file written by `vfe sweep` (layout: docs/results.md)")
     parser.add_argument("-o", "--output", required=True, help="output directory (created if missing)")
     parser.add_argument("--max-histograms", type=int, default=MAX_HISTOGRAM_POINTS, metavar="N",
                         help=f"draw error histograms for the first N sweep points (default {MAX_HISTOGRAM_POINTS})")

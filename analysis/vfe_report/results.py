@@ -1,4 +1,4 @@
-"""Reads a `vfe sweep` HDF5 results file (the README's HDF5 results layout) into plain numpy arrays.
+"""Reads a `vfe sweep` HDF5 results file (docs/results.md) into plain numpy arrays.
 
 Every check of the layout raises ResultsError naming the file and the dataset or attribute at fault.
 """
@@ -23,7 +23,7 @@ TRIAL_OPTIONAL = ("from_data", "lever_arm_error_V", "drive_index", "iterations",
 
 
 class ResultsError(Exception):
-    """The results file is missing, unreadable or does not follow the README's HDF5 results layout."""
+    """The results file is missing, unreadable or does not follow docs/results.md."""
 
 
 def as_str(value):

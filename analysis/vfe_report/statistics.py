@@ -1,4 +1,4 @@
-"""Per-point statistics recomputed from `/trials`, with the definitions of the README's HDF5 results layout `/points`.
+"""Per-point statistics recomputed from `/trials`, with the definitions of docs/results.md `/points`.
 
 The report shows the file's `/points` when they are final; it recomputes them here for a partial run whose `/points`
 lag behind `/trials`, and the tests use this module to cross-check the writer.
@@ -10,7 +10,7 @@ import numpy as np
 
 from vfe_report.distributions import chi2_ppf, student_t_ppf
 
-# Status codes of `/trials/status` (the README's HDF5 results layout); a solve is usable when it converged or hit max_iterations
+# Status codes of `/trials/status` (docs/results.md); a solve is usable when it converged or hit max_iterations
 # (EstimatorSummary::IsSolutionUsable in estimator/nhc_estimator.h).
 STATUS_NAMES = ("converged", "max_iterations", "not_enough_motion", "diverged", "bad_input")
 USABLE_STATUSES = (0, 1)
