@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace vfe {
 
@@ -77,6 +78,40 @@ void MujocoQuatFromRotation(const Eigen::Matrix3d& R_PC, double q_wxyz[4]) {
   q_wxyz[1] = q.x();
   q_wxyz[2] = q.y();
   q_wxyz[3] = q.z();
+}
+
+Eigen::Matrix3d RotationFromHamiltonQuatWxyz(const Eigen::Vector4d& q_wxyz) {
+  const double n = q_wxyz.norm();
+  if (!(n > 0.0)) throw std::invalid_argument("RotationFromHamiltonQuatWxyz: zero quaternion");
+  const double q[4] = {q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]};
+  return RotationFromMujocoQuat(q);
+}
+
+Eigen::Matrix3d ActiveRx(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix();
+}
+Eigen::Matrix3d ActiveRy(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
+Eigen::Matrix3d ActiveRz(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+Eigen::Matrix3d RotationFromVector(const Eigen::Vector3d& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-300) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
+}
+
+Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d InterpolateRotation(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b,
+                                    double alpha) {
+  const Eigen::AngleAxisd step(Eigen::Matrix3d(R_a.transpose() * R_b));
+  return R_a * Eigen::AngleAxisd(alpha * step.angle(), step.axis()).toRotationMatrix();
 }
 
 }  // namespace vfe

@@ -44,4 +44,31 @@ Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est,
 Eigen::Matrix3d RotationFromMujocoQuat(const double q_wxyz[4]);
 void MujocoQuatFromRotation(const Eigen::Matrix3d& R_PC, double q_wxyz[4]);
 
+// Rotation matrix of a unit Hamilton quaternion q = [w, x, y, z] (normalised here; throws
+// std::invalid_argument for a zero quaternion), active: R * u rotates u by q. For a pose quaternion
+// q_AB this is R_AB (maps B-components to A-components). The same convention as MuJoCo's.
+// clang-format off
+//   R = [[w²+x²-y²-z², 2(xy-wz),    2(xz+wy)   ],
+//        [2(xy+wz),    w²-x²+y²-z², 2(yz-wx)   ],
+//        [2(xz-wy),    2(yz+wx),    w²-x²-y²+z²]]
+// clang-format on
+Eigen::Matrix3d RotationFromHamiltonQuatWxyz(const Eigen::Vector4d& q_wxyz);
+
+// ACTIVE elementary rotations by angle a (rad), as public datasets state their attitudes: Rx(a)
+// turns a vector by +a about x, Rx(a) = [[1,0,0],[0,c,-s],[0,s,c]] = R1(a)^T; likewise y and z.
+Eigen::Matrix3d ActiveRx(double a);
+Eigen::Matrix3d ActiveRy(double a);
+Eigen::Matrix3d ActiveRz(double a);
+
+// The exponential and logarithm maps of SO(3): RotationFromVector(phi) = exp([phi x]) (Rodrigues'
+// formula; the identity for |phi| < 1e-300), RotationVector(R) = phi with R = exp([phi x]),
+// |phi| <= pi.
+Eigen::Matrix3d RotationFromVector(const Eigen::Vector3d& phi);
+Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R);
+
+// Geodesic interpolation from R_a (alpha = 0) to R_b (alpha = 1):
+// R_a exp(alpha log(R_a^T R_b)).
+Eigen::Matrix3d InterpolateRotation(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b,
+                                    double alpha);
+
 }  // namespace vfe

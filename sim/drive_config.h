@@ -2,9 +2,15 @@
 // writes it.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 namespace vfe::sim {
+
+// Thrown for a config that names an unknown vehicle/terrain/manoeuvre or has out-of-range values.
+struct DriveConfigError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 struct ManoeuvreConfig {
   // "straight", "circle", "figure-eight", "slalom", "lane-change", "multi-line", "random"

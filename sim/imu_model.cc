@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "estimator/rotation.h"
 #include "sim/random_stream.h"
 
 namespace vfe::sim {
@@ -163,8 +164,7 @@ VehicleState InterpolateDriveState(const Drive& drive, double t) {
   state.p_WVo_W = Lerp(state.p_WVo_W, next.p_WVo_W, alpha);
   state.v_V = Lerp(state.v_V, next.v_V, alpha);
   state.w_V = Lerp(state.w_V, next.w_V, alpha);
-  const Eigen::AngleAxisd step(Eigen::Matrix3d(state.R_WV.transpose() * next.R_WV));
-  state.R_WV = state.R_WV * Eigen::AngleAxisd(alpha * step.angle(), step.axis()).toRotationMatrix();
+  state.R_WV = InterpolateRotation(state.R_WV, next.R_WV, alpha);
   return state;
 }
 

@@ -5,7 +5,8 @@
 #include <cstdio>
 #include <string>
 
-#include "sim/drive_simulator.h"
+#include "estimator/rotation.h"
+#include "sim/drive_config.h"
 
 namespace vfe::sim {
 namespace {
@@ -76,13 +77,6 @@ struct Profile {
   }
 };
 
-// exp([phi x]) by Rodrigues' formula.
-Eigen::Matrix3d ExpSo3(const Eigen::Vector3d& phi) {
-  const double angle = phi.norm();
-  if (angle < 1e-300) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
-}
-
 // R_WV(t + h) from R_WV(t) for dR_WV/dt = R_WV [w_V x]: the fourth-order Magnus step, with w1, w2
 // the rates at the two Gauss points t + (1/2 -+ sqrt(3)/6) h,
 //   R_WV(t + h) = R_WV(t) exp([Omega x]),  Omega = h/2 (w1 + w2) + sqrt(3)/12 h^2 (w1 x w2).
@@ -92,7 +86,7 @@ Eigen::Matrix3d MagnusStep(const Profile& profile, const Eigen::Matrix3d& R_WV, 
   const Eigen::Vector3d w1 = profile.w_V(t + (0.5 - offset) * h);
   const Eigen::Vector3d w2 = profile.w_V(t + (0.5 + offset) * h);
   const Eigen::Vector3d omega = 0.5 * h * (w1 + w2) + std::sqrt(3.0) / 12.0 * h * h * w1.cross(w2);
-  return R_WV * ExpSo3(omega);
+  return R_WV * RotationFromVector(omega);
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <tuple>
 
-#include "sim/drive_simulator.h"
+#include "sim/drive_config.h"
 #include "sim/random_stream.h"
 
 namespace vfe::sim {

@@ -4,32 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "estimator/rotation.h"
-
 namespace vfe {
-
-Eigen::Matrix3d ActiveRx(double a) {
-  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()).toRotationMatrix();
-}
-Eigen::Matrix3d ActiveRy(double a) {
-  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
-}
-Eigen::Matrix3d ActiveRz(double a) {
-  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-}
-
-Eigen::Matrix3d RotationFromHamiltonQuatWxyz(const Eigen::Vector4d& q_wxyz) {
-  const double n = q_wxyz.norm();
-  if (!(n > 0.0)) throw std::invalid_argument("RotationFromHamiltonQuatWxyz: zero quaternion");
-  // The same (w, x, y, z) Hamilton convention as MuJoCo's quaternions (estimator/rotation.h).
-  const double q[4] = {q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]};
-  return RotationFromMujocoQuat(q);
-}
-
-Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
-}
 
 std::vector<Eigen::Vector3d> BodyRatesFromAttitudes(const std::vector<double>& t,
                                                     const std::vector<Eigen::Matrix3d>& R_WB) {
@@ -75,10 +50,6 @@ bool InterpolateLinear(const std::vector<double>& t, const std::vector<Eigen::Ve
   *value = (1.0 - f) * y[lo] + f * y[hi];
   return true;
 }
-
-}  // namespace vfe
-
-namespace vfe {
 
 Eigen::Vector3d WhiteNoiseFromLag1Differences(const std::vector<Eigen::Vector3d>& x) {
   if (x.size() < 2) return Eigen::Vector3d::Zero();

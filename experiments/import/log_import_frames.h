@@ -1,8 +1,5 @@
-// Frame and time helpers shared by the log importers (log_import.h).
-//
-// The public datasets state their attitudes with ACTIVE elementary rotations (Rx(a) turns a vector
-// by +a about x, Rx(a) = R1(a)^T in vfe's passive notation, CONVENTIONS.md "Rotations"). The
-// helpers here use that active form so the code reads like each source's README.
+// Frame and time helpers shared by the log importers (log_import.h). The rotations they use
+// (ActiveRx, RotationFromHamiltonQuatWxyz, RotationVector, ...) live in estimator/rotation.h.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,21 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "estimator/rotation.h"
+
 namespace vfe {
-
-// Active rotations by angle a (rad): Rx(a) = [[1,0,0],[0,c,-s],[0,s,c]], and likewise for y and z.
-Eigen::Matrix3d ActiveRx(double a);
-Eigen::Matrix3d ActiveRy(double a);
-Eigen::Matrix3d ActiveRz(double a);
-
-// Rotation matrix of a unit Hamilton quaternion q = [w, x, y, z] (normalised here), active: R * u
-// rotates u by q. For a pose quaternion q_AB this is R_AB (maps B-components to A-components). R =
-// [[w²+x²-y²-z², 2(xy-wz), 2(xz+wy)], [2(xy+wz), w²-x²+y²-z², 2(yz-wx)], [2(xz-wy), 2(yz+wx),
-// w²-x²-y²+z²]].
-Eigen::Matrix3d RotationFromHamiltonQuatWxyz(const Eigen::Vector4d& q_wxyz);
-
-// Rotation vector phi (rad) with R = exp([phi x]), |phi| <= pi.
-Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R);
 
 // Body angular rate w_WB_B at each time from attitudes R_WB(t_k), by central differences on SO(3):
 // w_B(k) = (log(R_WB(k-1)^T R_WB(k)) + log(R_WB(k)^T R_WB(k+1))) / (t(k+1) - t(k-1)); one-sided at
@@ -41,10 +26,6 @@ std::int64_t DaysFromCivil(std::int64_t y, unsigned m, unsigned d);
 // outside [t0, tN] or the bracketing samples are more than max_gap_s apart.
 bool InterpolateLinear(const std::vector<double>& t, const std::vector<Eigen::Vector3d>& y,
                        double tq, double max_gap_s, Eigen::Vector3d* value);
-
-}  // namespace vfe
-
-namespace vfe {
 
 // Per-axis white-noise sigma of a sampled rate estimated from lag-1 differences, sqrt(mean |x(k+1)
 // - x(k)|^2 / 2): exact for white noise on a signal that changes little between samples (e.g.
