@@ -1,6 +1,5 @@
 #include "experiments/estimate/estimate_output.h"
 
-#include <array>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -8,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "estimator/mounting_angles.h"
+#include "estimator/nhc_normal_equations.h"
 #include "estimator/rotation.h"
 
 namespace vfe {
@@ -96,56 +97,11 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
 
 }  // namespace
 
-Eigen::Matrix3d MountingRpyJacobian(const Eigen::Matrix3d& R_VB) {
-  // rpy is smooth away from |roll| = 90 deg; step 1e-6 rad keeps the truncation error ~1e-12
-  // relative.
-  constexpr double kStep = 1e-6;
-  Eigen::Matrix3d J;
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d d = Eigen::Vector3d::Unit(i) * kStep;
-    Eigen::Vector3d diff =
-        MountingRpyFromR_VB(Euler312(d) * R_VB) - MountingRpyFromR_VB(Euler312(-d) * R_VB);
-    for (int k = 0; k < 3; ++k)
-      diff[k] = std::remainder(diff[k], 2.0 * M_PI);  // across the +-pi cut
-    J.col(i) = diff / (2.0 * kStep);
-  }
-  return J;
-}
-
-Eigen::Vector3d MountingRpySigma(const Eigen::Matrix3d& R_VB, const Eigen::Matrix3d& covariance_e) {
-  const Eigen::Matrix3d J = MountingRpyJacobian(R_VB);
-  Eigen::Matrix3d finite = covariance_e;
-  std::array<bool, 3> infinite{};
-  for (int i = 0; i < 3; ++i) {
-    infinite[i] = !std::isfinite(covariance_e(i, i));
-    if (infinite[i]) {
-      finite.row(i).setZero();
-      finite.col(i).setZero();
-    }
-  }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (!std::isfinite(finite(i, j))) finite(i, j) = 0.0;
-    }
-  }
-  Eigen::Vector3d sigma = (J * finite * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
-  for (int i = 0; i < 3; ++i) {
-    if (!infinite[i]) continue;
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(J(k, i)) > 1e-6) sigma[k] = std::numeric_limits<double>::infinity();
-    }
-  }
-  return sigma;
-}
-
 double ExpectedResidualSigma(const NoiseModel& noise, const Eigen::Matrix3d& R_VB,
                              const Eigen::Vector3d& l_B) {
-  const Eigen::Matrix3d L = Skew(l_B);
-  const Eigen::Matrix3d S_B =
-      noise.velocity_sigma_mps * noise.velocity_sigma_mps * Eigen::Matrix3d::Identity() +
-      noise.gyro_sigma_radps * noise.gyro_sigma_radps * L * L.transpose();
-  const Eigen::Matrix3d S_V = R_VB * S_B * R_VB.transpose();
-  return std::sqrt(0.5 * (S_V(1, 1) + S_V(2, 2)) + noise.nhc_sigma_mps * noise.nhc_sigma_mps);
+  const Eigen::Matrix2d C = ResidualCovariance(noise.velocity_sigma_mps, noise.gyro_sigma_radps,
+                                               noise.nhc_sigma_mps, R_VB, l_B);
+  return std::sqrt(0.5 * C.trace());
 }
 
 std::string FormatEstimateText(const EstimateRun& run) {

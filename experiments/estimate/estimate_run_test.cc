@@ -14,8 +14,8 @@
 
 #include "estimator/rotation.h"
 #include "experiments/estimate/estimate_output.h"
-#include "experiments/io/imu_log_io.h"
 #include "experiments/import/log_import_frames.h"
+#include "experiments/io/imu_log_io.h"
 #include "experiments/testing/source_tree.h"
 
 namespace vfe {
@@ -204,21 +204,6 @@ TEST(EstimateInput, BadFileThroughEstimateFromFileIsAnImuLogError) {
   std::ofstream(path) << "t,vx,vy,vz,wx,wy\n0,1,0,0,0,0\n";
   EXPECT_THROW(EstimateFromFile(path, EstimatorOptions{}), ImuLogError);
   std::remove(path.c_str());
-}
-
-TEST(EstimateOutput, MountingRpySigmaFollowsTheAxes) {
-  // Identity mounting: rpy ~ -e, so the sigmas are those of e.
-  Eigen::Matrix3d cov = Eigen::Vector3d(1e-4, 4e-6, 9e-6).asDiagonal();
-  EXPECT_TRUE(MountingRpySigma(Eigen::Matrix3d::Identity(), cov)
-                  .isApprox(Eigen::Vector3d(1e-2, 2e-3, 3e-3), 1e-6));
-  // Sideways (yaw 90 deg): R_BV_new = R3(90)(I + [e x]) gives (roll, pitch, d yaw) = (-e2, e1,
-  // -e3), so the unobservable vehicle roll e1 lands on the mounting pitch.
-  cov(0, 0) = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3d sigma =
-      MountingRpySigma(R_VB_FromMountingRpy(Eigen::Vector3d(0, 0, 90 * kDeg)), cov);
-  EXPECT_NEAR(sigma[0], 2e-3, 1e-9);
-  EXPECT_TRUE(std::isinf(sigma[1]));
-  EXPECT_NEAR(sigma[2], 3e-3, 1e-9);
 }
 
 TEST(EstimateOutput, ExpectedResidualSigma) {
