@@ -1,7 +1,7 @@
 // `vfe estimate LOG [options]`: the mounting (R_VB, l_B) of the IMU of a logged drive, with what
 // the drive could not determine. Parses arguments, maps them onto vfe::EstimatorOptions and calls
-// the libraries (experiments/estimate/estimate_run.h, experiments/estimate/estimate_output.h). Bad input: UsageError,
-// exit status 2.
+// the libraries (experiments/estimate/estimate_run.h, experiments/estimate/estimate_output.h). Bad
+// input: UsageError, exit status 2.
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,6 +12,7 @@
 
 #include "estimator/rotation.h"
 #include "experiments/cli/commands.h"
+#include "experiments/cli/option_parsing.h"
 #include "experiments/estimate/estimate_output.h"
 #include "experiments/estimate/estimate_run.h"
 #include "experiments/import/log_import_text.h"
@@ -36,19 +37,6 @@ struct EstimateArgs {
   bool quiet = false;
 };
 
-// "a,b,c" -> three finite numbers, or UsageError naming the option.
-Eigen::Vector3d ParseTriple(const std::string& text, const char* option) {
-  const std::vector<std::string_view> fields = SplitOn(text, ',');
-  Eigen::Vector3d v;
-  bool ok = fields.size() == 3;
-  for (std::size_t i = 0; ok && i < 3; ++i) ok = ParseFiniteDouble(fields[i], &v[i]);
-  if (!ok) {
-    throw UsageError(std::string(option) +
-                     " expects three comma-separated numbers, e.g. 0,1.5,-90; got '" + text + "'");
-  }
-  return v;
-}
-
 // Shortest readable text of a default value for the help ("0.05", "0.00073", "1").
 std::string Num(double x) {
   char buf[32];
@@ -56,26 +44,19 @@ std::string Num(double x) {
   return buf;
 }
 
-double Positive(double value, const char* option) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
-    throw UsageError(std::string(option) + " must be a positive number, got " + Num(value));
-  }
-  return value;
-}
-
 EstimatorOptions MakeOptions(const EstimateArgs& a) {
   EstimatorOptions o;
   if (!a.nominal_rpy_deg.empty()) {
-    o.nominal_R_VB =
-        R_VB_FromMountingRpy(ParseTriple(a.nominal_rpy_deg, "--nominal-rpy-deg") * kRadPerDeg);
+    o.nominal_R_VB = R_VB_FromMountingRpy(
+        ParseTriple(a.nominal_rpy_deg, "--nominal-rpy-deg", "R,P,Y (deg)") * kRadPerDeg);
   }
   if (!a.nominal_lever_arm_m.empty())
-    o.nominal_l_B = ParseTriple(a.nominal_lever_arm_m, "--nominal-lever-arm-m");
+    o.nominal_l_B = ParseTriple(a.nominal_lever_arm_m, "--nominal-lever-arm-m", "X,Y,Z (m)");
   if (a.velocity_noise_mps)
-    o.noise.velocity_sigma_mps = Positive(*a.velocity_noise_mps, "--velocity-noise-mps");
+    o.noise.velocity_sigma_mps = NonNegative(*a.velocity_noise_mps, "--velocity-noise-mps");
   if (a.gyro_noise_radps)
-    o.noise.gyro_sigma_radps = Positive(*a.gyro_noise_radps, "--gyro-noise-radps");
-  if (a.nhc_sigma_mps) o.noise.nhc_sigma_mps = Positive(*a.nhc_sigma_mps, "--nhc-sigma-mps");
+    o.noise.gyro_sigma_radps = NonNegative(*a.gyro_noise_radps, "--gyro-noise-radps");
+  if (a.nhc_sigma_mps) o.noise.nhc_sigma_mps = NonNegative(*a.nhc_sigma_mps, "--nhc-sigma-mps");
   if (!a.roll_prior_deg.empty()) {
     double deg;
     if (a.roll_prior_deg == "inf" || a.roll_prior_deg == "none") {
@@ -88,10 +69,7 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
     }
   }
   if (a.min_speed_mps) {
-    if (!(*a.min_speed_mps >= 0.0) || !std::isfinite(*a.min_speed_mps)) {
-      throw UsageError("--min-speed-mps must be >= 0");
-    }
-    o.min_speed_mps = *a.min_speed_mps;
+    o.min_speed_mps = NonNegative(*a.min_speed_mps, "--min-speed-mps");
   }
   o.robust = a.robust;
   std::string error;
@@ -159,7 +137,7 @@ void AddEstimateCommand(CLI::App& app) {
                 "them in the output, "
                 "instead of stopping at the first");
   cmd->add_option("--json", args->json_path,
-                  "also write the result as JSON to this file (keys: README.md)");
+                  "also write the result as JSON to this file (keys: docs/real_logs.md)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on stdout");
   cmd->callback([args] { Run(*args); });
 }

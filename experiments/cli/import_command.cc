@@ -7,11 +7,11 @@
 #include <string>
 
 #include "experiments/cli/commands.h"
-#include "experiments/io/imu_log_io.h"
 #include "experiments/import/log_import.h"
 #include "experiments/import/log_import_comma2k19.h"
 #include "experiments/import/log_import_kitti.h"
 #include "experiments/import/log_import_novatel.h"
+#include "experiments/io/imu_log_io.h"
 
 namespace vfe::cli {
 namespace {

@@ -1,6 +1,6 @@
 // `vfe report RESULTS.h5 -o DIR`: a thin front to the Python package analysis/vfe_report, which
 // writes DIR/index.html, DIR/summary.csv and DIR/summary.json from a `vfe sweep` results file
-// (the README's HDF5 results layout). It runs `/usr/bin/python3 -m vfe_report RESULTS.h5 -o DIR`
+// (docs/results.md). It runs `/usr/bin/python3 -m vfe_report RESULTS.h5 -o DIR`
 // with PYTHONPATH pointing at the source tree's analysis/ directory.
 #include <sys/wait.h>
 #include <unistd.h>

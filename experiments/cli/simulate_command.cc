@@ -24,6 +24,7 @@
 
 #include "estimator/rotation.h"
 #include "experiments/cli/commands.h"
+#include "experiments/cli/option_parsing.h"
 #include "experiments/io/imu_log_io.h"
 #include "sim/drive.h"
 #include "sim/drive_config.h"
@@ -46,48 +47,10 @@ struct SimulateOptions {
   std::string prefix;
 };
 
-// "X,Y,Z" -> three finite numbers, or UsageError naming the option.
-Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option, const char* what) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string field;
-  while (std::getline(stream, field, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(field, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < field.size() && field[used] == ' ') ++used;
-    if (field.empty() || used != field.size() || !std::isfinite(value)) {
-      throw UsageError(option + " '" + text + "': '" + field + "' is not a number (expected " +
-                       what + ")");
-    }
-    values.push_back(value);
-  }
-  if (values.size() != 3 || (!text.empty() && text.back() == ',')) {
-    throw UsageError(option + " '" + text + "': expected three comma-separated numbers " + what);
-  }
-  return Eigen::Vector3d(values[0], values[1], values[2]);
-}
-
 std::string Num(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.9g", value);
   return text;
-}
-
-void RequireNonNegative(double value, const char* option) {
-  if (!(std::isfinite(value) && value >= 0.0)) {
-    throw UsageError(std::string(option) + " " + Num(value) + ": must be a finite value >= 0");
-  }
-}
-
-void RequirePositive(double value, const char* option) {
-  if (!(std::isfinite(value) && value > 0.0)) {
-    throw UsageError(std::string(option) + " " + Num(value) + ": must be > 0");
-  }
 }
 
 // A library message names config fields (sim/drive_config.h): add the option beside each.
@@ -276,15 +239,15 @@ void RunSimulate(const SimulateOptions& options, const CLI::App& command) {
   mounting.l_B = ParseTriple(options.lever_arm_m, "--lever-arm-m", "X,Y,Z (l_B = p_BoVo_B in m)");
 
   sim::ImuErrorModel errors = options.errors;
-  RequirePositive(errors.rate_hz, "--rate-hz");
-  RequireNonNegative(errors.velocity_white_sigma_mps, "--velocity-noise-mps");
-  RequireNonNegative(errors.gyro_white_sigma_radps, "--gyro-noise-radps");
-  RequireNonNegative(errors.gyro_bias_sigma_radps, "--gyro-bias-radps");
-  RequireNonNegative(errors.gyro_bias_walk_radps_per_sqrt_s, "--gyro-bias-walk-radps-per-sqrt-s");
-  RequireNonNegative(errors.velocity_markov_sigma_mps, "--velocity-markov-sigma-mps");
-  RequirePositive(errors.velocity_markov_tau_s, "--velocity-markov-tau-s");
+  Positive(errors.rate_hz, "--rate-hz");
+  NonNegative(errors.velocity_white_sigma_mps, "--velocity-noise-mps");
+  NonNegative(errors.gyro_white_sigma_radps, "--gyro-noise-radps");
+  NonNegative(errors.gyro_bias_sigma_radps, "--gyro-bias-radps");
+  NonNegative(errors.gyro_bias_walk_radps_per_sqrt_s, "--gyro-bias-walk-radps-per-sqrt-s");
+  NonNegative(errors.velocity_markov_sigma_mps, "--velocity-markov-sigma-mps");
+  Positive(errors.velocity_markov_tau_s, "--velocity-markov-tau-s");
   if (!std::isfinite(errors.time_offset_s)) throw UsageError("--time-offset-s: must be finite");
-  RequirePositive(drive_config.duration_s, "--duration-s");
+  Positive(drive_config.duration_s, "--duration-s");
   if (std::abs(errors.time_offset_s) >= drive_config.duration_s) {
     throw UsageError("--time-offset-s " + Num(errors.time_offset_s) +
                      ": must be shorter than the drive (--duration-s " +

@@ -1,5 +1,5 @@
-// `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h) and
-// `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
+// `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h)
+// and `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -197,7 +197,7 @@ void RunSweep(const SweepArgs& a) {
 void AddSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand(
-      "sweep", "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: README.md)");
+      "sweep", "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: docs/results.md)");
   sweep->add_option("experiment", args->experiment,
                     "experiment file, e.g. experiments/configs/default.toml");
   sweep->add_option("-o,--output", args->output, "results file (default out/<experiment name>.h5)");
