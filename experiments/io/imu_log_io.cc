@@ -1,7 +1,6 @@
 #include "experiments/io/imu_log_io.h"
 
 #include <fcntl.h>
-#include <hdf5.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -17,6 +16,8 @@
 #include <sstream>
 #include <string_view>
 #include <utility>
+
+#include "experiments/io/hdf5.h"
 
 namespace vfe {
 namespace {
@@ -120,70 +121,13 @@ std::string TimeProblem(const ImuLog& log, double t, const char* kind, long wher
          ShortNumber(log.back().t) + " s (" + kind + " " + std::to_string(where) + ")";
 }
 
-// Suppresses HDF5's automatic error printing while alive.
-class QuietHdf5Errors {
- public:
-  QuietHdf5Errors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
-// RAII for an HDF5 identifier.
-class H5Id {
- public:
-  H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~H5Id() {
-    if (id_ >= 0) close_(id_);
-  }
-  H5Id(const H5Id&) = delete;
-  H5Id& operator=(const H5Id&) = delete;
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-// Reads a string attribute (fixed or variable length). Returns false if absent.
-bool ReadStringAttribute(hid_t object, const char* name, std::string* value) {
-  if (H5Aexists(object, name) <= 0) return false;
-  H5Id attr(H5Aopen(object, name, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok()) return false;
-  H5Id type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING) return false;
-  if (H5Tis_variable_str(type.get()) > 0) {
-    H5Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mem.get(), H5T_VARIABLE);
-    char* text = nullptr;
-    if (H5Aread(attr.get(), mem.get(), &text) < 0) return false;
-    *value = text ? text : "";
-    H5free_memory(text);
-    return true;
-  }
-  std::size_t size = H5Tget_size(type.get());
-  std::string buffer(size + 1, '\0');
-  H5Id mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mem.get(), size + 1);
-  if (H5Aread(attr.get(), mem.get(), buffer.data()) < 0) return false;
-  *value = buffer.c_str();
-  return true;
-}
-
-void WriteStringAttribute(hid_t object, const char* name, const std::string& value) {
-  H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type.get(), value.empty() ? 1 : value.size());
-  H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
-  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-  H5Id attr(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!attr.ok() || H5Awrite(attr.get(), type.get(), value.c_str()) < 0) {
-    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
+// The text of a string attribute, or "" when absent. A present attribute that is not a string is an
+// ImuLogError of `path`.
+std::string StringAttribute(hid_t object, const char* name, const std::string& path) {
+  try {
+    return h5::ReadStringAttribute(object, name);
+  } catch (const std::runtime_error& e) {
+    throw ImuLogError(path, -1, 0, "", e.what());
   }
 }
 
@@ -191,27 +135,27 @@ void WriteStringAttribute(hid_t object, const char* name, const std::string& val
 std::vector<double> ReadDataset(hid_t file, const std::string& path, const char* name,
                                 int components, const char* units, std::size_t* rows) {
   std::string dataset_path = std::string("/imu/") + name;
-  H5Id dataset(H5Dopen2(file, dataset_path.c_str(), H5P_DEFAULT), H5Dclose);
+  h5::Handle dataset(H5Dopen2(file, dataset_path.c_str(), H5P_DEFAULT), H5Dclose);
   if (!dataset.ok()) {
     throw ImuLogError(path, -1, 0, "", "missing dataset " + dataset_path);
   }
-  H5Id space(H5Dget_space(dataset.get()), H5Sclose);
-  int rank = H5Sget_simple_extent_ndims(space.get());
+  h5::Handle space(H5Dget_space(dataset), H5Sclose);
+  int rank = H5Sget_simple_extent_ndims(space);
   hsize_t dims[2] = {0, 0};
   const int expected_rank = components == 0 ? 1 : 2;
-  if (rank == expected_rank) H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  if (rank == expected_rank) H5Sget_simple_extent_dims(space, dims, nullptr);
   if (rank != expected_rank || (components > 0 && dims[1] != static_cast<hsize_t>(components))) {
     throw ImuLogError(
         path, -1, 0, "",
         "dataset " + dataset_path + " must have shape " +
             (components == 0 ? std::string("(N,)") : "(N," + std::to_string(components) + ")"));
   }
-  H5Id type(H5Dget_type(dataset.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_FLOAT && H5Tget_class(type.get()) != H5T_INTEGER) {
+  h5::Handle type(H5Dget_type(dataset), H5Tclose);
+  if (H5Tget_class(type) != H5T_FLOAT && H5Tget_class(type) != H5T_INTEGER) {
     throw ImuLogError(path, -1, 0, "", "dataset " + dataset_path + " is not numeric");
   }
-  std::string file_units;
-  if (ReadStringAttribute(dataset.get(), "units", &file_units) && file_units != units) {
+  const std::string file_units = StringAttribute(dataset, "units", path);
+  if (h5::HasAttribute(dataset, "units") && file_units != units) {
     throw ImuLogError(
         path, -1, 0, "",
         "dataset " + dataset_path + " has units '" + file_units + "', expected '" + units + "'");
@@ -219,7 +163,7 @@ std::vector<double> ReadDataset(hid_t file, const std::string& path, const char*
   *rows = dims[0];
   std::vector<double> values(dims[0] * (components == 0 ? 1 : components));
   if (!values.empty() &&
-      H5Dread(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
+      H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
     throw ImuLogError(path, -1, 0, "", "cannot read dataset " + dataset_path);
   }
   return values;
@@ -228,15 +172,15 @@ std::vector<double> ReadDataset(hid_t file, const std::string& path, const char*
 void WriteDataset(hid_t group, const char* name, const double* data, hsize_t rows, int components,
                   const char* units) {
   hsize_t dims[2] = {rows, static_cast<hsize_t>(components)};
-  H5Id space(H5Screate_simple(components == 0 ? 1 : 2, dims, nullptr), H5Sclose);
-  H5Id dataset(
-      H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  h5::Handle space(H5Screate_simple(components == 0 ? 1 : 2, dims, nullptr), H5Sclose);
+  h5::Handle dataset(
+      H5Dcreate2(group, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
       H5Dclose);
-  if (!dataset.ok() || (rows > 0 && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
-                                             H5P_DEFAULT, data) < 0)) {
+  if (!dataset.ok() ||
+      (rows > 0 && H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)) {
     throw std::runtime_error(std::string("HDF5: cannot write dataset /imu/") + name);
   }
-  WriteStringAttribute(dataset.get(), "units", units);
+  h5::WriteStringAttribute(dataset, "units", units);
 }
 
 }  // namespace
@@ -433,21 +377,21 @@ ImuLog ReadImuLogHdf5(const std::string& path, const ImuLogReadOptions& options,
   report->format = "hdf5";
   RowErrorSink errors(options, report);
 
-  QuietHdf5Errors quiet;
-  H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  h5::QuietErrors quiet;
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw ImuLogError(path, -1, 0, "", "cannot open as HDF5");
-  std::string format;
-  if (ReadStringAttribute(file.get(), "format", &format) && format != "vfe-imu-log") {
+  const std::string format = StringAttribute(file, "format", path);
+  if (h5::HasAttribute(file, "format") && format != "vfe-imu-log") {
     throw ImuLogError(path, -1, 0, "",
                       "root attribute format is '" + format + "', expected 'vfe-imu-log'");
   }
-  if (H5Lexists(file.get(), "/imu", H5P_DEFAULT) <= 0) {
+  if (H5Lexists(file, "/imu", H5P_DEFAULT) <= 0) {
     throw ImuLogError(path, -1, 0, "", "missing group /imu (expected /imu/t, /imu/v_B, /imu/w_B)");
   }
   std::size_t n_t = 0, n_v = 0, n_w = 0;
-  std::vector<double> t = ReadDataset(file.get(), path, "t", 0, "s", &n_t);
-  std::vector<double> v = ReadDataset(file.get(), path, "v_B", 3, "m/s", &n_v);
-  std::vector<double> w = ReadDataset(file.get(), path, "w_B", 3, "rad/s", &n_w);
+  std::vector<double> t = ReadDataset(file, path, "t", 0, "s", &n_t);
+  std::vector<double> v = ReadDataset(file, path, "v_B", 3, "m/s", &n_v);
+  std::vector<double> w = ReadDataset(file, path, "w_B", 3, "rad/s", &n_w);
   if (n_v != n_t || n_w != n_t) {
     throw ImuLogError(path, -1, 0, "",
                       "datasets differ in length: /imu/t " + std::to_string(n_t) + ", /imu/v_B " +
@@ -531,21 +475,14 @@ void WriteImuLogCsv(const std::string& path, const ImuLog& log, int significant_
 }
 
 void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::string& source) {
-  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  h5::QuietErrors quiet;
+  h5::Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw std::runtime_error(path + ": cannot create HDF5 file");
-  WriteStringAttribute(file.get(), "format", "vfe-imu-log");
-  {
-    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    H5Id attr(H5Acreate2(file.get(), "format_version", H5T_STD_I64LE, space.get(), H5P_DEFAULT,
-                         H5P_DEFAULT),
-              H5Aclose);
-    const long long version = 1;
-    if (!attr.ok() || H5Awrite(attr.get(), H5T_NATIVE_LLONG, &version) < 0) {
-      throw std::runtime_error(path + ": cannot write attribute format_version");
-    }
-  }
-  if (!source.empty()) WriteStringAttribute(file.get(), "source", source);
-  H5Id group(H5Gcreate2(file.get(), "/imu", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  h5::WriteStringAttribute(file, "format", "vfe-imu-log");
+  const std::int64_t version = 1;
+  h5::WriteAttribute(file, "format_version", H5T_STD_I64LE, H5T_NATIVE_INT64, &version);
+  if (!source.empty()) h5::WriteStringAttribute(file, "source", source);
+  h5::Handle group(H5Gcreate2(file, "/imu", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
   if (!group.ok()) throw std::runtime_error(path + ": cannot create group /imu");
   const std::size_t n = log.size();
   std::vector<double> t(n), v(3 * n), w(3 * n);
@@ -556,9 +493,9 @@ void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::stri
       w[3 * k + i] = log[k].w_B[i];
     }
   }
-  WriteDataset(group.get(), "t", t.data(), n, 0, "s");
-  WriteDataset(group.get(), "v_B", v.data(), n, 3, "m/s");
-  WriteDataset(group.get(), "w_B", w.data(), n, 3, "rad/s");
+  WriteDataset(group, "t", t.data(), n, 0, "s");
+  WriteDataset(group, "v_B", v.data(), n, 3, "m/s");
+  WriteDataset(group, "w_B", w.data(), n, 3, "rad/s");
 }
 
 }  // namespace vfe

@@ -1,4 +1,4 @@
-// Per-sweep-point statistics of the trial errors (/points in the README's HDF5 results layout): is
+// Per-sweep-point statistics of the trial errors (/points in docs/results.md): is
 // the estimator unbiased, does its reported sigma match the scatter, and is its NEES chi-square?
 //
 // For parameter i the sample is the trials whose solve is usable (converged or max_iterations) and

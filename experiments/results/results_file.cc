@@ -1,7 +1,5 @@
 #include "experiments/results/results_file.h"
 
-#include <hdf5.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +9,24 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "experiments/io/hdf5.h"
+
 namespace vfe::experiments {
+
+using h5::Check;
+using h5::Dims;
+using h5::Fail;
+using h5::Handle;
+using h5::ReadNumbers;
+using h5::ReadScalarAttribute;
+using h5::ReadStringAttribute;
+using h5::ReadStrings;
+using h5::StringType;
+using h5::WriteAttribute;
+using h5::WriteDataset;
+using h5::WriteStringAttribute;
+using h5::WriteStringListAttribute;
+using h5::WriteStrings;
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "ResultsWriter stores hid_t as int64");
 
@@ -20,160 +35,12 @@ namespace {
 constexpr hsize_t kChunkRows = 256;
 constexpr int kGzipLevel = 4;
 constexpr const char* kParameterUnits = "rad,rad,rad,m,m,m";
-constexpr const char* kStatusNames =
-    "converged,max_iterations,not_enough_motion,diverged,bad_input";
-
-[[noreturn]] void Fail(const std::string& what) { throw std::runtime_error("HDF5: " + what); }
-
-hid_t Check(hid_t id, const std::string& what) {
-  if (id < 0) Fail(what);
-  return id;
-}
-void Check(herr_t status, const char* what, const std::string& name) {
-  if (status < 0) Fail(std::string(what) + " " + name);
-}
-
-// Closes an HDF5 identifier with its own close function.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle& operator=(Handle&&) = delete;
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  operator hid_t() const { return id_; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-void QuietHdf5Errors() {
-  static const bool once = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)once;
-}
-
-Handle StringType() {
-  Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-// ---- attributes ----
-
-void WriteAttribute(hid_t loc, const char* name, hid_t file_type, hid_t mem_type, const void* data,
-                    hsize_t count = 0) {
-  if (H5Aexists(loc, name) > 0) H5Adelete(loc, name);
-  Handle space(count == 0 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &count, nullptr), H5Sclose);
-  Handle attr(Check(H5Acreate2(loc, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT),
-                    std::string("attr ") + name),
-              H5Aclose);
-  Check(H5Awrite(attr, mem_type, data), "write attribute", name);
-}
-
-void WriteStringAttribute(hid_t loc, const char* name, const std::string& value) {
-  Handle t = StringType();
-  const char* p = value.c_str();
-  WriteAttribute(loc, name, t, t, &p);
-}
-
-void WriteStringListAttribute(hid_t loc, const char* name, const std::vector<std::string>& values) {
-  Handle t = StringType();
-  std::vector<const char*> p;
-  for (const std::string& v : values) p.push_back(v.c_str());
-  WriteAttribute(loc, name, t, t, p.data(), p.size());
-}
-
-std::string ReadStringAttribute(hid_t loc, const char* name) {
-  if (H5Aexists(loc, name) <= 0) return "";
-  Handle attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
-  Handle t = StringType();
-  char* p = nullptr;
-  Check(H5Aread(attr, t, &p), "read attribute", name);
-  std::string value = p ? p : "";
-  H5free_memory(p);
-  return value;
-}
-
-template <typename T>
-T ReadScalarAttribute(hid_t loc, const char* name, hid_t mem_type, T fallback) {
-  if (H5Aexists(loc, name) <= 0) return fallback;
-  Handle attr(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
-  T value = fallback;
-  Check(H5Aread(attr, mem_type, &value), "read attribute", name);
-  return value;
-}
-
-// ---- datasets ----
-
-// Writes (creating or overwriting) a fixed-shape dataset with a `units` attribute.
-void WriteDataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type,
-                  const std::vector<hsize_t>& dims, const void* data, const char* units) {
-  hid_t id =
-      H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0 ? H5Dopen2(loc, name.c_str(), H5P_DEFAULT) : -1;
-  if (id < 0) {
-    Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-    id = Check(
-        H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-        "create dataset " + name);
-  }
-  Handle dataset(id, H5Dclose);
-  hsize_t n = 1;
-  for (hsize_t d : dims) n *= d;
-  if (n > 0) Check(H5Dwrite(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write", name);
-  if (units != nullptr) WriteStringAttribute(dataset, "units", units);
-}
-
-void WriteStrings(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
-  Handle t = StringType();
-  std::vector<const char*> p;
-  for (const std::string& v : values) p.push_back(v.c_str());
-  WriteDataset(loc, name, t, t, {values.size()}, p.data(), "");
-}
-
-std::vector<hsize_t> Dims(hid_t dataset) {
-  Handle space(H5Dget_space(dataset), H5Sclose);
-  const int rank = H5Sget_simple_extent_ndims(space);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
-  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  return dims;
-}
-
-std::vector<std::string> ReadStrings(hid_t loc, const std::string& name) {
-  if (H5Lexists(loc, name.c_str(), H5P_DEFAULT) <= 0) return {};
-  Handle dataset(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
-  const std::vector<hsize_t> dims = Dims(dataset);
-  const hsize_t n = dims.empty() ? 0 : dims[0];
-  std::vector<char*> p(n, nullptr);
-  Handle t = StringType();
-  if (n > 0) Check(H5Dread(dataset, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "read", name);
-  std::vector<std::string> out;
-  for (char* s : p) {
-    out.emplace_back(s ? s : "");
-    H5free_memory(s);
-  }
-  return out;
-}
-
-template <typename T>
-std::vector<T> ReadNumbers(hid_t loc, const std::string& name, hid_t mem_type,
-                           std::vector<hsize_t>* dims_out) {
-  Handle dataset(Check(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open " + name), H5Dclose);
-  const std::vector<hsize_t> dims = Dims(dataset);
-  hsize_t n = 1;
-  for (hsize_t d : dims) n *= d;
-  std::vector<T> data(n);
-  if (n > 0)
-    Check(H5Dread(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "read", name);
-  if (dims_out) *dims_out = dims;
-  return data;
+// The names of vfe::Status in code order, comma separated: StatusName is their one home.
+std::string StatusNames() {
+  std::string names;
+  for (int code = 0; code <= static_cast<int>(Status::kBadInput); ++code)
+    names += (code ? "," : "") + std::string(StatusName(static_cast<Status>(code)));
+  return names;
 }
 
 // ---- the /trials columns: ONE list for writing and reading ----
@@ -331,7 +198,7 @@ void CreateTrials(hid_t file) {
               std::string("create /trials/") + c.name),
         H5Dclose);
     WriteStringAttribute(dataset, "units", c.units);
-    if (std::strcmp(c.name, "status") == 0) WriteStringAttribute(dataset, "names", kStatusNames);
+    if (std::strcmp(c.name, "status") == 0) WriteStringAttribute(dataset, "names", StatusNames());
   }
 }
 
@@ -423,7 +290,7 @@ bool ResultsHeader::SameExperimentAs(const ResultsHeader& o, std::string* why) c
 }
 
 ResultsWriter ResultsWriter::Create(const std::string& path, const ResultsHeader& header) {
-  QuietHdf5Errors();
+  h5::QuietErrors quiet;
   ResultsWriter w;
   w.path_ = path;
   w.file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
@@ -436,7 +303,7 @@ ResultsWriter ResultsWriter::Create(const std::string& path, const ResultsHeader
 }
 
 ResultsWriter ResultsWriter::OpenForAppend(const std::string& path) {
-  QuietHdf5Errors();
+  h5::QuietErrors quiet;
   ResultsWriter w;
   w.path_ = path;
   w.file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
@@ -479,6 +346,7 @@ ResultsWriter::~ResultsWriter() {
 }
 
 void ResultsWriter::Close() {
+  h5::QuietErrors quiet;
   if (file_ >= 0) {
     H5Fflush(file_, H5F_SCOPE_GLOBAL);
     H5Fclose(file_);
@@ -487,6 +355,7 @@ void ResultsWriter::Close() {
 }
 
 void ResultsWriter::Append(const std::vector<TrialRow>& rows) {
+  h5::QuietErrors quiet;
   if (rows.empty()) return;
   const hsize_t n = rows.size();
   std::vector<unsigned char> buffer;
@@ -517,6 +386,7 @@ void ResultsWriter::Append(const std::vector<TrialRow>& rows) {
 }
 
 void ResultsWriter::WriteDriveExample(const DriveExample& example) {
+  h5::QuietErrors quiet;
   hid_t id = H5Lexists(file_, "drives", H5P_DEFAULT) > 0
                  ? H5Gopen2(file_, "drives", H5P_DEFAULT)
                  : H5Gcreate2(file_, "drives", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -542,6 +412,7 @@ void ResultsWriter::WriteDriveExample(const DriveExample& example) {
 }
 
 void ResultsWriter::WritePoints(const std::vector<PointStatistics>& stats) {
+  h5::QuietErrors quiet;
   Handle points(Check(H5Gopen2(file_, "points", H5P_DEFAULT), "open /points"), H5Gclose);
   const hsize_t P = stats.size();
   auto scalar = [&](const char* name, const char* units, auto field) {
@@ -595,13 +466,14 @@ void ResultsWriter::WritePoints(const std::vector<PointStatistics>& stats) {
 }
 
 void ResultsWriter::SetComplete(bool complete) {
+  h5::QuietErrors quiet;
   const std::int8_t value = complete ? 1 : 0;
   WriteAttribute(file_, "complete", H5T_STD_I8LE, H5T_NATIVE_INT8, &value);
   Check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush", path_);
 }
 
 ResultsHeader ReadResultsHeader(const std::string& path) {
-  QuietHdf5Errors();
+  h5::QuietErrors quiet;
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw std::runtime_error(path + ": cannot open (not an HDF5 file?)");
   Handle file(id, H5Fclose);
@@ -613,7 +485,7 @@ ResultsHeader ReadResultsHeader(const std::string& path) {
 }
 
 ResultsContents ReadResults(const std::string& path) {
-  QuietHdf5Errors();
+  h5::QuietErrors quiet;
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (id < 0) throw std::runtime_error(path + ": cannot open (not an HDF5 file?)");
   Handle file(id, H5Fclose);

@@ -1,4 +1,4 @@
-// The HDF5 results file of `vfe sweep` (the README's HDF5 results layout, written with the
+// The HDF5 results file of `vfe sweep` (docs/results.md, written with the
 // HDF5 C API).
 //
 // ResultsWriter appends trial rows to the extendible, chunked, gzip-compressed /trials datasets and

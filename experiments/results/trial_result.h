@@ -1,4 +1,4 @@
-// One Monte Carlo trial's row of results (/trials in the README's HDF5 results layout): the truth,
+// One Monte Carlo trial's row of results (/trials in docs/results.md): the truth,
 // the nominal given to the estimator, its estimate and reported uncertainty, the error, and the
 // drive's excitation.
 #pragma once
