@@ -13,6 +13,8 @@ from vfe_report import statistics
 from vfe_report.results import PARAMETERS
 
 STR = h5py.string_dtype()
+# The status names vfe writes to /trials/status (attribute `names`), as the synthetic files carry them.
+STATUS_NAMES = ("converged", "max_iterations", "not_enough_motion", "diverged", "bad_input")
 
 
 def _points_from_spec(spec):
@@ -105,7 +107,7 @@ def write_results(path, spec=None, trials_per_point=40, complete=True, stale_poi
             ds = g.create_dataset(name, data=array.astype(dtype), maxshape=(None,) + array.shape[1:],
                                   chunks=True, compression="gzip", compression_opts=4)
             ds.attrs["units"] = "1"
-        g["status"].attrs["names"] = np.array(statistics.STATUS_NAMES, dtype=object).astype(STR)
+        g["status"].attrs["names"] = np.array(STATUS_NAMES, dtype=object).astype(STR)
         pg = f.create_group("points")
         pg.attrs["parameters"] = g.attrs["parameters"]
         pg.create_dataset("swept_keys", data=np.array(keys, dtype=object), dtype=STR)

@@ -15,7 +15,6 @@ import numpy as np
 from vfe_report import display, figures, narrative, summary
 from vfe_report.display import PARAMETER_DISPLAY, SCALE, fmt
 from vfe_report.results import load
-from vfe_report.statistics import STATUS_NAMES
 
 FLAG = "\u26a0"  # the symbol beside a cell that fails a consistency check
 
@@ -179,9 +178,10 @@ def _header(results):
             results.values[key].tolist() if results.is_numeric(key) else results.values[key]))
         for key in results.swept_keys) or "nothing (a single point)"
     run_time = a.get("run_time_s")
-    statuses = np.bincount(np.asarray(trials["status"], dtype=np.int64), minlength=len(STATUS_NAMES)) \
-        if n_rows else np.zeros(len(STATUS_NAMES), dtype=np.int64)
-    status_text = ", ".join(f"{STATUS_NAMES[i] if i < len(STATUS_NAMES) else i}: {c}"
+    names = results.status_names
+    statuses = np.bincount(np.asarray(trials["status"], dtype=np.int64), minlength=len(names)) \
+        if n_rows else np.zeros(len(names), dtype=np.int64)
+    status_text = ", ".join(f"{names[i] if i < len(names) else i}: {c}"
                             for i, c in enumerate(statuses) if c)
     items = [
         ("experiment", a.get("experiment_name", "?")),

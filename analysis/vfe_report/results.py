@@ -53,6 +53,7 @@ class Results:
     drive: dict = field(default_factory=dict)  # `/drives/example`, empty when absent
     resolved_config: list = field(default_factory=list)
     warnings: list = field(default_factory=list)  # inconsistencies of the file the report shows in its header
+    status_names: list = field(default_factory=list)  # /trials/status code -> name, read from the file
 
     @property
     def n_points(self):
@@ -107,6 +108,17 @@ def _read_trials(path, f):
         if name == "lever_arm_error_V" and array.shape[1:] != (3,):
             raise ResultsError(f"{path}: /trials/{name} has shape {array.shape}, expected (T, 3)")
     return trials
+
+
+def _status_names(path, f):
+    """The names of the /trials/status codes, as the writer exports them in the attribute `names` (one
+    comma-separated string, or an array of strings); code i is names[i]."""
+    if "names" not in f["trials"]["status"].attrs:
+        raise ResultsError(f"{path}: /trials/status lacks the attribute 'names'")
+    value = f["trials"]["status"].attrs["names"]
+    if isinstance(value, np.ndarray) and value.shape != ():
+        return [as_str(v) for v in value.reshape(-1)]
+    return as_str(value).split(",")
 
 
 def _read_points(path, f):
@@ -168,6 +180,7 @@ def load(path):
         attrs = _root_attrs(f)
         labels, keys, values, stored = _read_points(path, f)
         trials = _read_trials(path, f)
+        status_names = _status_names(path, f)
         drive = _read_drive(f)
     if trials["point_index"].size and (trials["point_index"].min() < 0
                                        or trials["point_index"].max() >= len(labels)):
@@ -192,7 +205,8 @@ def load(path):
     return Results(path=str(path), attrs=attrs, complete=complete, swept_keys=keys, values=values, labels=labels,
                    points={k: np.asarray(v) for k, v in (stored if use_file else recomputed).items()},
                    points_source="file" if use_file else "recomputed", file_points=stored, trials=trials,
-                   drive=drive, resolved_config=resolved if isinstance(resolved, list) else [], warnings=warnings)
+                   drive=drive, resolved_config=resolved if isinstance(resolved, list) else [], warnings=warnings,
+                   status_names=status_names)
 
 
 def finite_or_none(value):

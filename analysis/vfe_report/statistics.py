@@ -12,7 +12,6 @@ from vfe_report.distributions import chi2_ppf, student_t_ppf
 
 # Status codes of `/trials/status` (docs/results.md); a solve is usable when it converged or hit max_iterations
 # (EstimatorSummary::IsSolutionUsable in estimator/nhc_estimator.h).
-STATUS_NAMES = ("converged", "max_iterations", "not_enough_motion", "diverged", "bad_input")
 USABLE_STATUSES = (0, 1)
 
 POINT_FIELDS_6 = ("n_used", "bias", "bias_ci95_low", "bias_ci95_high", "std_empirical", "rmse",
