@@ -26,10 +26,6 @@ struct Observability {
   std::vector<std::string> weak;          // e.g. "yaw: sigma 2.1 deg"
 };
 
-}  // namespace vfe
-
-namespace vfe {
-
 // Which lever-arm directions the drive excites (CONVENTIONS fact 3). H_expected is the data's
 // expected information about (e, l_B) (roll column zero, gyro noise's share removed); H_threshold
 // the information that excitation must exceed: excitation_sigmas times the statistical fluctuation
