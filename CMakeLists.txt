@@ -47,3 +47,18 @@ add_subdirectory(estimator)
 add_subdirectory(sim)
 add_subdirectory(experiments)
 add_subdirectory(analysis)
+
+# The doc-test: every command in README.md and docs/*.md runs as shown, and docs/experiments.md's key
+# table is `vfe sweep --list-keys` (scripts/doc_commands.py).
+if(VFE_BUILD_TESTS)
+  add_test(NAME doc_commands
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_commands.py commands $<TARGET_FILE:vfe>)
+  add_test(NAME doc_key_table
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_commands.py keys $<TARGET_FILE:vfe>)
+  set_tests_properties(doc_commands PROPERTIES TIMEOUT 900)
+endif()
+# No folder includes one above it; vfe estimate's and vfe import's libraries stay free of MuJoCo,
+# OpenMP and toml++ (scripts/check_layering.py).
+if(VFE_BUILD_TESTS)
+  add_test(NAME layering COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layering.py)
+endif()
