@@ -1,6 +1,5 @@
 // `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h)
 // and `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -8,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,6 +103,17 @@ void ParseShard(const std::string& text, int* k, int* n) {
   }
 }
 
+// Creates the directory a results file goes to (e.g. out/), so `-o out/x.h5` works in a fresh
+// clone.
+void CreateParentDirectory(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!parent.empty()) std::filesystem::create_directories(parent, error);
+  if (error)
+    throw UsageError(path + ": cannot create directory " + parent.string() + ": " +
+                     error.message());
+}
+
 struct SweepArgs {
   std::string experiment, output, shard;
   std::vector<std::string> sets;
@@ -132,7 +143,6 @@ void RunSweep(const SweepArgs& a) {
   ParseShard(a.shard, &options.shard_index, &options.shard_count);
   options.output_path = a.output;
   if (options.output_path.empty()) {
-    mkdir("out", 0755);
     options.output_path =
         "out/" + experiment.name +
         (options.shard_count > 1 ? "_shard" + std::to_string(options.shard_index) + "of" +
@@ -140,6 +150,7 @@ void RunSweep(const SweepArgs& a) {
                                  : "") +
         ".h5";
   }
+  CreateParentDirectory(options.output_path);
   options.threads = a.threads;
   options.resume = a.resume;
   options.cancel = &g_cancel;
@@ -197,7 +208,8 @@ void RunSweep(const SweepArgs& a) {
 void AddSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand(
-      "sweep", "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: docs/results.md)");
+      "sweep",
+      "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: docs/results.md)");
   sweep->add_option("experiment", args->experiment,
                     "experiment file, e.g. experiments/configs/default.toml");
   sweep->add_option("-o,--output", args->output, "results file (default out/<experiment name>.h5)");
@@ -228,6 +240,7 @@ void AddSweepCommand(CLI::App& app) {
   merge->add_option("shards", *merge_in, "shard files (vfe sweep --shard K/N)")->required();
   merge->callback([merge_out, merge_in] {
     experiments::MergeSummary s;
+    CreateParentDirectory(*merge_out);
     try {
       s = experiments::MergeResults(*merge_out, *merge_in);
     } catch (const std::invalid_argument& e) {
