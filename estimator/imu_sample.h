@@ -8,8 +8,8 @@ namespace vfe {
 
 struct ImuSample {
   double t = 0.0;  // time, s
-  Eigen::Vector3d v_B =
-      Eigen::Vector3d::Zero();  // v_WBo_B: velocity of the IMU point Bo in W, in B, m/s
+  // v_WBo_B: velocity of the IMU point Bo in W, in B, m/s
+  Eigen::Vector3d v_B = Eigen::Vector3d::Zero();
   Eigen::Vector3d w_B = Eigen::Vector3d::Zero();  // w_WB_B: angular rate of B in W, in B, rad/s
 };
 

@@ -9,8 +9,8 @@
 namespace vfe {
 namespace {
 
-constexpr double kTurningRateRms =
-    0.05;  // rad/s: enough yaw-rate content for the gyro axis to define V's z
+// rad/s: enough yaw-rate content for the gyro axis to define V's z
+constexpr double kTurningRateRms = 0.05;
 
 // The rotation about V's x axis that brings R_VB closest to the identity (largest trace), applied
 // on the left: trace(R1(a) R) = R00 + cos(a)(R11 + R22) + sin(a)(R21 - R12).

@@ -1,7 +1,7 @@
 # experiments/: one folder per concern, each one library (vfe::NAME) with its tests beside the code.
 # Layering (a folder includes only the folders before it, and estimator/ and sim/):
-#   io (HDF5 layer, IMU log formats, provenance)  <- import (real-log importers)  <- estimate (single-log tool)
-#   io  <- results (trial rows, statistics, results file, merge)  <- sweep (experiment config, Monte Carlo)
+#   io (HDF5 layer, IMU log formats)  <- estimate (single-log tool);  import (real-log importers)
+#   io  <- results (trial rows, statistics, results file)  <- sweep (experiment config, Monte Carlo, merge)
 #   cli (the `vfe` executable: commands only) uses them all.
 # vfe::io, vfe::import and vfe::estimate do not link MuJoCo, OpenMP or toml++ (layering_check below).
 find_package(HDF5 REQUIRED COMPONENTS C)

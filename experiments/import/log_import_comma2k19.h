@@ -22,10 +22,10 @@
 namespace vfe {
 
 struct Comma2k19ImportOptions {
-  std::string gyro =
-      "gyro";  // processed_log/IMU/<gyro>: "gyro" (bias-corrected) or "gyro_uncalibrated"
-  double max_gyro_gap_s =
-      0.05;  // pose times whose bracketing gyro samples are further apart are dropped
+  // processed_log/IMU/<gyro>: "gyro" (bias-corrected) or "gyro_uncalibrated"
+  std::string gyro = "gyro";
+  // pose times whose bracketing gyro samples are further apart are dropped
+  double max_gyro_gap_s = 0.05;
 };
 
 // Imports the segment in DIR. t is seconds from the first kept pose time. Throws std::runtime_error

@@ -10,12 +10,12 @@
 #include <fstream>
 #include <string>
 
-#include "experiments/io/imu_log_io.h"
 #include "experiments/import/log_import_comma2k19.h"
 #include "experiments/import/log_import_frames.h"
 #include "experiments/import/log_import_kitti.h"
 #include "experiments/import/log_import_novatel.h"
 #include "experiments/import/log_import_npy.h"
+#include "experiments/io/imu_log_io.h"
 #include "experiments/testing/source_tree.h"
 
 namespace vfe {

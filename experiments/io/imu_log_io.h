@@ -39,10 +39,10 @@ class ImuLogError : public std::runtime_error {
               const std::string& problem);
 
   const std::string& file() const { return file_; }
-  long line() const { return line_; }  // 1-based CSV line, or 0-based HDF5 sample index; -1 if none
-  int column() const {
-    return column_;
-  }  // 1-based column (CSV field, or HDF5 component + 1); 0 if none
+  // 1-based CSV line, or 0-based HDF5 sample index; -1 if none
+  long line() const { return line_; }
+  // 1-based column (CSV field, or HDF5 component + 1); 0 if none
+  int column() const { return column_; }
   const std::string& column_name() const { return column_name_; }
   const std::string& problem() const { return problem_; }
 
@@ -55,8 +55,8 @@ class ImuLogError : public std::runtime_error {
 };
 
 struct ImuLogReadOptions {
-  bool skip_bad_rows =
-      false;  // drop rows with bad values instead of failing; they are counted in the report
+  // drop rows with bad values instead of failing; they are counted in the report
+  bool skip_bad_rows = false;
   std::size_t max_skip_messages = 10;  // how many skipped-row messages the report keeps
 };
 
@@ -65,8 +65,8 @@ struct ImuLogReadReport {
   std::string format;            // "csv" or "hdf5"
   std::size_t rows_total = 0;    // data rows in the file
   std::size_t rows_skipped = 0;  // rows dropped under skip_bad_rows
-  std::vector<std::string>
-      skip_messages;  // the first max_skip_messages reasons, "FILE:LINE: column ...: ..."
+  // the first max_skip_messages reasons, "FILE:LINE: column ...: ..."
+  std::vector<std::string> skip_messages;
 };
 
 // Reads a CSV or HDF5 log, told apart by the HDF5 file signature. Throws ImuLogError on bad input.

@@ -1,2 +1,2 @@
-# vfe::results: the Monte Carlo trial rows, their statistics, the HDF5 results file and its merge.
+# vfe::results: the Monte Carlo trial rows, their statistics and the HDF5 results file.
 vfe_module(results vfe::io vfe::sim vfe::estimator)

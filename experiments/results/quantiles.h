@@ -1,6 +1,6 @@
 // Quantiles of the chi-square and Student t distributions, for the confidence intervals of the
-// Monte Carlo statistics (experiments/results/point_statistics.h). Computed by inverting the exact CDFs
-// (regularised incomplete gamma and beta functions), so they are accurate for any degrees of
+// Monte Carlo statistics (experiments/results/point_statistics.h). Computed by inverting the exact
+// CDFs (regularised incomplete gamma and beta functions), so they are accurate for any degrees of
 // freedom, small ones included, where the Wilson-Hilferty approximation is not.
 #pragma once
 

@@ -27,15 +27,15 @@ struct ResultsHeader {
   std::uint64_t master_seed = 0;
   std::int64_t trials_per_point = 0;
   std::int64_t n_points = 0;
-  double run_time_s =
-      0.0;  // wall time spent running trials into this file, summed over resumed runs
+  // wall time spent running trials into this file, summed over resumed runs
+  double run_time_s = 0.0;
   std::vector<std::string> swept_keys;
   // Per swept key: numeric values (float64 dataset) or, when the key is not numeric, text values
   // (string dataset).
   std::vector<std::vector<double>> swept_numbers;
   std::vector<std::vector<std::string>> swept_texts;
-  std::vector<std::string>
-      swept_units;                  // per swept key, as in the experiment file ("deg", "m/s", "")
+  // per swept key, as in the experiment file ("deg", "m/s", "")
+  std::vector<std::string> swept_units;
   std::vector<std::string> labels;  // one per point
 
   // Same experiment (config, seed and trial count): shards of it may be merged and a run of it

@@ -20,8 +20,8 @@ struct TrialRow {
   std::int8_t converged = 0;
   std::int64_t iterations = 0, samples_used = 0;
   Eigen::Matrix3d R_VB_true = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d R_VB_nominal =
-      Eigen::Matrix3d::Identity();  // NaN when the nominal mode is "none"
+  // NaN when the nominal mode is "none"
+  Eigen::Matrix3d R_VB_nominal = Eigen::Matrix3d::Identity();
   Eigen::Matrix3d R_VB_est = Eigen::Matrix3d::Identity();
   Eigen::Vector3d rpy_true = Eigen::Vector3d::Zero();  // rad, R_BV = euler312(roll, pitch, yaw)
   Eigen::Vector3d rpy_nominal = Eigen::Vector3d::Zero();
@@ -38,14 +38,14 @@ struct TrialRow {
   Matrix6d covariance = Matrix6d::Zero();   // reported covariance
   std::array<std::int8_t, 6> determined{};  // finite reported sigma (from the data or a prior)
   std::array<std::int8_t, 6> from_data{};   // determined by the data alone
-  double nees =
-      0.0;  // error^T P^-1 error over the determined parameters (NaN when the solve is unusable)
+  // error^T P^-1 error over the determined parameters (NaN when the solve is unusable)
+  double nees = 0.0;
   double nees_dof = 0.0;  // number of determined parameters in the NEES
   double condition_number = 0.0;
   Vector6d info_eigenvalues = Vector6d::Zero();  // expected information, ascending
   double residual_rms_mps = 0.0;
-  Vector6d initial_error =
-      Vector6d::Zero();  // nominal minus truth, as `error` (NaN for mode "none")
+  // nominal minus truth, as `error` (NaN for mode "none")
+  Vector6d initial_error = Vector6d::Zero();
   double speed_mean_mps = 0.0, yaw_rate_rms_radps = 0.0, pitch_rate_rms_radps = 0.0,
          roll_rate_rms_radps = 0.0, nhc_violation_rms_mps = 0.0;
 

@@ -2,11 +2,11 @@
 // sweep points.
 //
 // One field list (VisitFields in experiment_config.cc) drives the TOML reader, the resolved-config
-// JSON written to the results file, and the key reference (`vfe sweep --list-keys`, docs/experiments.md),
-// so they cannot drift. Inside the structs every quantity is SI (rad, m, s); the file's angle keys
-// end in `_deg` and are converted at the edge. A `[sweep]` table maps dotted keys to lists; the
-// experiment is the Cartesian product of the lists (first key slowest), one sweep point per
-// combination.
+// JSON written to the results file, and the key reference (`vfe sweep --list-keys`,
+// docs/experiments.md), so they cannot drift. Inside the structs every quantity is SI (rad, m, s);
+// the file's angle keys end in `_deg` and are converted at the edge. A `[sweep]` table maps dotted
+// keys to lists; the experiment is the Cartesian product of the lists (first key slowest), one
+// sweep point per combination.
 #pragma once
 
 #include <cstdint>
@@ -114,7 +114,8 @@ Experiment LoadExperiment(const std::string& path, const std::vector<std::string
 // Empty for an unknown key.
 std::string ExperimentKeyUnit(const std::string& key);
 
-// Markdown table of every key: key, type, unit, default, meaning (the reference in docs/experiments.md).
+// Markdown table of every key: key, type, unit, default, meaning (the reference in
+// docs/experiments.md).
 std::string DescribeExperimentKeys();
 
 }  // namespace vfe::experiments

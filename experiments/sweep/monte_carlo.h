@@ -21,8 +21,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/sweep/experiment_config.h"
 #include "experiments/results/results_file.h"
+#include "experiments/sweep/experiment_config.h"
 #include "sim/drive.h"
 #include "sim/imu_model.h"
 
@@ -38,16 +38,16 @@ struct RunProgress {
 struct RunOptions {
   std::string output_path;
   int threads = 0;  // 0: the OpenMP default (OMP_NUM_THREADS or the core count)
-  int shard_index =
-      1;  // this process runs shard K of N (1-based): drive groups with index % N == K - 1
+  // this process runs shard K of N (1-based): drive groups with index % N == K - 1
+  int shard_index = 1;
   int shard_count = 1;
-  bool resume =
-      false;  // continue the file at output_path: skip its trials (it must be the same experiment)
-  std::int64_t max_new_trials =
-      -1;  // stop after this many new trials (>= 0), as if interrupted (tests)
+  // continue the file at output_path: skip its trials (it must be the same experiment)
+  bool resume = false;
+  // stop after this many new trials (>= 0), as if interrupted (tests)
+  std::int64_t max_new_trials = -1;
   const std::atomic<bool>* cancel = nullptr;  // when it becomes true no new trial starts
-  std::function<void(const RunProgress&)>
-      progress;                   // called after each written batch, one call at a time
+  // called after each written batch, one call at a time
+  std::function<void(const RunProgress&)> progress;
   int batch_rows = 64;            // rows per write at most...
   double flush_interval_s = 2.0;  // ... or this long after the previous write
 };
@@ -62,8 +62,8 @@ struct RunSummary {
   int threads = 1;
   std::int64_t drives_simulated = 0;
   double wall_s = 0.0, cpu_s = 0.0;  // of this run (process CPU time)
-  double drive_s = 0.0, imu_s = 0.0,
-         solve_s = 0.0;  // summed over threads: simulating, making IMU logs, solving
+  // summed over threads: simulating, making IMU logs, solving
+  double drive_s = 0.0, imu_s = 0.0, solve_s = 0.0;
 };
 
 // --resume on a file that holds another experiment (resolved config, seed, trial count or shard
