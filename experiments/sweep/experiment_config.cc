@@ -57,6 +57,17 @@ constexpr Range kNonNegative{0.0, kInf, false, true};
 constexpr Range kAtLeastOne{1.0, kInf, false, true};
 constexpr Range kAngleDeg{-360.0, 360.0, false, false};
 
+// An enum field, read and written as one of its names (names[i] is the enum value i).
+template <typename Archive, typename Enum, std::size_t N>
+void EnumChoice(Archive& a, const char* name, Enum& value, const std::array<const char*, N>& names,
+                const char* doc) {
+  std::string text = names[static_cast<std::size_t>(value)];
+  a.Choice(name, text, std::vector<const char*>(names.begin(), names.end()), doc);
+  const auto* found =
+      std::find_if(names.begin(), names.end(), [&](const char* n) { return text == n; });
+  value = static_cast<Enum>(found - names.begin());
+}
+
 // THE field list: every key of a sweep point, its unit, allowed range and meaning. Readers and
 // writers implement Table, Number, Integer, Boolean, Choice and Dist.
 template <typename Archive>
@@ -149,11 +160,11 @@ void VisitFields(Archive& a, PointConfig& c) {
   a.Table("nominal", "the nominal mounting given to the estimator (also the centre of its priors)",
           [&] {
             NominalConfig& n = c.nominal;
-            a.Choice("mode", n.mode, {"truth_plus_error", "truth_mean", "none"},
-                     "truth_plus_error: R_VB_nominal = euler312(e) R_VB_true, l_B_nominal = "
-                     "l_B_true + error; truth_mean: "
-                     "the mounting distributions' means; none: the estimator initialises itself "
-                     "(l_B from 0)");
+            EnumChoice(a, "mode", n.mode, kNominalModeNames,
+                       "truth_plus_error: R_VB_nominal = euler312(e) R_VB_true, l_B_nominal = "
+                       "l_B_true + error; truth_mean: "
+                       "the mounting distributions' means; none: the estimator initialises itself "
+                       "(l_B from 0)");
             a.Dist("roll_error_deg", n.roll_error, kDeg, kAngleDeg,
                    "nominal error e1 about V's x axis");
             a.Dist("pitch_error_deg", n.pitch_error, kDeg, kAngleDeg,
@@ -304,7 +315,7 @@ class TomlReader {
     value = v->get();
   }
 
-  void Choice(const char* name, std::string& value, std::initializer_list<const char*> choices,
+  void Choice(const char* name, std::string& value, const std::vector<const char*>& choices,
               const char*) {
     const std::string key = Key(name);
     const Found f = Lookup(key);
@@ -485,8 +496,7 @@ class JsonWriter {
     (*stack_.back())[name] = value;
   }
   void Boolean(const char* name, bool& value, const char*) { (*stack_.back())[name] = value; }
-  void Choice(const char* name, std::string& value, std::initializer_list<const char*>,
-              const char*) {
+  void Choice(const char* name, std::string& value, const std::vector<const char*>&, const char*) {
     (*stack_.back())[name] = value;
   }
   void Dist(const char* name, Distribution& d, Unit unit, Range, const char*) {
@@ -539,7 +549,7 @@ class DocWriter {
   void Boolean(const char* name, bool& value, const char* doc) {
     Row(Key(name), "boolean", "", value ? "true" : "false", doc);
   }
-  void Choice(const char* name, std::string& value, std::initializer_list<const char*> choices,
+  void Choice(const char* name, std::string& value, const std::vector<const char*>& choices,
               const char* doc) {
     std::string list;
     for (const char* c : choices) list += std::string(list.empty() ? "" : ", ") + "`" + c + "`";
@@ -580,7 +590,7 @@ class UnitFinder {
   }
   void Integer(const char* name, int&, int, int, const char*) { Match(name, "1", false); }
   void Boolean(const char* name, bool&, const char*) { Match(name, "", false); }
-  void Choice(const char* name, std::string&, std::initializer_list<const char*>, const char*) {
+  void Choice(const char* name, std::string&, const std::vector<const char*>&, const char*) {
     Match(name, "", false);
   }
   void Dist(const char* name, Distribution&, Unit unit, Range, const char*) {

@@ -9,6 +9,7 @@
 // sweep point per combination.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -42,8 +43,13 @@ struct MountingConfig {
 //   "truth_mean":       the mean of the mounting distributions (the errors are ignored);
 //   "none":             no nominal rotation: the estimator initialises itself from the data, l_B
 //   from 0.
+enum class NominalMode { kTruthPlusError, kTruthMean, kNone };
+// The names of NominalMode in the experiment file (key nominal.mode), in enum order.
+inline constexpr std::array<const char*, 3> kNominalModeNames = {"truth_plus_error", "truth_mean",
+                                                                 "none"};
+
 struct NominalConfig {
-  std::string mode = "truth_plus_error";
+  NominalMode mode = NominalMode::kTruthPlusError;
   // Default: roll error ~ N(0, 1 deg), the same as the default roll prior, so that the prior is
   // honest.
   Distribution roll_error = Distribution::Normal(0.0, 0.0174532925199432957);

@@ -169,9 +169,9 @@ std::optional<sim::Mounting> DrawNominal(const PointConfig& c, const sim::Mounti
                                          std::uint64_t master_seed, std::uint64_t point,
                                          std::uint64_t trial) {
   const NominalConfig& n = c.nominal;
-  if (n.mode == "none") return std::nullopt;
+  if (n.mode == NominalMode::kNone) return std::nullopt;
   sim::Mounting nominal;
-  if (n.mode == "truth_mean") {
+  if (n.mode == NominalMode::kTruthMean) {
     const MountingConfig& m = c.mounting;
     nominal.R_VB =
         R_VB_FromMountingRpy(Eigen::Vector3d(m.roll.Mean(), m.pitch.Mean(), m.yaw.Mean()));

@@ -172,13 +172,13 @@ TEST(MonteCarloTest, NominalModesAndMountingDraws) {
   EXPECT_GE(truth.l_B.y(), 1.0);
   EXPECT_EQ(DrawTrueMounting(c.mounting, 1, 0, 0).l_B, truth.l_B);
   EXPECT_NE(DrawTrueMounting(c.mounting, 1, 0, 1).l_B, truth.l_B);
-  c.nominal.mode = "truth_mean";
+  c.nominal.mode = NominalMode::kTruthMean;
   const auto mean = DrawNominal(c, truth, 1, 0, 0);
   ASSERT_TRUE(mean.has_value());
   EXPECT_DOUBLE_EQ(mean->l_B.y(), 2.0);
-  c.nominal.mode = "none";
+  c.nominal.mode = NominalMode::kNone;
   EXPECT_FALSE(DrawNominal(c, truth, 1, 0, 0).has_value());
-  c.nominal.mode = "truth_plus_error";
+  c.nominal.mode = NominalMode::kTruthPlusError;
   c.nominal.roll_error = Distribution::Fixed(0.0);
   c.nominal.yaw_error = Distribution::Fixed(0.1);
   const auto plus = DrawNominal(c, truth, 1, 0, 0);
