@@ -786,6 +786,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source,
     }
     SweepPoint point;
     point.label = axis_nodes.empty() ? "base" : label;
+    point.axis_index = index;
     TomlReader reader(root, &point_overrides);
     VisitFields(reader, point.config);
     if (p == 0) {

@@ -88,8 +88,10 @@ struct SweepAxis {
 
 struct SweepPoint {
   PointConfig config;
-  std::string
-      label;  // e.g. "drive.manoeuvre.name=circle, drive.duration_s=60"; "base" without a sweep
+  // e.g. "drive.manoeuvre.name=circle, drive.duration_s=60"; "base" without a sweep
+  std::string label;
+  // Per sweep axis, the index of this point's value in the axis (the one decoding of the grid).
+  std::vector<std::size_t> axis_index;
   nlohmann::json resolved;  // the point's full config, keys and units as in the file (inf as "inf")
 };
 

@@ -205,27 +205,19 @@ ResultsHeader MakeResultsHeader(const Experiment& e, int shard_index, int shard_
   h.master_seed = e.seed;
   h.trials_per_point = e.trials;
   h.n_points = static_cast<std::int64_t>(e.points.size());
-  for (const SweepAxis& a : e.axes) {
+  // Per point values of each axis, from the points' axis indices (ParseExperiment's grid).
+  for (std::size_t k = 0; k < e.axes.size(); ++k) {
+    const SweepAxis& a = e.axes[k];
     h.swept_keys.push_back(a.key);
     h.swept_units.push_back(ExperimentKeyUnit(a.key));
-    h.swept_numbers.push_back(a.numeric ? a.numbers : std::vector<double>{});
-    h.swept_texts.push_back(a.numeric ? std::vector<std::string>{} : a.texts);
-  }
-  // Per point values of each axis (first axis slowest), as in ParseExperiment.
-  const std::size_t P = e.points.size();
-  for (std::size_t k = 0; k < e.axes.size(); ++k) {
-    std::size_t inner = 1;
-    for (std::size_t j = k + 1; j < e.axes.size(); ++j) inner *= e.axes[j].texts.size();
-    const std::size_t n = e.axes[k].texts.size();
     std::vector<double> numbers;
     std::vector<std::string> texts;
-    for (std::size_t p = 0; p < P; ++p) {
-      const std::size_t i = (p / inner) % n;
-      if (e.axes[k].numeric) numbers.push_back(e.axes[k].numbers[i]);
-      texts.push_back(e.axes[k].texts[i]);
+    for (const SweepPoint& p : e.points) {
+      if (a.numeric) numbers.push_back(a.numbers[p.axis_index[k]]);
+      texts.push_back(a.texts[p.axis_index[k]]);
     }
-    h.swept_numbers[k] = e.axes[k].numeric ? numbers : std::vector<double>{};
-    h.swept_texts[k] = e.axes[k].numeric ? std::vector<std::string>{} : texts;
+    h.swept_numbers.push_back(a.numeric ? numbers : std::vector<double>{});
+    h.swept_texts.push_back(a.numeric ? std::vector<std::string>{} : texts);
   }
   for (const SweepPoint& p : e.points) h.labels.push_back(p.label);
   return h;
