@@ -13,6 +13,8 @@
 #include <stdexcept>
 
 #include "estimator/rotation.h"
+#include "experiments/shard_coverage.h"
+#include "experiments/virtual_index.h"
 #include "sim/drive_simulator.h"
 #include "sim/random_stream.h"
 
@@ -388,15 +390,27 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
 }
 
 MergeSummary MergeResults(const std::string& output_path,
-                          const std::vector<std::string>& shard_paths) {
+                          const std::vector<std::string>& shard_paths,
+                          const MergeOptions& options) {
   if (shard_paths.empty()) throw std::invalid_argument("merge: no shard files");
   std::optional<ResultsHeader> header;
   std::optional<DriveExample> example;
   std::map<std::pair<std::int64_t, std::int64_t>, TrialRow> rows;
+  std::map<int, std::string>
+      shard_files;  // K -> file, when every input is a shard of one K/N split
+  std::set<int> shard_counts;
+  std::vector<VirtualSource> sources;
+  bool duplicates = false;
   for (const std::string& path : shard_paths) {
     if (path == output_path)
       throw std::invalid_argument("merge: the output " + path + " is also an input");
     ResultsContents c = ReadResults(path);
+    int k = 1, n = 1;
+    if (std::sscanf(c.header.shard.c_str(), "%d/%d", &k, &n) == 2) {
+      shard_counts.insert(n);
+      shard_files.emplace(k, path);
+    }
+    sources.push_back({path, static_cast<std::int64_t>(c.rows.size())});
     if (!header) {
       header = c.header;
     } else {
@@ -418,21 +432,42 @@ MergeSummary MergeResults(const std::string& output_path,
                                    ", trial " + std::to_string(key.second) +
                                    ") differs from another shard's");
         }
+        duplicates = true;
         continue;
       }
       rows.emplace(key, std::move(r));
     }
+  }
+  MergeSummary summary;
+  summary.trials = static_cast<std::int64_t>(rows.size());
+  summary.trials_total = header->trials_per_point * header->n_points;
+  summary.complete = summary.trials == summary.trials_total;
+  if (!summary.complete && !options.allow_incomplete) {
+    const int n = shard_counts.size() == 1 ? *shard_counts.begin() : 1;
+    std::set<std::pair<std::int64_t, std::int64_t>> present;
+    for (const auto& entry : rows) present.insert(entry.first);
+    const std::vector<ShardGap> gaps =
+        FindShardGaps(*header, n, present, n > 1 ? shard_files : std::map<int, std::string>{});
+    throw IncompleteMergeError(
+        "merge: the inputs hold " + std::to_string(summary.trials) + " of " +
+        std::to_string(summary.trials_total) + " trials; missing:\n" + DescribeShardGaps(gaps, n) +
+        "rerun each (vfe sweep ... --shard K/N --resume into its file) and merge again, or "
+        "pass --allow-incomplete to write a partial file");
   }
   header->shard = "1/1";
   header->created_utc = UtcNow();
   std::vector<TrialRow> all;
   all.reserve(rows.size());
   for (auto& [key, r] : rows) all.push_back(std::move(r));
-  MergeSummary summary;
-  summary.trials = static_cast<std::int64_t>(all.size());
-  summary.trials_total = header->trials_per_point * header->n_points;
-  summary.complete = summary.trials == summary.trials_total;
-  WriteResultsFile(output_path, *header, std::move(all), example, summary.complete);
+  if (options.virtual_index) {
+    if (duplicates)
+      throw std::invalid_argument(
+          "merge --virtual: the inputs hold some trials twice; a virtual index maps every row of "
+          "every input, so give each shard once");
+    WriteVirtualResultsFile(output_path, *header, sources, all, example, summary.complete);
+  } else {
+    WriteResultsFile(output_path, *header, std::move(all), example, summary.complete);
+  }
   return summary;
 }
 

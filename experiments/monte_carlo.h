@@ -79,13 +79,25 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
 
 // Merges shard files of one experiment into `output_path` (sorted; complete when every trial is
 // present). Throws std::runtime_error when the shards come from different experiments or disagree
-// on a trial.
+// on a trial, IncompleteMergeError when trials are missing (unless allow_incomplete).
+struct MergeOptions {
+  bool allow_incomplete = false;  // write a partial merge (`complete` = 0) instead of refusing it
+  // Write /trials as HDF5 virtual datasets that map the shard files' rows (in shard order) instead
+  // of copying them (experiments/virtual_index.h); /points is computed as for a copy.
+  bool virtual_index = false;
+};
 struct MergeSummary {
   std::int64_t trials = 0, trials_total = 0;
   bool complete = false;
 };
+// The shards do not hold every trial; what() lists the missing shards
+// (experiments/shard_coverage.h).
+struct IncompleteMergeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 MergeSummary MergeResults(const std::string& output_path,
-                          const std::vector<std::string>& shard_paths);
+                          const std::vector<std::string>& shard_paths,
+                          const MergeOptions& options = {});
 
 // The pieces of one trial, for tests and tools: the true mounting and the nominal of (point,
 // trial).

@@ -222,20 +222,30 @@ void AddSweepCommand(CLI::App& app) {
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();
+  auto merge_options = std::make_shared<experiments::MergeOptions>();
   CLI::App* merge =
       app.add_subcommand("merge", "Merge the shard files of one experiment into one results file");
   merge->add_option("output", *merge_out, "merged results file")->required();
   merge->add_option("shards", *merge_in, "shard files (vfe sweep --shard K/N)")->required();
-  merge->callback([merge_out, merge_in] {
+  merge->add_flag("--allow-incomplete", merge_options->allow_incomplete,
+                  "write a partial file when trials are missing (default: refuse, naming the "
+                  "missing shards)");
+  merge->add_flag("--virtual", merge_options->virtual_index,
+                  "write /trials as HDF5 virtual datasets over the shard files (no copy; the "
+                  "shards must stay in place; docs/cluster.md)");
+  merge->callback([merge_out, merge_in, merge_options] {
     experiments::MergeSummary s;
     try {
-      s = experiments::MergeResults(*merge_out, *merge_in);
+      s = experiments::MergeResults(*merge_out, *merge_in, *merge_options);
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
+    } catch (const experiments::IncompleteMergeError& e) {
+      throw UsageError(e.what());
     }
-    std::printf("Results: %s (%lld of %lld trials%s)\n", merge_out->c_str(),
+    std::printf("Results: %s (%lld of %lld trials%s%s)\n", merge_out->c_str(),
                 static_cast<long long>(s.trials), static_cast<long long>(s.trials_total),
-                s.complete ? "" : "; incomplete: shards missing");
+                s.complete ? "" : "; incomplete: shards missing",
+                merge_options->virtual_index ? "; virtual /trials over the shard files" : "");
   });
 }
 
