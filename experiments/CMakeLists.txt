@@ -26,3 +26,10 @@ foreach(test_source ${vfe_experiments_tests})
   get_filename_component(test_name ${test_source} NAME_WE)
   vfe_test(${test_name} vfe::experiments)
 endforeach()
+
+# The real-Slurm test of `vfe slurm`: starts its own single-node Slurm (munged, slurmctld, slurmd
+# from Debian's slurm-wlm and munge, scripts/setup.sh) as root; every wait inside is bounded.
+if(VFE_BUILD_TESTS)
+  add_test(NAME slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:vfe>)
+  set_tests_properties(slurm_test PROPERTIES TIMEOUT 900)
+endif()

@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libmujoco-dev libqhull-dev libhdf5-dev hdf5-tools libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev libceres-dev libomp-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
+  slurm-wlm munge  # the real-Slurm test (experiments/slurm_test.sh)
 )
 if [ "${VFE_WITH_BROWSER:-0}" = 1 ]; then packages+=(chromium); fi
 missing=()
