@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "experiments/point_statistics.h"
@@ -109,6 +110,14 @@ void MakeVirtual(hid_t trials, const std::string& name, const std::vector<Virtua
   dims[0] = total;
   Id space(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose, "virtual space");
   Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "dcpl");
+  // What HDF5 returns for rows whose shard file is gone: NaN, or -1 for the integer columns
+  // (point_index = -1 marks such a row), never a plausible 0.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const long long minus_one = -1;
+  const bool is_float = H5Tget_class(type) == H5T_FLOAT;
+  Check(H5Pset_fill_value(dcpl, is_float ? H5T_NATIVE_DOUBLE : H5T_NATIVE_LLONG,
+                          is_float ? static_cast<const void*>(&nan) : &minus_one),
+        "fill value of " + name);
   const std::string source_dataset = "/trials/" + name;
   hsize_t offset = 0;
   for (std::size_t i = 0; i < sources.size(); ++i) {

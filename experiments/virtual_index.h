@@ -8,7 +8,8 @@
 // not sorted over the whole experiment as a copying merge writes them. Root attributes, /points
 // (computed from all rows) and /drives/example are ordinary datasets. Sources inside the output's
 // directory are named relative to it (HDF5 looks them up beside the virtual file, so the directory
-// can be moved whole); others by their absolute path.
+// can be moved whole); others by their absolute path. A row whose shard file cannot be found reads
+// as NaN, and -1 in the integer columns (point_index = -1).
 #pragma once
 
 #include <cstdint>
