@@ -6,9 +6,11 @@
 # and sockets in a temporary directory and free non-default ports on 127.0.0.1. Then
 #   case 1: `vfe slurm EXP --shards 4 --submit`; the merge job's file equals a one-machine
 #           `vfe sweep EXP` bit for bit (every /trials and /points dataset);
-#   case 2: the same with one array task cancelled while it runs (scancel JOB_1): the merge job
-#           never runs, `vfe merge` refuses naming shard 2/4, rerunning the task (sbatch --array=1,
-#           which resumes its partial file) and the merge gives the same file again.
+#   case 2: the same with one array task cancelled while it runs (scancel JOB_1) and another
+#           requeued while it runs (scontrol requeue JOB_2, as a pre-emption would; Slurm restarts
+#           it and the script resumes its shard file): the merge job never runs, `vfe merge` refuses
+#           naming shard 2/4, rerunning the task (sbatch --array=1, which resumes its partial file)
+#           and the merge give the same file again.
 # Every wait is bounded (a hung Slurm fails the test, it does not hang CI); every daemon and job it
 # started is stopped and the directory removed on exit, also on failure.
 set -euo pipefail
@@ -216,7 +218,23 @@ wait_until 60 "array task ${array}_1 to end" job_done "${array}_1"
 state=$(job_field "${array}_1" JobState)
 [ "$state" = CANCELLED ] ||
   fail "task ${array}_1 ended $state before scancel reached it: make its shard longer"
+# Task 2 is requeued while it runs (as a pre-emption or node failure would): Slurm restarts the
+# script, which resumes the shard file.
+task2_running() { [ "$(job_field "${array}_2" JobState)" = RUNNING ]; }
+wait_until 120 "array task ${array}_2 to run" task2_running
+sleep 0.7
+timeout 10 scontrol requeue "${array}_2" || fail "scontrol requeue ${array}_2 failed"
+# Slurm holds a requeued job back for a while (BeginTime about two minutes on): release it now.
+task2_pending() { [ "$(job_field "${array}_2" JobState)" = PENDING ]; }
+wait_until 60 "array task ${array}_2 to be pending again" task2_pending
+log "case 2: requeued task 2 is eligible from $(job_field "${array}_2" EligibleTime), released now"
+timeout 10 scontrol update JobId="${array}_2" StartTime=now
 for index in 0 2 3; do require_completed "${array}_$index" 300 "array task $index"; done
+[ "$(job_field "${array}_2" Restarts)" = 1 ] || fail "task ${array}_2 was not requeued"
+grep -q "(restart 1)" "$tmp/case2/merged_slurm/logs/shard_2.out" ||
+  fail "the requeued task 2 did not run again"
+log "case 2: task 2 requeued while running and rerun by Slurm ($(grep -c 'vfe slurm:' \
+  "$tmp/case2/merged_slurm/logs/shard_2.out") starts in its log)"
 merge_blocked() {
   [ "$(job_field "$merge" Reason)" = DependencyNeverSatisfied ] ||
     [ "$(job_field "$merge" JobState)" = CANCELLED ]

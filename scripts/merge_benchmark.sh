@@ -26,11 +26,12 @@ for k in $(seq 64); do
 done
 rm -f "$dir/merged.h5" "$dir/virtual.h5"
 echo "merge_benchmark: $(du -sh "$dir/shards" | cut -f1) of shards; $(nproc) cores; $(date -u +%FT%TZ)"
+# Wall time is what a user waits; CPU time (user + sys) is what the merge itself costs, less
+# sensitive to other load on a shared machine.
+TIMEFORMAT="%R s wall, %U s user + %S s sys"
 for mode in copy virtual; do
   out="$dir/merged.h5" extra=()
   [ $mode = virtual ] && out="$dir/virtual.h5" extra=(--virtual)
-  start=$(date +%s.%N)
-  "$vfe" merge "$out" "$dir"/shards/shard_*_of_0064.h5 "${extra[@]}"
-  end=$(date +%s.%N)
-  echo "merge_benchmark: $mode: $(echo "$end - $start" | bc) s wall, output $(du -h "$out" | cut -f1)"
+  figures=$({ time "$vfe" merge "$out" "$dir"/shards/shard_*_of_0064.h5 "${extra[@]}" >/dev/null; } 2>&1)
+  echo "merge_benchmark: $mode: $figures; output $(du -h "$out" | cut -f1)"
 done
