@@ -423,6 +423,11 @@ MergeSummary MergeResults(const std::string& output_path,
     }
     if (!example && c.example) example = std::move(c.example);
     for (TrialRow& r : c.rows) {
+      if (r.point_index < 0) {  // the fill value of a virtual index's row (virtual_index.h)
+        throw std::runtime_error(path +
+                                 ": a row with point_index -1: a virtual index one of whose shard "
+                                 "files is missing (h5dump -p -H -d /trials/error lists them)");
+      }
       const auto key = std::make_pair(r.point_index, r.trial_index);
       if (rows.count(key)) {
         // A trial present twice must be the same result (same key, same streams): error otherwise.

@@ -104,8 +104,17 @@ void RunSlurm(const SlurmArgs& a) {
     throw UsageError(std::string("slurm: ") + e.what());
   }
   experiments::WriteSlurmScripts(scripts);
-  std::printf("vfe slurm: %s: %lld trials in %d shards\n", experiment.name.c_str(),
-              static_cast<long long>(experiment.TotalTrials()), a.shards);
+  std::int64_t groups = 0;  // shards split drive groups (experiments/monte_carlo.h)
+  for (const experiments::SweepPoint& p : experiment.points) {
+    groups += (experiment.trials + p.config.trials_per_drive - 1) / p.config.trials_per_drive;
+  }
+  std::printf("vfe slurm: %s: %lld trials (%lld drive groups) in %d shards\n",
+              experiment.name.c_str(), static_cast<long long>(experiment.TotalTrials()),
+              static_cast<long long>(groups), a.shards);
+  if (a.shards > groups) {
+    std::printf("  note: shards %lld to %d get no drive group: their files stay empty\n",
+                static_cast<long long>(groups) + 1, a.shards);
+  }
   std::printf("  %s\n  %s\n  %s\n", scripts.array_path.c_str(), scripts.merge_path.c_str(),
               scripts.submit_path.c_str());
   if (a.submit) {
