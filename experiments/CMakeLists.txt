@@ -31,5 +31,5 @@ endforeach()
 # from Debian's slurm-wlm and munge, scripts/setup.sh) as root; every wait inside is bounded.
 if(VFE_BUILD_TESTS)
   add_test(NAME slurm_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:vfe>)
-  set_tests_properties(slurm_test PROPERTIES TIMEOUT 900)
+  set_tests_properties(slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()

@@ -26,7 +26,10 @@ fail() {
 }
 log() { echo "slurm_test: $*"; }
 
-[ "$(id -u)" = 0 ] || fail "needs root (slurmd runs jobs as root here); run as root as CI does"
+if [ "$(id -u)" != 0 ]; then
+  echo "slurm_test: SKIPPED: needs root (slurmd runs the jobs as root here); CI runs as root"
+  exit 77  # ctest's SKIP_RETURN_CODE: shown as skipped, never as passed
+fi
 for tool in munged slurmctld slurmd sbatch squeue scontrol scancel sinfo; do
   command -v "$tool" >/dev/null ||
     fail "$tool not found: install Debian's slurm-wlm and munge (bash scripts/setup.sh)"

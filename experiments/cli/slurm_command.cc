@@ -1,6 +1,7 @@
 // `vfe slurm EXPERIMENT.toml --shards N -o OUT.h5 [--submit]`: writes the job-array and merge
 // scripts of experiments/slurm_script.h and, with --submit, submits them (docs/cluster.md).
 #include <limits.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -91,6 +92,7 @@ void RunSlurm(const SlurmArgs& a) {
   o.experiment_path = RealPath(a.experiment, "experiment");
   o.experiment_name = experiment.name;
   o.sweep_arguments = forwarded;
+  if (a.output.empty()) mkdir("out", 0755);  // the default, as vfe sweep's
   o.output_path = AbsoluteOutput(a.output.empty() ? "out/" + experiment.name + ".h5" : a.output);
   o.shards = a.shards;
   o.partition = a.partition;
