@@ -46,9 +46,9 @@ cleanup() {
   set +e
   if [ -f "$tmp/slurm.conf" ]; then
     timeout 10 scancel --full --quiet --user=root --partition=vfetest 2>/dev/null
-    for _ in $(seq 50); do
-      [ -z "$(timeout 5 squeue -h -p vfetest 2>/dev/null)" ] && break
-      sleep 0.2
+    local end=$((SECONDS + 15))
+    while [ $SECONDS -lt $end ] && [ -n "$(timeout 3 squeue -h -p vfetest 2>/dev/null)" ]; do
+      sleep 0.3
     done
   fi
   local marked=()
