@@ -396,8 +396,8 @@ MergeSummary MergeResults(const std::string& output_path,
   std::optional<ResultsHeader> header;
   std::optional<DriveExample> example;
   std::map<std::pair<std::int64_t, std::int64_t>, TrialRow> rows;
-  std::map<int, std::string>
-      shard_files;  // K -> file, when every input is a shard of one K/N split
+  // K -> file and the N of every input's shard attribute "K/N", to name what is missing.
+  std::map<int, std::string> shard_files;
   std::set<int> shard_counts;
   std::vector<VirtualSource> sources;
   bool duplicates = false;
@@ -448,14 +448,18 @@ MergeSummary MergeResults(const std::string& output_path,
   summary.trials_total = header->trials_per_point * header->n_points;
   summary.complete = summary.trials == summary.trials_total;
   if (!summary.complete && !options.allow_incomplete) {
-    const int n = shard_counts.size() == 1 ? *shard_counts.begin() : 1;
-    std::set<std::pair<std::int64_t, std::int64_t>> present;
-    for (const auto& entry : rows) present.insert(entry.first);
-    const std::vector<ShardGap> gaps =
-        FindShardGaps(*header, n, present, n > 1 ? shard_files : std::map<int, std::string>{});
+    std::string missing;
+    if (shard_counts.size() == 1 && *shard_counts.begin() > 1) {
+      const int n = *shard_counts.begin();
+      std::set<std::pair<std::int64_t, std::int64_t>> present;
+      for (const auto& entry : rows) present.insert(entry.first);
+      missing = DescribeShardGaps(FindShardGaps(*header, n, present, shard_files), n);
+    } else {
+      missing = "  (the inputs are not the shards of one K/N split: no shard to name)\n";
+    }
     throw IncompleteMergeError(
         "merge: the inputs hold " + std::to_string(summary.trials) + " of " +
-        std::to_string(summary.trials_total) + " trials; missing:\n" + DescribeShardGaps(gaps, n) +
+        std::to_string(summary.trials_total) + " trials; missing:\n" + missing +
         "rerun each (vfe sweep ... --shard K/N --resume into its file) and merge again, or "
         "pass --allow-incomplete to write a partial file");
   }
