@@ -17,15 +17,47 @@
     <numeric name="vfe_max_brake_torque_nm" data="7500"/>
     <numeric name="vfe_brake_front_fraction" data="0.65"/>
     <numeric name="vfe_mass_kg" data="2100"/>
+    <!-- Tyre (sim/pacejka_tyre.h, sources in models/README.md) -->
+    <numeric name="vfe_tyre_nominal_load_n" data="5000"/>
+    <numeric name="vfe_tyre_pky1" data="21.0"/>
+    <numeric name="vfe_tyre_pky2" data="2.0"/>
+    <numeric name="vfe_tyre_pcy1" data="1.3"/>
+    <numeric name="vfe_tyre_pdy1" data="1.0"/>
+    <numeric name="vfe_tyre_pdy2" data="-0.1"/>
+    <numeric name="vfe_tyre_pey1" data="-0.8"/>
+    <numeric name="vfe_tyre_pkx1" data="20.0"/>
+    <numeric name="vfe_tyre_pcx1" data="1.65"/>
+    <numeric name="vfe_tyre_pdx1" data="1.05"/>
+    <numeric name="vfe_tyre_pdx2" data="-0.08"/>
+    <numeric name="vfe_tyre_pex1" data="0.0"/>
+    <numeric name="vfe_tyre_rbx1" data="12.35"/>
+    <numeric name="vfe_tyre_rbx2" data="10.77"/>
+    <numeric name="vfe_tyre_rby1" data="10.62"/>
+    <numeric name="vfe_tyre_rby2" data="7.82"/>
+    <numeric name="vfe_tyre_trail0_m" data="0.035"/>
+    <numeric name="vfe_tyre_trail_b" data="10.0"/>
+    <numeric name="vfe_tyre_relaxation_length_x_m" data="0.3"/>
+    <numeric name="vfe_tyre_relaxation_length_y_m" data="0.45"/>
+    <numeric name="vfe_tyre_low_speed_damping_x_nspm" data="1500"/>
+    <numeric name="vfe_tyre_low_speed_damping_y_nspm" data="6000"/>
+    <numeric name="vfe_tyre_low_speed_blend_mps" data="2.0"/>
+    <numeric name="vfe_tyre_unloaded_radius_m" data="0.36"/>
+    <numeric name="vfe_tyre_vertical_stiffness_npm" data="331000"/>
+    <numeric name="vfe_tyre_vertical_damping_nspm" data="400"/>
+    <!-- Suspension kinematics (sim/suspension_geometry.h) -->
+    <numeric name="vfe_roll_centre_height_front_m" data="0.1"/>
+    <numeric name="vfe_roll_centre_height_rear_m" data="0.2"/>
+    <numeric name="vfe_anti_dive_front" data="0.2"/>
+    <numeric name="vfe_anti_squat_rear" data="0.3"/>
+    <numeric name="vfe_cg_height_m" data="0.72"/>
   </custom>
   <default>
     <default class="suv">
       <geom contype="0" conaffinity="0" group="2" rgba="0.2 0.35 0.7 1"/>
       <default class="suv_tyre">
-        <!-- One sphere contact per tyre (cylinders give two edge contacts and resist steering).
-             Wheel geoms collide with the terrain only (contype 1 vs terrain conaffinity 1; wheel conaffinity 0). -->
-        <geom type="sphere" size="0.36" contype="1" conaffinity="0" condim="3" group="1"
-              friction="0.9 0.005 0.0001" solref="0.04 1" solimp="0.5 0.8 0.02" solmix="1000"
+        <!-- Visual only: the tyre forces come from sim/tyre_forces.cc (Magic Formula, radial stiffness),
+             so the wheel geoms collide with nothing (contype = conaffinity = 0). -->
+        <geom type="sphere" size="0.36" contype="0" conaffinity="0" group="1"
               rgba="0.1 0.1 0.1 1"/>
       </default>
       <default class="suv_front_susp">
@@ -53,7 +85,7 @@
       <site name="vehicle_frame" pos="0 0 0.015" size="0.05" rgba="1 0 0 1"/>
       <geom name="body_shell" type="box" pos="1.40 0 0.95" size="2.35 0.92 0.50" mass="0" rgba="0.2 0.35 0.7 0.4"/>
       <!-- Front left -->
-      <body name="fl_upright" pos="2.85 0.81 0.36">
+      <body name="fl_upright" pos="2.85 0.81 0.3589">
         <joint name="fl_susp" class="suv_front_susp"/>
         <inertial pos="0 0 0" mass="25" diaginertia="0.5 0.5 0.5"/>
         <body name="fl_knuckle">
@@ -67,7 +99,7 @@
         </body>
       </body>
       <!-- Front right -->
-      <body name="fr_upright" pos="2.85 -0.81 0.36">
+      <body name="fr_upright" pos="2.85 -0.81 0.3589">
         <joint name="fr_susp" class="suv_front_susp"/>
         <inertial pos="0 0 0" mass="25" diaginertia="0.5 0.5 0.5"/>
         <body name="fr_knuckle">

@@ -15,6 +15,7 @@ struct VehicleState {
   Eigen::Vector3d v_V =
       Eigen::Vector3d::Zero();  // v_WVo_V: velocity of Vo in W, in V, m/s; y, z = NHC violation
   Eigen::Vector3d w_V = Eigen::Vector3d::Zero();  // w_WV_V: angular velocity of V in W, in V, rad/s
+  double steer_rad = 0.0;  // the driver's bicycle steer command (MuJoCo backend; 0 otherwise)
 };
 
 struct Drive {

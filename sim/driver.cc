@@ -85,6 +85,7 @@ DriverCommand Driver::Update(const DriverInput& in, double dt) {
       // stopped wheel holds.
       const double fade = std::clamp(in.wheel_spin_radps[w] / gains_.brake_fade_radps, -1.0, 1.0);
       cmd.wheel_torque_nm[w] = -share[w] * brake * fade;
+      cmd.brake_capacity_nm[w] = share[w] * std::max(brake, 0.0);
     }
   }
   return cmd;

@@ -46,7 +46,11 @@ struct DriverInput {
 };
 
 struct DriverCommand {
+  // Signed wheel torque: drive (> 0) or brake (< 0, opposing the spin, faded in over
+  // brake_fade_radps); brake_capacity_nm is the brake's full torque per wheel (>= 0, 0 when
+  // driving), for a dry-friction brake (sim/wheel_brakes.h).
   std::array<double, kNumWheels> wheel_torque_nm{};
+  std::array<double, kNumWheels> brake_capacity_nm{};
   double steer_left_rad = 0.0, steer_right_rad = 0.0;
   double bicycle_steer_rad = 0.0;
 };

@@ -10,6 +10,8 @@
 #include "sim/mujoco_terrain.h"
 #include "sim/mujoco_vehicle.h"
 #include "sim/random_stream.h"
+#include "sim/tyre_forces.h"
+#include "sim/wheel_brakes.h"
 
 namespace vfe::sim {
 namespace {
@@ -43,10 +45,17 @@ DriverInput MakeDriverInput(const VehicleState& s, const mjData* d, const Vehicl
   return in;
 }
 
-void ApplyCommand(const DriverCommand& cmd, const VehicleModelInfo& v, mjData* d) {
-  for (int w = 0; w < kNumWheels; ++w) d->ctrl[v.torque_actuator[w]] = cmd.wheel_torque_nm[w];
+// Steering servos now; the wheel torques after the tyre forces (the brakes need them).
+WheelTorques ApplySteering(const DriverCommand& cmd, const VehicleModelInfo& v, mjData* d) {
   d->ctrl[v.steer_actuator[0]] = cmd.steer_left_rad;
   d->ctrl[v.steer_actuator[1]] = cmd.steer_right_rad;
+  WheelTorques torques;
+  for (int w = 0; w < kNumWheels; ++w) {
+    const bool braking = cmd.brake_capacity_nm[w] > 0.0;
+    torques.drive_nm[w] = braking ? 0.0 : cmd.wheel_torque_nm[w];
+    torques.brake_nm[w] = cmd.brake_capacity_nm[w];
+  }
+  return torques;
 }
 
 }  // namespace
@@ -99,7 +108,12 @@ Drive SimulateMujocoDrive(const DriveConfig& config, std::uint64_t seed) {
     if (step >= lead_in_steps && (step - lead_in_steps) % steps_per_sample == 0)
       drive.states.push_back(state);
     if (step + 1 == total_steps) break;
-    ApplyCommand(driver.Update(MakeDriverInput(state, d, vehicle, t), dt), vehicle, d);
+    const DriverCommand command = driver.Update(MakeDriverInput(state, d, vehicle, t), dt);
+    if (!drive.states.empty() && drive.states.back().t == t)
+      drive.states.back().steer_rad = command.bicycle_steer_rad;
+    const WheelTorques torques = ApplySteering(command, vehicle, d);
+    ApplyTyreForces(m, d, vehicle, scene->road, dt);
+    ApplyWheelTorques(m, d, vehicle, torques);
     mj_step2(m, d);
     ThrowOnMujocoWarning(d, context);
   }

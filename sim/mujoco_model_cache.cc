@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "sim/mujoco_terrain.h"
+#include "sim/suspension_geometry.h"
+#include "sim/tyre_forces.h"
 
 #ifndef VFE_MODELS_DIR
 #define VFE_MODELS_DIR "models"
@@ -81,10 +83,13 @@ std::string ComposeSceneXml(const std::string& vehicle, const std::string& terra
   std::string xml =
       "<mujoco model=\"" + vehicle + "_on_" + terrain + "\">\n  <compiler angle=\"radian\"/>\n";
   xml += option;
-  // Room for the tyre contacts (up to about 4 per tyre on the heightfield) and joint limits; MuJoCo
-  // warns if full, which fails the drive. The solver stack grows with njmax^2, and every mjData
-  // zeroes it.
-  xml += "  <size nconmax=\"40\" njmax=\"200\"/>\n";
+  // The tyres make no MuJoCo contacts (sim/tyre_forces.h); room for the joint limits (bump stops,
+  // steering) and any stray contact, which MuJoCo warns about if full (that fails the drive). The
+  // solver stack grows with njmax^2, and every mjData zeroes it. userdata: the tyre states.
+  char size[128];
+  std::snprintf(size, sizeof(size), "  <size nconmax=\"40\" njmax=\"200\" nuserdata=\"%d\"/>\n",
+                kTyreUserdataSize);
+  xml += size;
   xml += MujocoBody(ReadFile(vehicle_path), vehicle_path);
   xml += MujocoBody(ReadFile(terrain_path), terrain_path);
   xml += "</mujoco>\n";
@@ -105,7 +110,9 @@ std::shared_ptr<const MujocoScene> GetMujocoScene(const std::string& vehicle,
   scene->model = CompileXml(vehicle + "_on_" + terrain + ".xml",
                             ComposeSceneXml(vehicle, terrain, timestep_s));
   FillBumpyRoad(scene->model.get());
+  ApplySuspensionGeometry(scene->model.get(), vehicle);
   scene->vehicle = ReadVehicleModelInfo(scene->model.get(), vehicle);
+  scene->road = RoadSurface(scene->model.get(), scene->name);
   cache.emplace(key, scene);
   return scene;
 }

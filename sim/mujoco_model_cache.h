@@ -11,6 +11,7 @@
 #include <string>
 
 #include "sim/mujoco_handles.h"
+#include "sim/road_surface.h"
 #include "sim/vehicle_model_info.h"
 
 namespace vfe::sim {
@@ -19,6 +20,7 @@ struct MujocoScene {
   std::string name;  // "<vehicle> on <terrain>"
   MjModelPtr model;
   VehicleModelInfo vehicle;
+  RoadSurface road;  // what the tyres drive on (sim/tyre_forces.h)
 };
 
 // Directory of the MJCF files: $VFE_MODELS_DIR if set, else $VFE_SOURCE_DIR/models, else the

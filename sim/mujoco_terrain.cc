@@ -57,6 +57,20 @@ double BumpyRoadHeight(double x, double y) {
   return h;
 }
 
+double BumpyRoadHeightAndSlope(double x, double y, double* dh_dx, double* dh_dy) {
+  double h = 0.0, sx = 0.0, sy = 0.0;
+  for (const PlaneWave& w : Waves()) {
+    const double phase = w.kx * x + w.ky * y + w.phase_rad;
+    h += w.amplitude_m * std::cos(phase);
+    const double slope = -w.amplitude_m * std::sin(phase);
+    sx += slope * w.kx;
+    sy += slope * w.ky;
+  }
+  *dh_dx = sx;
+  *dh_dy = sy;
+  return h;
+}
+
 bool IsKnownTerrain(const std::string& name) {
   return name == "flat" || name == "banked" || name == "grade" || name == "bumpy";
 }

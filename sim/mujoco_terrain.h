@@ -15,6 +15,8 @@ inline constexpr double kBumpyRoadPeriodM = 64.0;
 // fixed sum of plane waves with wavelengths 4-32 m in many directions (RMS 0.025 m), periodic with
 // kBumpyRoadPeriodM.
 double BumpyRoadHeight(double x, double y);
+// The same height and its slopes dh/dx, dh/dy (the road normal is (-dh/dx, -dh/dy, 1) normalised).
+double BumpyRoadHeightAndSlope(double x, double y, double* dh_dx, double* dh_dy);
 
 // Names accepted for DriveConfig::terrain, and whether a name is one of them.
 bool IsKnownTerrain(const std::string& name);

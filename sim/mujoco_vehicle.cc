@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "sim/mujoco_terrain.h"
+#include "sim/tyre_forces.h"
 
 namespace vfe::sim {
 namespace {
@@ -19,17 +20,6 @@ double TerrainHeight(const mjModel* m, const mjData* d, double x, double y) {
     throw std::runtime_error("no terrain below (" + std::to_string(x) + ", " + std::to_string(y) +
                              ")");
   return 1000.0 - dist;
-}
-
-void ApplyHoldControls(const MujocoScene& scene, mjData* d, double steer_left, double steer_right) {
-  const VehicleModelInfo& v = scene.vehicle;
-  const double brake_per_wheel = 0.25 * v.params.max_brake_torque_nm;
-  for (int w = 0; w < kNumWheels; ++w) {
-    const double spin = d->qvel[v.spin_qvel[w]];
-    d->ctrl[v.torque_actuator[w]] = -brake_per_wheel * std::fmax(-1.0, std::fmin(1.0, spin / 1.0));
-  }
-  d->ctrl[v.steer_actuator[0]] = steer_left;
-  d->ctrl[v.steer_actuator[1]] = steer_right;
 }
 
 }  // namespace
@@ -48,6 +38,20 @@ VehicleState ReadVehicleState(const mjModel* m, const mjData* d, const VehicleMo
   s.w_V = Eigen::Vector3d(velocity[0], velocity[1], velocity[2]);
   s.v_V = Eigen::Vector3d(velocity[3], velocity[4], velocity[5]);
   return s;
+}
+
+void StepVehicle(const MujocoScene& scene, mjData* d, const WheelTorques& torques) {
+  const mjModel* m = scene.model.get();
+  mj_step1(m, d);
+  ApplyTyreForces(m, d, scene.vehicle, scene.road, m->opt.timestep);
+  ApplyWheelTorques(m, d, scene.vehicle, torques);
+  mj_step2(m, d);
+}
+
+WheelTorques HoldingBrakes(const VehicleModelInfo& vehicle) {
+  WheelTorques torques;
+  torques.brake_nm.fill(0.25 * vehicle.params.max_brake_torque_nm);
+  return torques;
 }
 
 void ThrowOnMujocoWarning(const mjData* d, const std::string& context) {
@@ -99,7 +103,9 @@ void PlaceVehicle(const MujocoScene& scene, mjData* d, double x, double y, doubl
   mju_mulQuat(qpos + 3, q_tmp, q_roll);
   qpos[0] = x;
   qpos[1] = y;
-  qpos[2] = 0.5 * (h[kRearLeft] + h[kRearRight]) + 0.005;  // Vo at the road, 5 mm clear of it
+  // Vo on the road: the tyres start at their static deflection (the site's height above the chassis
+  // origin, models/README.md), so settling moves the car by millimetres only.
+  qpos[2] = 0.5 * (h[kRearLeft] + h[kRearRight]) - m->site_pos[3 * v.vehicle_frame_site + 2];
   d->qpos[v.steer_qpos[0]] = steer_left;
   d->qpos[v.steer_qpos[1]] = steer_right;
   mj_forward(m, d);
@@ -109,10 +115,10 @@ void SettleVehicle(const MujocoScene& scene, mjData* d, double duration_s, doubl
                    double steer_right) {
   const mjModel* m = scene.model.get();
   const int steps = static_cast<int>(std::lround(duration_s / m->opt.timestep));
-  for (int i = 0; i < steps; ++i) {
-    ApplyHoldControls(scene, d, steer_left, steer_right);
-    mj_step(m, d);
-  }
+  const WheelTorques brakes = HoldingBrakes(scene.vehicle);
+  d->ctrl[scene.vehicle.steer_actuator[0]] = steer_left;
+  d->ctrl[scene.vehicle.steer_actuator[1]] = steer_right;
+  for (int i = 0; i < steps; ++i) StepVehicle(scene, d, brakes);
   ThrowOnMujocoWarning(d, scene.name + " (settling)");
 }
 
@@ -122,6 +128,7 @@ void LaunchVehicle(const MujocoScene& scene, mjData* d, double speed, double yaw
   mj_kinematics(m, d);
   const mjtNum* R = d->xmat + 9 * v.chassis_body;  // chassis = V (checked in ReadVehicleModelInfo)
   for (int i = 0; i < m->nv; ++i) d->qvel[i] = 0.0;
+  for (int i = 0; i < kTyreUserdataSize; ++i) d->userdata[i] = 0.0;  // tread deflections relaxed
   mjtNum* qvel = d->qvel + v.free_qvel;
   for (int i = 0; i < 3; ++i)
     qvel[i] = R[3 * i] * speed;  // world velocity of the chassis origin Vo: speed * x_V

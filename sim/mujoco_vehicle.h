@@ -8,6 +8,7 @@
 
 #include "sim/drive.h"
 #include "sim/mujoco_model_cache.h"
+#include "sim/wheel_brakes.h"
 
 namespace vfe::sim {
 
@@ -16,6 +17,15 @@ namespace vfe::sim {
 // the site in W expressed in V. Needs positions and velocities computed for the current state
 // (after mj_step1 or mj_forward).
 VehicleState ReadVehicleState(const mjModel* m, const mjData* d, const VehicleModelInfo& vehicle);
+
+// One physics step with the tyre forces: mj_step1, ApplyTyreForces (sim/tyre_forces.h),
+// ApplyWheelTorques (sim/wheel_brakes.h), mj_step2. The steering controls are whatever the caller
+// set before. Every simulation of a vehicle steps with this or with the same calls (the drive loop
+// puts its driver between mj_step1 and the tyres).
+void StepVehicle(const MujocoScene& scene, mjData* d, const WheelTorques& torques);
+
+// All four brakes at a quarter of the vehicle's brake torque each, no drive.
+WheelTorques HoldingBrakes(const VehicleModelInfo& vehicle);
 
 // Throws std::runtime_error("MuJoCo warning in <context>: <text>") if any warning counter of d is
 // non-zero.

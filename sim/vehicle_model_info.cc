@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "sim/tyre_forces.h"
+
 namespace vfe::sim {
 namespace {
 
@@ -41,6 +43,8 @@ VehicleModelInfo ReadVehicleModelInfo(const mjModel* m, const std::string& model
   p.max_brake_torque_nm = RequireNumeric(m, "vfe_max_brake_torque_nm", model_name);
   p.brake_front_fraction = RequireNumeric(m, "vfe_brake_front_fraction", model_name);
 
+  info.tyre = ReadTyreParams(m, model_name);
+
   info.chassis_body = RequireId(m, mjOBJ_BODY, "chassis", model_name);
   info.vehicle_frame_site = RequireId(m, mjOBJ_SITE, "vehicle_frame", model_name);
   if (m->site_bodyid[info.vehicle_frame_site] != info.chassis_body) {
@@ -70,6 +74,7 @@ VehicleModelInfo ReadVehicleModelInfo(const mjModel* m, const std::string& model
     const int spin = RequireId(m, mjOBJ_JOINT, prefix + "_spin", model_name);
     const int susp = RequireId(m, mjOBJ_JOINT, prefix + "_susp", model_name);
     info.spin_qvel[w] = m->jnt_dofadr[spin];
+    info.wheel_body[w] = RequireId(m, mjOBJ_BODY, prefix + "_wheel", model_name);
     info.susp_qpos[w] = m->jnt_qposadr[susp];
     info.torque_actuator[w] = RequireId(m, mjOBJ_ACTUATOR, prefix + "_torque", model_name);
     const int upright = RequireId(m, mjOBJ_BODY, prefix + "_upright", model_name);

@@ -9,6 +9,8 @@
 #include <array>
 #include <string>
 
+#include "sim/pacejka_tyre.h"
+
 namespace vfe::sim {
 
 // Wheel order everywhere: front left, front right, rear left, rear right.
@@ -35,6 +37,8 @@ struct VehicleModelInfo {
   int vehicle_frame_site = -1;  // V at Vo
   int free_qpos = -1;           // qpos address of the chassis free joint (x y z qw qx qy qz)
   int free_qvel = -1;           // qvel address (v_W of the body origin, then w in the body frame)
+  PacejkaTyreParams tyre;       // the `vfe_tyre_*` numerics (all four tyres alike)
+  std::array<int, kNumWheels> wheel_body{};
   std::array<int, kNumWheels> spin_qvel{};
   std::array<int, kNumWheels> susp_qpos{};
   std::array<int, 2> steer_qpos{};  // front left, front right

@@ -1,0 +1,58 @@
+#include "sim/road_surface.h"
+
+#include <stdexcept>
+
+#include "sim/mujoco_terrain.h"
+
+namespace vfe::sim {
+
+RoadSurface::RoadSurface(const mjModel* m, const std::string& scene_name) {
+  const int geom = mj_name2id(m, mjOBJ_GEOM, "road");
+  if (geom < 0) throw std::runtime_error("scene '" + scene_name + "': no geom 'road'");
+  const int body = m->geom_bodyid[geom];
+  if (m->geom_type[geom] == mjGEOM_PLANE) {
+    if (body != 0)
+      throw std::runtime_error("scene '" + scene_name + "': road plane must be static");
+    // A plane geom is z = 0 in its own frame; the frame's z axis is the normal.
+    mjtNum R[9];
+    mju_quat2Mat(R, m->geom_quat + 4 * geom);
+    kind_ = Kind::kPlane;
+    plane_point_W_ = Eigen::Vector3d(m->geom_pos[3 * geom], m->geom_pos[3 * geom + 1],
+                                     m->geom_pos[3 * geom + 2]);
+    plane_normal_W_ = Eigen::Vector3d(R[2], R[5], R[8]).normalized();
+    return;
+  }
+  if (m->geom_type[geom] == mjGEOM_HFIELD &&
+      mj_name2id(m, mjOBJ_HFIELD, "bumpy_road") == m->geom_dataid[geom]) {
+    kind_ = Kind::kBumpy;
+    tile_mocap_ = m->body_mocapid[body];
+    if (tile_mocap_ < 0)
+      throw std::runtime_error("scene '" + scene_name + "': bumpy road tile must be a mocap body");
+    // FillBumpyRoad maps the road's mean level to the middle of the elevation range: half the
+    // range above the tile body (which sits at z = -range/2, so the mean level is at z = 0).
+    tile_z_m_ = 0.5 * m->hfield_size[4 * m->geom_dataid[geom] + 2];
+    return;
+  }
+  throw std::runtime_error("scene '" + scene_name +
+                           "': geom 'road' must be a plane or the bumpy_road heightfield");
+}
+
+RoadPoint RoadSurface::At(const mjData* d, double x, double y) const {
+  RoadPoint r;
+  if (kind_ == Kind::kPlane) {
+    // n . (p - p0) = 0 solved for z.
+    const Eigen::Vector3d& n = plane_normal_W_;
+    r.z_m = plane_point_W_.z() -
+            (n.x() * (x - plane_point_W_.x()) + n.y() * (y - plane_point_W_.y())) / n.z();
+    r.n_W = n;
+    return r;
+  }
+  const double* c = d->mocap_pos + 3 * tile_mocap_;
+  const double u = x - c[0], w = y - c[1];
+  double dh_dx = 0.0, dh_dy = 0.0;
+  r.z_m = c[2] + tile_z_m_ + BumpyRoadHeightAndSlope(u, w, &dh_dx, &dh_dy);
+  r.n_W = Eigen::Vector3d(-dh_dx, -dh_dy, 1.0).normalized();
+  return r;
+}
+
+}  // namespace vfe::sim

@@ -1,0 +1,38 @@
+// The road surface as the tyres see it: height and unit normal below a point, read from the
+// terrain's road geom (a MuJoCo plane: its own plane equation; the bumpy heightfield: the road
+// function that fills it, sim/mujoco_terrain.h, relative to the tile's current mocap position).
+// The tyre model (sim/tyre_forces.h) uses it instead of MuJoCo contacts.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
+#include <string>
+
+namespace vfe::sim {
+
+struct RoadPoint {
+  double z_m = 0.0;                                // road height in W below (x, y)
+  Eigen::Vector3d n_W = Eigen::Vector3d::UnitZ();  // unit normal, pointing up
+};
+
+class RoadSurface {
+ public:
+  RoadSurface() = default;
+  // Reads geom `road` of a compiled scene; throws std::runtime_error naming `scene_name` if it is
+  // missing or of a type the tyres cannot follow.
+  RoadSurface(const mjModel* m, const std::string& scene_name);
+
+  // The road under (x, y) in W. `d` supplies the mocap position of a moving terrain tile.
+  RoadPoint At(const mjData* d, double x, double y) const;
+
+ private:
+  enum class Kind { kPlane, kBumpy };
+  Kind kind_ = Kind::kPlane;
+  Eigen::Vector3d plane_point_W_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d plane_normal_W_ = Eigen::Vector3d::UnitZ();
+  int tile_mocap_ = -1;
+  double tile_z_m_ = 0.0;  // the road's mean level above the tile body
+};
+
+}  // namespace vfe::sim
