@@ -22,9 +22,9 @@
     <numeric name="vfe_tyre_pky1" data="21.0"/>
     <numeric name="vfe_tyre_pky2" data="2.0"/>
     <numeric name="vfe_tyre_pcy1" data="1.3"/>
-    <numeric name="vfe_tyre_pdy1" data="1.0"/>
+    <numeric name="vfe_tyre_pdy1" data="1.1"/>
     <numeric name="vfe_tyre_pdy2" data="-0.1"/>
-    <numeric name="vfe_tyre_pey1" data="-0.8"/>
+    <numeric name="vfe_tyre_pey1" data="-1.5"/>
     <numeric name="vfe_tyre_pkx1" data="20.0"/>
     <numeric name="vfe_tyre_pcx1" data="1.65"/>
     <numeric name="vfe_tyre_pdx1" data="1.05"/>

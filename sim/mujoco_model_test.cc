@@ -12,6 +12,7 @@
 #include "sim/mujoco_model_cache.h"
 #include "sim/mujoco_terrain.h"
 #include "sim/mujoco_vehicle.h"
+#include "sim/tyre_forces.h"
 
 namespace vfe::sim {
 namespace {
@@ -84,8 +85,9 @@ TEST(MujocoModelTest, QuaternionConventionMatchesEigen) {
 class SettledCarTest : public ::testing::TestWithParam<const char*> {};
 
 // After settling, Vo (the site) is at road height and the car rests at its design static deflection
-// (springref), with exactly one contact per tyre and none involving the chassis.
-TEST_P(SettledCarTest, RestsOnFourTyreContactsAtDesignRideHeight) {
+// (springref), carried by the tyre model alone: MuJoCo makes no contacts (the tyre geoms collide
+// with nothing, sim/tyre_forces.h), and the four tyre loads add up to the vehicle's weight.
+TEST_P(SettledCarTest, RestsOnItsTyresAtDesignRideHeight) {
   const auto scene = GetMujocoScene(GetParam(), "flat", 0.005);
   const mjModel* m = scene->model.get();
   MjDataPtr data(mj_makeData(m));
@@ -107,14 +109,15 @@ TEST_P(SettledCarTest, RestsOnFourTyreContactsAtDesignRideHeight) {
   for (int w = 0; w < kNumWheels; ++w) {
     EXPECT_NEAR(data->qpos[scene->vehicle.susp_qpos[w]], 0.0, 0.01) << "wheel " << w;
   }
-  ASSERT_EQ(data->ncon, 4);
-  const int road = mj_name2id(m, mjOBJ_GEOM, "road");
-  for (int i = 0; i < data->ncon; ++i) {
-    const mjContact& c = data->contact[i];
-    EXPECT_TRUE(c.geom1 == road || c.geom2 == road);
-    const int tyre = c.geom1 == road ? c.geom2 : c.geom1;
-    EXPECT_NE(std::string(mj_id2name(m, mjOBJ_GEOM, tyre)).find("_tyre"), std::string::npos);
-  }
+  EXPECT_EQ(data->ncon, 0);
+  std::array<TyreState, kNumWheels> tyres;
+  mj_step1(m, data.get());
+  ApplyTyreForces(m, data.get(), scene->vehicle, scene->road, m->opt.timestep, &tyres);
+  double load = 0.0;
+  for (const TyreState& t : tyres) load += t.fz_n;
+  // Weight from the model's own masses and gravity; 0.5 % for the residual heave velocity.
+  const double weight = mj_getTotalmass(m) * -m->opt.gravity[2];
+  EXPECT_NEAR(load, weight, 0.005 * weight);
 }
 
 INSTANTIATE_TEST_SUITE_P(Vehicles, SettledCarTest, ::testing::Values("car", "suv"));

@@ -130,8 +130,9 @@ TEST_P(RideFrequencyTest, HeaveFrequencyAndDampingMatchDesign) {
     d->qvel[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, joint)]] -= bump_velocity;
   }
   std::vector<double> t, z;
+  const WheelTorques brakes = HoldingBrakes(scene->vehicle);
   for (int i = 0; i < static_cast<int>(4.0 / m->opt.timestep); ++i) {
-    mj_step(m, d);
+    StepVehicle(*scene, d, brakes);
     t.push_back(d->time);
     z.push_back(d->xipos[3 * body + 2] - z_rest);
   }
