@@ -1,9 +1,10 @@
 // Benchmarks of the simulation (issue 4, "Performance"):
 //  - BM_SimulateDrive: whole MuJoCo drives (settle + lead-in + recorded drive); counters
 //  `real_time_factor`
-//    (simulated seconds per wall second) and `us_per_step` (wall time per physics step, everything
+//    (simulated seconds per CPU second) and `us_per_step` (wall time per physics step, everything
 //    included).
-//  - BM_PhysicsStep: one mj_step of the rolling reference car, MuJoCo alone.
+//  - BM_PhysicsStep: one step of the rolling reference car per terrain, bare mj_step (MuJoCo alone)
+//    and with the tyre model (StepVehicle), side by side; counter `real_time_factor`.
 //  - BM_ImuLogFromStoredDrive: one Monte Carlo trial's IMU data made from a stored drive (mounting
 //  + sensor errors),
 //    the cost that trials differing only in mounting or noise pay instead of a simulation.
@@ -51,16 +52,42 @@ BENCHMARK_CAPTURE(BM_SimulateDrive, car_bumpy_figure_eight, "car", "bumpy", "fig
 BENCHMARK_CAPTURE(BM_SimulateDrive, suv_flat_figure_eight, "suv", "flat", "figure-eight")
     ->Unit(benchmark::kMillisecond);
 
-void BM_PhysicsStep(benchmark::State& state) {
-  const auto scene = GetMujocoScene("car", "flat", 0.005);
+// One physics step of the rolling car: MuJoCo alone (bare mj_step: no tyre forces, so the car only
+// falls freely for the few seconds of the run, which costs MuJoCo the same as rolling: the tyres
+// make no contacts), and the same step with the tyres and brakes (StepVehicle), on the same model.
+void BM_PhysicsStep(benchmark::State& state, const std::string& terrain, bool with_tyres) {
+  const auto scene = GetMujocoScene("car", terrain, 0.005);
   const mjModel* m = scene->model.get();
   MjDataPtr data(mj_makeData(m));
   PlaceVehicle(*scene, data.get(), 0.0, 0.0, 0.0, 0.0, 0.0);
   SettleVehicle(*scene, data.get(), 2.0, 0.0, 0.0);
   LaunchVehicle(*scene, data.get(), 10.0, 0.0);
-  for (auto _ : state) mj_step(m, data.get());  // straight rolling on a plane: no path, no warnings
+  const WheelTorques rolling;  // no drive, no brakes
+  long steps = 0;
+  for (auto _ : state) {
+    if (with_tyres) {
+      StepVehicle(*scene, data.get(), rolling);
+    } else {
+      mj_step(m, data.get());
+    }
+    if (++steps % 2000 == 0) {  // restart before the unsupported car has fallen far
+      state.PauseTiming();
+      PlaceVehicle(*scene, data.get(), 0.0, 0.0, 0.0, 0.0, 0.0);
+      LaunchVehicle(*scene, data.get(), 10.0, 0.0);
+      state.ResumeTiming();
+    }
+  }
+  state.counters["real_time_factor"] =
+      benchmark::Counter(m->opt.timestep, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, flat_bare_mj_step, "flat", false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, flat_with_tyres, "flat", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, banked_bare_mj_step, "banked", false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, banked_with_tyres, "banked", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, bumpy_bare_mj_step, "bumpy", false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, bumpy_with_tyres, "bumpy", true)->Unit(benchmark::kMicrosecond);
 
 void BM_ImuLogFromStoredDrive(benchmark::State& state) {
   const Drive drive = SimulateDrive(ReferenceDrive("car", "flat", "figure-eight"), 1);
