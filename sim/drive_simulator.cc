@@ -22,8 +22,9 @@ void ValidateMujocoConfig(const DriveConfig& c) {
   if (!IsKnownVehicle(c.vehicle))
     throw DriveConfigError("vehicle = '" + c.vehicle + "': unknown vehicle (car, suv)");
   if (!IsKnownTerrain(c.terrain)) {
-    throw DriveConfigError("terrain = '" + c.terrain +
-                           "': unknown terrain (flat, banked, grade, bumpy)");
+    throw DriveConfigError(
+        "terrain = '" + c.terrain +
+        "': unknown terrain (flat, banked, grade, bumpy, iso-a, iso-b, iso-c, iso-d)");
   }
   if (!(c.duration_s > 0.0 && c.duration_s <= 3600.0)) {
     Bad("duration_s", c.duration_s,

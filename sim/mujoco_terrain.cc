@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim/iso8608_road.h"
+
 namespace vfe::sim {
 namespace {
 
@@ -72,7 +74,8 @@ double BumpyRoadHeightAndSlope(double x, double y, double* dh_dx, double* dh_dy)
 }
 
 bool IsKnownTerrain(const std::string& name) {
-  return name == "flat" || name == "banked" || name == "grade" || name == "bumpy";
+  return name == "flat" || name == "banked" || name == "grade" || name == "bumpy" ||
+         name == "iso-a" || name == "iso-b" || name == "iso-c" || name == "iso-d";
 }
 
 void FillBumpyRoad(mjModel* m) {
@@ -105,6 +108,8 @@ void FillBumpyRoad(mjModel* m) {
     }
   }
 }
+
+static_assert(kIsoRoadPeriodM == kBumpyRoadPeriodM, "one recentring period for both rough roads");
 
 void RecentreTerrainTile(const mjModel* /*m*/, mjData* d, int tile_mocap, double x, double y) {
   if (tile_mocap < 0) return;

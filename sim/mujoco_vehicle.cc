@@ -7,22 +7,6 @@
 #include "sim/tyre_forces.h"
 
 namespace vfe::sim {
-namespace {
-
-// Height of the terrain (geom group 0) below (x, y), by a ray cast straight down from high above.
-double TerrainHeight(const mjModel* m, const mjData* d, double x, double y) {
-  const mjtNum start[3] = {x, y, 1000.0};
-  const mjtNum down[3] = {0.0, 0.0, -1.0};
-  const mjtByte groups[mjNGROUP] = {1, 0, 0, 0, 0, 0};
-  int geom = -1;
-  const mjtNum dist = mj_ray(m, d, start, down, groups, 1, -1, &geom);
-  if (geom < 0)
-    throw std::runtime_error("no terrain below (" + std::to_string(x) + ", " + std::to_string(y) +
-                             ")");
-  return 1000.0 - dist;
-}
-
-}  // namespace
 
 VehicleState ReadVehicleState(const mjModel* m, const mjData* d, const VehicleModelInfo& vehicle) {
   const int site = vehicle.vehicle_frame_site;
@@ -81,7 +65,7 @@ void PlaceVehicle(const MujocoScene& scene, mjData* d, double x, double y, doubl
   double h[kNumWheels];
   for (int w = 0; w < kNumWheels; ++w) {
     const Eigen::Vector3d& p = v.p_VoWheel_V[w];
-    h[w] = TerrainHeight(m, d, x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y());
+    h[w] = scene.road.At(d, x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()).z_m;
   }
   const double wheelbase = v.p_VoWheel_V[kFrontLeft].x() - v.p_VoWheel_V[kRearLeft].x();
   const double track = v.p_VoWheel_V[kFrontLeft].y() - v.p_VoWheel_V[kFrontRight].y();

@@ -32,9 +32,9 @@ WheelTorques HoldingBrakes(const VehicleModelInfo& vehicle);
 void ThrowOnMujocoWarning(const mjData* d, const std::string& context);
 
 // Resets d and places the car with Vo at (x, y) on the terrain, heading `heading` (rad), its body
-// aligned with the plane through the terrain heights under the four wheels (MuJoCo rays on geom
-// group 0), the suspension at its static deflection and the front wheels at `steer_left`,
-// `steer_right`. The terrain tile is centred at (x, y) + tile_offset.
+// aligned with the plane through the road heights under the four wheels (the tyres' road,
+// sim/road_surface.h), the suspension at its static deflection and the front wheels at
+// `steer_left`, `steer_right`. The terrain tile is centred at (x, y) + tile_offset.
 void PlaceVehicle(const MujocoScene& scene, mjData* d, double x, double y, double heading,
                   double steer_left, double steer_right, double tile_offset_x = 0.0,
                   double tile_offset_y = 0.0);

@@ -20,6 +20,20 @@ RoadSurface::RoadSurface(const mjModel* m, const std::string& scene_name) {
     plane_point_W_ = Eigen::Vector3d(m->geom_pos[3 * geom], m->geom_pos[3 * geom + 1],
                                      m->geom_pos[3 * geom + 2]);
     plane_normal_W_ = Eigen::Vector3d(R[2], R[5], R[8]).normalized();
+    const int text = mj_name2id(m, mjOBJ_TEXT, "vfe_road_iso8608_class");
+    if (text >= 0) {
+      const char road_class = m->text_data[m->text_adr[text]];
+      const int tile = mj_name2id(m, mjOBJ_BODY, "terrain_tile");
+      if (tile < 0 || m->body_mocapid[tile] < 0)
+        throw std::runtime_error("scene '" + scene_name +
+                                 "': ISO 8608 road needs mocap body 'terrain_tile'");
+      kind_ = Kind::kIso8608;
+      tile_mocap_ = m->body_mocapid[tile];
+      // One fixed tile per class (part of the model); the drive's seed picks where on it the drive
+      // starts (sim/mujoco_drive.cc), as for the bumpy road.
+      iso_road_ = std::make_shared<const Iso8608Road>(road_class,
+                                                      8608u + static_cast<unsigned>(road_class));
+    }
     return;
   }
   if (m->geom_type[geom] == mjGEOM_HFIELD &&
@@ -39,6 +53,16 @@ RoadSurface::RoadSurface(const mjModel* m, const std::string& scene_name) {
 
 RoadPoint RoadSurface::At(const mjData* d, double x, double y) const {
   RoadPoint r;
+  if (kind_ == Kind::kIso8608) {
+    const Eigen::Vector3d& n = plane_normal_W_;
+    const double* c = d->mocap_pos + 3 * tile_mocap_;
+    double dh_dx = 0.0, dh_dy = 0.0;
+    const double h = iso_road_->HeightAndSlope(x - c[0], y - c[1], &dh_dx, &dh_dy);
+    r.z_m = plane_point_W_.z() -
+            (n.x() * (x - plane_point_W_.x()) + n.y() * (y - plane_point_W_.y())) / n.z() + h;
+    r.n_W = Eigen::Vector3d(n.x() / n.z() - dh_dx, n.y() / n.z() - dh_dy, 1.0).normalized();
+    return r;
+  }
   if (kind_ == Kind::kPlane) {
     // n . (p - p0) = 0 solved for z.
     const Eigen::Vector3d& n = plane_normal_W_;

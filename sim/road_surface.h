@@ -1,13 +1,18 @@
 // The road surface as the tyres see it: height and unit normal below a point, read from the
 // terrain's road geom (a MuJoCo plane: its own plane equation; the bumpy heightfield: the road
-// function that fills it, sim/mujoco_terrain.h, relative to the tile's current mocap position).
+// function that fills it, sim/mujoco_terrain.h, relative to the tile's current mocap position). A
+// terrain with the custom text `vfe_road_iso8608_class` (A-D) adds ISO 8608 roughness
+// (sim/iso8608_road.h) to its plane, relative to the mocap body `terrain_tile`.
 // The tyre model (sim/tyre_forces.h) uses it instead of MuJoCo contacts.
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
+
+#include "sim/iso8608_road.h"
 
 namespace vfe::sim {
 
@@ -27,12 +32,13 @@ class RoadSurface {
   RoadPoint At(const mjData* d, double x, double y) const;
 
  private:
-  enum class Kind { kPlane, kBumpy };
+  enum class Kind { kPlane, kBumpy, kIso8608 };
   Kind kind_ = Kind::kPlane;
   Eigen::Vector3d plane_point_W_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d plane_normal_W_ = Eigen::Vector3d::UnitZ();
   int tile_mocap_ = -1;
   double tile_z_m_ = 0.0;  // the road's mean level above the tile body
+  std::shared_ptr<const Iso8608Road> iso_road_;
 };
 
 }  // namespace vfe::sim
