@@ -17,5 +17,6 @@ void AddImportCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);  // sweep and merge
 void AddReportCommand(CLI::App& app);
+void AddDynamicsCoefficientsCommand(CLI::App& app);
 
 }  // namespace vfe::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   vfe::cli::AddSimulateCommand(app);
   vfe::cli::AddSweepCommand(app);
   vfe::cli::AddReportCommand(app);
+  vfe::cli::AddDynamicsCoefficientsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
