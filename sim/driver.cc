@@ -72,6 +72,16 @@ DriverCommand Driver::Update(const DriverInput& in, double dt) {
         std::clamp(speed_integral_ + gains_.speed_ki_per_s2 * error * dt,
                    -gains_.speed_integral_limit_mps2, gains_.speed_integral_limit_mps2);
   }
+  if (v_ref <= 0.0 && std::abs(in.speed_mps) < gains_.standstill_speed_mps) {
+    // Stopped at a zero target: hold the car on the brakes (a quarter of their torque per wheel,
+    // dry friction, sim/wheel_brakes.h) and let go of the speed integral.
+    speed_integral_ = 0.0;
+    for (int w = 0; w < kNumWheels; ++w) {
+      cmd.brake_capacity_nm[w] = 0.25 * vehicle_.max_brake_torque_nm;
+      cmd.wheel_torque_nm[w] = 0.0;
+    }
+    return cmd;
+  }
   if (torque >= 0.0) {
     const double front = 0.5 * vehicle_.drive_front_fraction * drive;
     const double rear = 0.5 * (1.0 - vehicle_.drive_front_fraction) * drive;

@@ -33,6 +33,7 @@ struct DriverGains {
   double tracking_damping = 0.9;  // zeta
   double tracking_ki = 0.5;       // integral gain (dimensionless)
   double curvature_integral_limit_per_m = 0.03;
+  double standstill_speed_mps = 0.3;  // below it, with a zero target speed, the brakes hold
   double brake_fade_radps =
       1.0;  // brake torque ramps in over this wheel speed (no chatter at standstill)
 };

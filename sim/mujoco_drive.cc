@@ -61,6 +61,12 @@ WheelTorques ApplySteering(const DriverCommand& cmd, const VehicleModelInfo& v, 
 }  // namespace
 
 Drive SimulateMujocoDrive(const DriveConfig& config, std::uint64_t seed) {
+  return SimulateMujocoDrive(
+      config, MakeManoeuvre(config.manoeuvre, config.duration_s, kLeadInS, seed), seed);
+}
+
+Drive SimulateMujocoDrive(const DriveConfig& config, const Manoeuvre& manoeuvre,
+                          std::uint64_t seed) {
   const std::shared_ptr<const MujocoScene> scene =
       GetMujocoScene(config.vehicle, config.terrain, config.timestep_s);
   const mjModel* m = scene->model.get();
@@ -68,7 +74,6 @@ Drive SimulateMujocoDrive(const DriveConfig& config, std::uint64_t seed) {
   MjDataPtr data(mj_makeData(m));
   mjData* d = data.get();
 
-  const Manoeuvre manoeuvre = MakeManoeuvre(config.manoeuvre, config.duration_s, kLeadInS, seed);
   Driver driver(vehicle.params, manoeuvre);
 
   // Road roughness under the path: the seed picks where on the periodic bumpy road the drive

@@ -12,6 +12,7 @@
 
 #include "sim/drive.h"
 #include "sim/drive_config.h"
+#include "sim/manoeuvre.h"
 
 namespace vfe::sim {
 
@@ -21,5 +22,10 @@ inline constexpr double kLeadInS = 2.0;
 // Expects a validated config (SimulateDrive checks it). Throws std::runtime_error on any MuJoCo
 // warning.
 Drive SimulateMujocoDrive(const DriveConfig& config, std::uint64_t seed);
+
+// The same with a given manoeuvre (path and speed profile) instead of config.manoeuvre, e.g. a
+// speed profile with stops; it must cover the lead-in and the drive.
+Drive SimulateMujocoDrive(const DriveConfig& config, const Manoeuvre& manoeuvre,
+                          std::uint64_t seed);
 
 }  // namespace vfe::sim

@@ -6,11 +6,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <utility>
 #include <vector>
 
 #include "sim/drive_simulator.h"
+#include "sim/mujoco_drive.h"
 #include "sim/mujoco_model_cache.h"
+#include "sim/mujoco_terrain.h"
 #include "sim/mujoco_vehicle.h"
+#include "sim/random_stream.h"
 #include "sim/tyre_forces.h"
 
 namespace vfe::sim {
@@ -19,8 +24,8 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr double kRadToDeg = 57.29577951308232;
 
-DriveConfig Manoeuvre(const std::string& vehicle, const std::string& name, double speed,
-                      double radius, double duration) {
+DriveConfig Config(const std::string& vehicle, const std::string& name, double speed, double radius,
+                   double duration) {
   DriveConfig c;
   c.vehicle = vehicle;
   c.terrain = "flat";
@@ -108,7 +113,7 @@ TEST(TyreDynamicsTest, LinearRangeMatchesTheSingleTrackModel) {
     SCOPED_TRACE(v);
     const double ay = 1.5;
     const Means a =
-        SteadyMeans(SimulateDrive(Manoeuvre("car", "circle", v, v * v / ay, 30.0), 1), 20.0);
+        SteadyMeans(SimulateDrive(Config("car", "circle", v, v * v / ay, 30.0), 1), 20.0);
     const double ay_measured = a.v * a.r;
     ASSERT_NEAR(ay_measured, ay, 0.1);
     const double gain = a.r / a.steer,
@@ -134,7 +139,7 @@ TEST(TyreDynamicsTest, UndersteerGradientInThePublishedRange) {
     std::vector<double> ay, steer;
     for (double v : {10.0, 14.0, 17.0, 20.0}) {
       const Means a =
-          SteadyMeans(SimulateDrive(Manoeuvre(vehicles[k], "circle", v, 100.0, 25.0), 1), 15.0);
+          SteadyMeans(SimulateDrive(Config(vehicles[k], "circle", v, 100.0, 25.0), 1), 15.0);
       ay.push_back(a.v * a.r);
       steer.push_back(a.steer);
     }
@@ -163,7 +168,7 @@ TEST(TyreDynamicsTest, UndersteerGradientInThePublishedRange) {
 TEST(TyreDynamicsTest, SlipCoefficientIsSpeedIndependentAndInTheKittiRange) {
   std::vector<double> k_values;
   for (double v : {5.0, 10.0, 15.0}) {
-    const Drive drive = SimulateDrive(Manoeuvre("car", "figure-eight", v, 40.0, 120.0), 1);
+    const Drive drive = SimulateDrive(Config("car", "figure-eight", v, 40.0, 120.0), 1);
     double sxy = 0, sxx = 0;
     for (const VehicleState& s : drive.states) {
       const double x = s.v_V.x() * s.v_V.x() * s.w_V.z();
@@ -187,7 +192,7 @@ TEST(TyreDynamicsTest, SlipCoefficientIsSpeedIndependentAndInTheKittiRange) {
 // -0.003 to -0.0075 (the pitch gradient of passenger cars, 1-3 deg/g braking, is 0.0018-0.0053 rad
 // per m/s^2 before anti-dive: CONVENTIONS.md).
 TEST(TyreDynamicsTest, VerticalCoefficientHasTheKittiSignAndMagnitude) {
-  const Drive drive = SimulateDrive(Manoeuvre("car", "straight", 15.0, 25.0, 120.0), 1);
+  const Drive drive = SimulateDrive(Config("car", "straight", 15.0, 25.0, 120.0), 1);
   double sxy = 0, sxx = 0;
   for (std::size_t i = 1; i + 1 < drive.states.size(); ++i) {
     const VehicleState& s = drive.states[i];
@@ -242,25 +247,87 @@ TEST(TyreDynamicsTest, BodyRollsAboutTheConfiguredRollCentre) {
   }
 }
 
-// Robustness: 10 minutes of a random drive (smooth random curvature and speed about 28 m/s, up to
-// 35 m/s) never diverges and stays on the road (Vo within 5 cm of the road surface, the body level
-// within 10 deg); the car at rest with the brakes on does not creep (1 mm in 60 s).
-TEST(TyreDynamicsTest, LongRandomDriveStaysOnTheRoadAndTheParkedCarHolds) {
-  DriveConfig c = Manoeuvre("car", "random", 28.0, 60.0, 600.0);
-  const Drive drive = SimulateDrive(c, 7);
+// Robustness (issue 10): 10 minutes from 0 to 35 m/s with stops, on an ISO 8608 class C road: a
+// gentle random path (|curvature| <= 1/200 m, a_y <= 6 m/s^2 at 35 m/s) and a speed profile drawn
+// from the seed: accelerate at 1.5-3 m/s^2 to 5-35 m/s, cruise 5-30 s, then brake at 2-4 m/s^2 to
+// a new speed or to a stop held for 4-10 s, starting off again from standstill. The drive never
+// diverges, stays on the road (Vo within 0.12 m of the road surface below it, the suspension's
+// travel: Vo is a body point, it squats 3 cm when starting off at 3 m/s^2 and the road under the
+// centre line differs from the road under the wheels; body tilt < 10 deg) and
+// the car stands still at every stop (speed < 1 mm/s and no creep over the last 2 s of each stop).
+TEST(TyreDynamicsTest, TenMinutesWithStopsStayOnTheRoadAndHoldAtRest) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double step = 0.5, duration = 600.0;
+  std::vector<double> speed{0.0};
+  std::vector<std::pair<double, double>> stops;  // [begin, end] of the held stops, manoeuvre time
+  double v = 0.0;
+  while (speed.size() * step < duration + kLeadInS + 10.0) {
+    const bool stop = u(rng) < 0.4;
+    const double target = stop ? 0.0 : 5.0 + 30.0 * u(rng);
+    const double rate = target > v ? 1.5 + 1.5 * u(rng) : 2.0 + 2.0 * u(rng);
+    while (std::abs(target - v) > 1e-9) {
+      v += std::clamp(target - v, -rate * step, rate * step);
+      speed.push_back(v);
+    }
+    const double hold = stop ? 4.0 + 6.0 * u(rng) : 5.0 + 25.0 * u(rng);
+    const double begin = (speed.size() - 1) * step;  // the profile reaches the target here
+    for (double t = 0.0; t < hold; t += step) speed.push_back(v);
+    if (stop) stops.emplace_back(begin, (speed.size() - 1) * step);  // until the last zero sample
+  }
+  Manoeuvre manoeuvre;  // manoeuvre time 0 = the first recorded sample; at rest before it
+  manoeuvre.speed = SpeedProfile(step, speed);
+  manoeuvre.path = PathFromCurvature(20000.0, 0.5, [](double s) {
+    return (std::sin(2.0 * M_PI * s / 900.0) + 0.5 * std::sin(2.0 * M_PI * s / 370.0)) / 300.0;
+  });
+  const DriveConfig c = Config("car", "iso-c", 0.0, 25.0, duration);
+  const Drive drive = SimulateMujocoDrive(c, manoeuvre, 5);
   ASSERT_FALSE(drive.states.empty());
-  double max_height = 0.0, max_tilt = 0.0, max_speed = 0.0;
+  // The road under Vo: the tile where sim/mujoco_drive.cc puts it for this seed (its kDrive
+  // stream's first two draws, uniform over the period; recentring by whole periods leaves it
+  // unchanged).
+  const auto scene = GetMujocoScene("car", "iso-c", 0.005);
+  MjDataPtr road_data(mj_makeData(scene->model.get()));
+  RandomEngine terrain_rng = MakeStream(5, 0, 1, RandomPurpose::kDrive);
+  std::uniform_real_distribution<double> tile_offset(0.0, kBumpyRoadPeriodM);
+  road_data->mocap_pos[3 * scene->vehicle.terrain_tile_mocap] = tile_offset(terrain_rng);
+  road_data->mocap_pos[3 * scene->vehicle.terrain_tile_mocap + 1] = tile_offset(terrain_rng);
+  double max_tilt = 0.0, max_speed = 0.0, max_height = 0.0;
   for (const VehicleState& s : drive.states) {
-    ASSERT_TRUE(s.v_V.allFinite() && s.w_V.allFinite());
-    max_height = std::max(max_height, std::abs(s.p_WVo_W.z()));
+    ASSERT_TRUE(s.v_V.allFinite() && s.w_V.allFinite()) << s.t;
     max_tilt = std::max(max_tilt, std::acos(std::clamp(s.R_WV(2, 2), -1.0, 1.0)));
     max_speed = std::max(max_speed, s.v_V.x());
+    const double road = scene->road.At(road_data.get(), s.p_WVo_W.x(), s.p_WVo_W.y()).z_m;
+    max_height = std::max(max_height, std::abs(s.p_WVo_W.z() - road));
   }
-  EXPECT_LT(max_height, 0.05);
   EXPECT_LT(max_tilt * kRadToDeg, 10.0);
+  EXPECT_LT(max_height, 0.12);
   EXPECT_GT(max_speed, 30.0);
+  ASSERT_GE(stops.size(), 3u);
+  double max_stop_speed = 0.0, max_creep = 0.0;
+  int stops_checked = 0;
+  for (const auto& [begin, end] : stops) {
+    if (end > duration) break;
+    const VehicleState* first = nullptr;
+    for (const VehicleState& s : drive.states) {
+      if (s.t < end - 2.0 || s.t > end) continue;
+      if (!first) first = &s;
+      max_stop_speed = std::max(max_stop_speed, s.v_V.norm());
+      max_creep = std::max(max_creep, (s.p_WVo_W - first->p_WVo_W).norm());
+    }
+    ++stops_checked;
+  }
+  EXPECT_GE(stops_checked, 3);
+  EXPECT_LT(max_stop_speed, 1e-3);
+  EXPECT_LT(max_creep, 1e-3);
+  RecordProperty("stops_max_speed_creep",
+                 std::to_string(max_stop_speed) + " " + std::to_string(max_creep));
+  RecordProperty("max_height_above_road_m", std::to_string(max_height));
+}
 
-  const auto scene = GetMujocoScene("car", "grade", 0.005);  // parked on a 6 % slope
+// Parked on a 6 % grade with the brakes on, the car does not creep (1 mm in 60 s).
+TEST(TyreDynamicsTest, ParkedOnAGradeTheCarHolds) {
+  const auto scene = GetMujocoScene("car", "grade", 0.005);
   MjDataPtr data(mj_makeData(scene->model.get()));
   PlaceVehicle(*scene, data.get(), 0.0, 0.0, 0.0, 0.0, 0.0);
   SettleVehicle(*scene, data.get(), 3.0, 0.0, 0.0);
