@@ -47,8 +47,8 @@
     <!-- Suspension kinematics (sim/suspension_geometry.h) -->
     <numeric name="vfe_roll_centre_height_front_m" data="0.08"/>
     <numeric name="vfe_roll_centre_height_rear_m" data="0.15"/>
-    <numeric name="vfe_anti_dive_front" data="0.2"/>
-    <numeric name="vfe_anti_squat_rear" data="0.3"/>
+    <numeric name="vfe_anti_dive_front" data="0.4"/>
+    <numeric name="vfe_anti_squat_rear" data="0.5"/>
     <numeric name="vfe_cg_height_m" data="0.55"/>
   </custom>
   <default>

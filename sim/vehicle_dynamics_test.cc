@@ -101,11 +101,15 @@ INSTANTIATE_TEST_SUITE_P(Vehicles, RollGradientTest,
                          ::testing::Values(RollCase{"car", 3.0, 7.0}, RollCase{"suv", 5.0, 9.0}),
                          [](const auto& info) { return std::string(info.param.vehicle); });
 
-// Ride frequency and damping from a bump: the settled car's body is given an upward velocity (the
-// wheels stay on the road, as after a short bump), and the free heave oscillation of the sprung
-// mass's centre of mass is measured: damped period from its zero crossings, damping ratio from the
-// logarithmic decrement of successive extremes. Design (models/README.md): car 1.2 Hz, zeta 0.3;
-// SUV 1.1 Hz, zeta 0.28. Issue 4: frequency within 20 %.
+// Ride frequency and damping from a bump: the car rolls straight at 10 m/s with free wheels (no
+// drive, no brakes: nothing slows it), its body is given an upward velocity (the wheels stay on the
+// road, as after a short bump), and the free heave oscillation of the sprung mass's centre of mass
+// is measured: damped period from its zero crossings, damping ratio from the logarithmic decrement
+// of successive extremes. Rolling, because the raised roll centres and the anti-dive/anti-squat
+// geometry move the contact patches sideways and fore-aft with the suspension travel: at rest the
+// tyres' tread springs (and locked brakes) resist that and stiffen heave (a real effect of a parked
+// car), while rolling they relax within a relaxation length. Design (models/README.md): car 1.2 Hz,
+// zeta 0.3; SUV 1.1 Hz, zeta 0.28. Issue 4: frequency within 20 %.
 struct RideCase {
   const char* vehicle;
   double design_hz, design_zeta;
@@ -120,19 +124,24 @@ TEST_P(RideFrequencyTest, HeaveFrequencyAndDampingMatchDesign) {
   mjData* d = data.get();
   PlaceVehicle(*scene, d, 0.0, 0.0, 0.0, 0.0, 0.0);
   SettleVehicle(*scene, d, 3.0, 0.0, 0.0);
+  LaunchVehicle(*scene, d, 10.0, 0.0);
+  const WheelTorques rolling;  // free wheels
+  for (int i = 0; i < 400; ++i)
+    StepVehicle(*scene, d, rolling);  // 2 s: the launch transient decays
   mj_forward(m, d);
   const int body = scene->vehicle.chassis_body;
   const double z_rest = d->xipos[3 * body + 2];
   const double bump_velocity = 0.3;  // m/s
   d->qvel[scene->vehicle.free_qvel + 2] += bump_velocity;
   for (const char* joint : {"fl_susp", "fr_susp", "rl_susp", "rr_susp"}) {
-    // The suspension extends at the same rate, so the wheels keep still on the road.
-    d->qvel[m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, joint)]] -= bump_velocity;
+    // The suspension extends at the same vertical rate (the slide's axis is tilted by the
+    // suspension geometry: its vertical component is axis_z), so the wheels keep still on the road.
+    const int j = mj_name2id(m, mjOBJ_JOINT, joint);
+    d->qvel[m->jnt_dofadr[j]] -= bump_velocity / m->jnt_axis[3 * j + 2];
   }
   std::vector<double> t, z;
-  const WheelTorques brakes = HoldingBrakes(scene->vehicle);
   for (int i = 0; i < static_cast<int>(4.0 / m->opt.timestep); ++i) {
-    StepVehicle(*scene, d, brakes);
+    StepVehicle(*scene, d, rolling);
     t.push_back(d->time);
     z.push_back(d->xipos[3 * body + 2] - z_rest);
   }
