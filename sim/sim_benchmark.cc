@@ -15,6 +15,7 @@
 #include "sim/mujoco_drive.h"
 #include "sim/mujoco_model_cache.h"
 #include "sim/mujoco_vehicle.h"
+#include "sim/tyre_forces.h"
 
 namespace vfe::sim {
 namespace {
@@ -49,20 +50,29 @@ BENCHMARK_CAPTURE(BM_SimulateDrive, car_banked_lane_change, "car", "banked", "la
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SimulateDrive, car_bumpy_figure_eight, "car", "bumpy", "figure-eight")
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SimulateDrive, car_iso_c_figure_eight, "car", "iso-c", "figure-eight")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SimulateDrive, suv_flat_figure_eight, "suv", "flat", "figure-eight")
     ->Unit(benchmark::kMillisecond);
 
-// One physics step of the rolling car: MuJoCo alone (bare mj_step: no tyre forces, so the car only
-// falls freely for the few seconds of the run, which costs MuJoCo the same as rolling: the tyres
-// make no contacts), and the same step with the tyres and brakes (StepVehicle), on the same model.
+// One physics step of the rolling car on a terrain: with the tyres and brakes (StepVehicle), and
+// MuJoCo alone, a bare mj_step of the same model in the same state region: the tyre forces of the
+// launch are computed once and held in xfrc_applied, so the car stays supported and rolling, and
+// it is restarted every second (before it drifts far from that state). Counter
+// `real_time_factor`: simulated seconds per CPU second.
 void BM_PhysicsStep(benchmark::State& state, const std::string& terrain, bool with_tyres) {
   const auto scene = GetMujocoScene("car", terrain, 0.005);
   const mjModel* m = scene->model.get();
   MjDataPtr data(mj_makeData(m));
-  PlaceVehicle(*scene, data.get(), 0.0, 0.0, 0.0, 0.0, 0.0);
-  SettleVehicle(*scene, data.get(), 2.0, 0.0, 0.0);
-  LaunchVehicle(*scene, data.get(), 10.0, 0.0);
   const WheelTorques rolling;  // no drive, no brakes
+  auto restart = [&] {
+    PlaceVehicle(*scene, data.get(), 0.0, 0.0, 0.0, 0.0, 0.0);
+    SettleVehicle(*scene, data.get(), 1.0, 0.0, 0.0);
+    LaunchVehicle(*scene, data.get(), 10.0, 0.0);
+    mj_forward(m, data.get());
+    ApplyTyreForces(m, data.get(), scene->vehicle, scene->road, m->opt.timestep);
+  };
+  restart();
   long steps = 0;
   for (auto _ : state) {
     if (with_tyres) {
@@ -70,10 +80,9 @@ void BM_PhysicsStep(benchmark::State& state, const std::string& terrain, bool wi
     } else {
       mj_step(m, data.get());
     }
-    if (++steps % 2000 == 0) {  // restart before the unsupported car has fallen far
+    if (++steps % 200 == 0) {
       state.PauseTiming();
-      PlaceVehicle(*scene, data.get(), 0.0, 0.0, 0.0, 0.0, 0.0);
-      LaunchVehicle(*scene, data.get(), 10.0, 0.0);
+      restart();
       state.ResumeTiming();
     }
   }
@@ -85,6 +94,9 @@ BENCHMARK_CAPTURE(BM_PhysicsStep, flat_with_tyres, "flat", true)->Unit(benchmark
 BENCHMARK_CAPTURE(BM_PhysicsStep, banked_bare_mj_step, "banked", false)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStep, banked_with_tyres, "banked", true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, iso_c_bare_mj_step, "iso-c", false)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_PhysicsStep, iso_c_with_tyres, "iso-c", true)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStep, bumpy_bare_mj_step, "bumpy", false)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_PhysicsStep, bumpy_with_tyres, "bumpy", true)->Unit(benchmark::kMicrosecond);
