@@ -33,7 +33,7 @@ struct KinematicConfig {
 struct DriveConfig {
   std::string backend = "mujoco";  // "mujoco" or "kinematic"
   std::string vehicle = "car";     // "car", "suv"
-  std::string terrain = "flat";    // "flat", "banked", "grade", "bumpy"
+  std::string terrain = "flat";    // "flat", "banked", "grade", "bumpy", "iso-a" .. "iso-d"
   double duration_s = 120.0;
   double timestep_s = 0.005;      // physics step
   double sample_period_s = 0.01;  // recorded drive sample period (100 Hz)
