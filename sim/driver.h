@@ -33,6 +33,7 @@ struct DriverGains {
   double tracking_damping = 0.9;  // zeta
   double tracking_ki = 0.5;       // integral gain (dimensionless)
   double curvature_integral_limit_per_m = 0.03;
+  double standstill_speed_mps = 0.3;  // below it, with a zero target speed, the brakes hold
   double brake_fade_radps =
       1.0;  // brake torque ramps in over this wheel speed (no chatter at standstill)
 };
@@ -46,7 +47,11 @@ struct DriverInput {
 };
 
 struct DriverCommand {
+  // Signed wheel torque: drive (> 0) or brake (< 0, opposing the spin, faded in over
+  // brake_fade_radps); brake_capacity_nm is the brake's full torque per wheel (>= 0, 0 when
+  // driving), for a dry-friction brake (sim/wheel_brakes.h).
   std::array<double, kNumWheels> wheel_torque_nm{};
+  std::array<double, kNumWheels> brake_capacity_nm{};
   double steer_left_rad = 0.0, steer_right_rad = 0.0;
   double bicycle_steer_rad = 0.0;
 };

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim/iso8608_road.h"
+
 namespace vfe::sim {
 namespace {
 
@@ -57,8 +59,23 @@ double BumpyRoadHeight(double x, double y) {
   return h;
 }
 
+double BumpyRoadHeightAndSlope(double x, double y, double* dh_dx, double* dh_dy) {
+  double h = 0.0, sx = 0.0, sy = 0.0;
+  for (const PlaneWave& w : Waves()) {
+    const double phase = w.kx * x + w.ky * y + w.phase_rad;
+    h += w.amplitude_m * std::cos(phase);
+    const double slope = -w.amplitude_m * std::sin(phase);
+    sx += slope * w.kx;
+    sy += slope * w.ky;
+  }
+  *dh_dx = sx;
+  *dh_dy = sy;
+  return h;
+}
+
 bool IsKnownTerrain(const std::string& name) {
-  return name == "flat" || name == "banked" || name == "grade" || name == "bumpy";
+  return name == "flat" || name == "banked" || name == "grade" || name == "bumpy" ||
+         name == "iso-a" || name == "iso-b" || name == "iso-c" || name == "iso-d";
 }
 
 void FillBumpyRoad(mjModel* m) {
@@ -91,6 +108,8 @@ void FillBumpyRoad(mjModel* m) {
     }
   }
 }
+
+static_assert(kIsoRoadPeriodM == kBumpyRoadPeriodM, "one recentring period for both rough roads");
 
 void RecentreTerrainTile(const mjModel* /*m*/, mjData* d, int tile_mocap, double x, double y) {
   if (tile_mocap < 0) return;

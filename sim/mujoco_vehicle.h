@@ -8,6 +8,7 @@
 
 #include "sim/drive.h"
 #include "sim/mujoco_model_cache.h"
+#include "sim/wheel_brakes.h"
 
 namespace vfe::sim {
 
@@ -17,14 +18,23 @@ namespace vfe::sim {
 // (after mj_step1 or mj_forward).
 VehicleState ReadVehicleState(const mjModel* m, const mjData* d, const VehicleModelInfo& vehicle);
 
+// One physics step with the tyre forces: mj_step1, ApplyTyreForces (sim/tyre_forces.h),
+// ApplyWheelTorques (sim/wheel_brakes.h), mj_step2. The steering controls are whatever the caller
+// set before. Every simulation of a vehicle steps with this or with the same calls (the drive loop
+// puts its driver between mj_step1 and the tyres).
+void StepVehicle(const MujocoScene& scene, mjData* d, const WheelTorques& torques);
+
+// All four brakes at a quarter of the vehicle's brake torque each, no drive.
+WheelTorques HoldingBrakes(const VehicleModelInfo& vehicle);
+
 // Throws std::runtime_error("MuJoCo warning in <context>: <text>") if any warning counter of d is
 // non-zero.
 void ThrowOnMujocoWarning(const mjData* d, const std::string& context);
 
 // Resets d and places the car with Vo at (x, y) on the terrain, heading `heading` (rad), its body
-// aligned with the plane through the terrain heights under the four wheels (MuJoCo rays on geom
-// group 0), the suspension at its static deflection and the front wheels at `steer_left`,
-// `steer_right`. The terrain tile is centred at (x, y) + tile_offset.
+// aligned with the plane through the road heights under the four wheels (the tyres' road,
+// sim/road_surface.h), the suspension at its static deflection and the front wheels at
+// `steer_left`, `steer_right`. The terrain tile is centred at (x, y) + tile_offset.
 void PlaceVehicle(const MujocoScene& scene, mjData* d, double x, double y, double heading,
                   double steer_left, double steer_right, double tile_offset_x = 0.0,
                   double tile_offset_y = 0.0);

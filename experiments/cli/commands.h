@@ -18,5 +18,6 @@ void AddSimulateCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);  // sweep and merge
 void AddReportCommand(CLI::App& app);
 void AddSlurmCommand(CLI::App& app);  // experiments/sweep/slurm_script.h
+void AddDynamicsCoefficientsCommand(CLI::App& app);
 
 }  // namespace vfe::cli

@@ -367,7 +367,8 @@ void AddSimulateCommand(CLI::App& app) {
                    "(required with the "
                    "mujoco backend; the kinematic backend ignores it)")
       ->default_str("");
-  command->add_option("--terrain", d.terrain, "flat, banked, grade, bumpy");
+  command->add_option("--terrain", d.terrain,
+                      "flat, banked, grade, bumpy, iso-a .. iso-d (ISO 8608)");
   command->add_option(
       "--backend", d.backend,
       "mujoco (vehicle dynamics) or kinematic (NHC hold exactly; sinusoidal rates)");

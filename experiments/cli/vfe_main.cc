@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   vfe::cli::AddSweepCommand(app);
   vfe::cli::AddReportCommand(app);
   vfe::cli::AddSlurmCommand(app);
+  vfe::cli::AddDynamicsCoefficientsCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

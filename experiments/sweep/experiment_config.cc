@@ -82,7 +82,9 @@ void VisitFields(Archive& a, PointConfig& c) {
              "mujoco: the MuJoCo vehicle model; kinematic: the control case, NHC exact at Vo (no "
              "MuJoCo)");
     a.Choice("vehicle", d.vehicle, {"car", "suv"}, "vehicle model (mujoco backend)");
-    a.Choice("terrain", d.terrain, {"flat", "banked", "grade", "bumpy"}, "road (mujoco backend)");
+    a.Choice("terrain", d.terrain,
+             {"flat", "banked", "grade", "bumpy", "iso-a", "iso-b", "iso-c", "iso-d"},
+             "road (mujoco backend; iso-a..iso-d: ISO 8608 random roughness classes)");
     a.Number("duration_s", d.duration_s, kSeconds, kPositive, "length of the drive");
     a.Number("timestep_s", d.timestep_s, kSeconds, kPositive, "physics step (mujoco backend)");
     a.Number("sample_period_s", d.sample_period_s, kSeconds, kPositive,
