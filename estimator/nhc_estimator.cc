@@ -1,6 +1,8 @@
 #include "estimator/nhc_estimator.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -10,13 +12,17 @@
 #include "estimator/prior_angles.h"
 #include "estimator/rotation.h"
 #include "estimator/sample_moments.h"
+#include "estimator/score_covariance.h"
 
 namespace vfe {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kExcitationFloorRadps = 1e-4;  // RMS rate below which nothing counts as excitation
 constexpr double kDivergedLeverArmM = 1e4;
+constexpr double kChi2Median2Dof = 1.3862943611198906;  // 2 ln 2
+constexpr std::size_t kMedianSubsample = 16384;  // robust scale from at most this many samples
 
 std::string Format(const char* fmt, double a) {
   char buf[128];
@@ -26,19 +32,28 @@ std::string Format(const char* fmt, double a) {
 
 bool PositiveOrInf(double x) { return x > 0.0 && !std::isnan(x); }
 
-// The estimator's state during the iteration: the seed's nominal (Rbar_VB, lbar_B).
+// The estimator's state during the iteration: the seed's nominal (Rbar_VB, lbar_B) and k = (K_y,
+// K_z).
 struct State {
   Eigen::Matrix3d R_VB;
   Eigen::Vector3d l_B;
+  Eigen::Vector2d k;
 };
 
-// Prior information and gradient in the seed's coordinates (e, l_B) at the state (see Prior in the
-// header).
+// Prior information and gradient in the coordinates (e, l_B, K_y, K_z) at the state (see Prior and
+// VehicleDynamicsOptions in the header).
 struct PriorTerms {
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
+  Matrix8d H = Matrix8d::Zero();
+  Vector8d g = Vector8d::Zero();
   double cost = 0.0;
 };
+
+Eigen::Vector2d VehiclePriorMean(const EstimatorOptions& o) {
+  return {o.vehicle.K_y_prior_mean, o.vehicle.K_z_prior_mean};
+}
+Eigen::Vector2d VehiclePriorSigma(const EstimatorOptions& o) {
+  return {o.vehicle.K_y_prior_sigma, o.vehicle.K_z_prior_sigma};
+}
 
 PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
                       const State& s) {
@@ -55,16 +70,33 @@ PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0
     p.g.head<3>() += w * d[k] * row;
     p.cost += 0.5 * w * d[k] * d[k];
   }
-  const Eigen::Vector3d dl = s.l_B - options.nominal_l_B;
-  for (int k = 0; k < 3; ++k) {
-    const double sigma = options.prior.lever_arm_sigma_m[k];
-    if (std::isinf(sigma)) continue;
-    const double w = 1.0 / (sigma * sigma);
+  Eigen::Matrix<double, 5, 1> dx, sigma;
+  dx << s.l_B - options.nominal_l_B, s.k - VehiclePriorMean(options);
+  sigma << options.prior.lever_arm_sigma_m, VehiclePriorSigma(options);
+  for (int k = 0; k < 5; ++k) {
+    if (std::isinf(sigma[k])) continue;
+    const double w = 1.0 / (sigma[k] * sigma[k]);
     p.H(3 + k, 3 + k) += w;
-    p.g[3 + k] += w * dl[k];
-    p.cost += 0.5 * w * dl[k] * dl[k];
+    p.g[3 + k] += w * dx[k];
+    p.cost += 0.5 * w * dx[k] * dx[k];
   }
   return p;
+}
+
+// The noise's expected share of the moment (errors in variables, sample_moments.h NoiseSums),
+// for `weight` times the samples' sums (Huber: the weighted count over the count).
+Matrix10d NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, double weight) {
+  const double sv2 = noise.velocity_sigma_mps * noise.velocity_sigma_mps;
+  const double sw2 = noise.gyro_sigma_radps * noise.gyro_sigma_radps;
+  Matrix10d S = Matrix10d::Zero();
+  for (int j = 0; j < 3; ++j) {
+    S(j, j) = n * sv2;
+    S(3 + j, 3 + j) = n * sw2;
+    S(6 + j, 6 + j) = weight * sums.sum_s4 * sw2;
+    S(3 + j, 6 + j) = S(6 + j, 3 + j) = weight * sums.sum_s2 * sw2;
+  }
+  S(9, 9) = weight * sums.sum_s2_accel * sv2;
+  return S;
 }
 
 // Everything one linearisation gives: the normal equations used for the step and the subspace they
@@ -74,73 +106,73 @@ struct Linearisation {
   NormalEquations fit;  // from the noise-corrected moment, roll column at its expected value 0
   PriorTerms prior;
   LeverArmExcitation lever;  // which lever-arm directions the data determine
-  Eigen::MatrixXd basis;     // 6 x p: the directions the step may move (orthonormal)
+  Eigen::MatrixXd basis;     // 8 x p: the directions the step may move (orthonormal)
+  Eigen::MatrixXd held;      // 8 x (8 - p): the directions held (orthonormal complement)
   std::array<bool, 6> from_data{};
 };
 
-Matrix6d NoiseMoment(const NoiseModel& noise, double n) {
-  Matrix6d S = Matrix6d::Zero();
-  S.topLeftCorner<3, 3>().diagonal().setConstant(n * noise.velocity_sigma_mps *
-                                                 noise.velocity_sigma_mps);
-  S.bottomRightCorner<3, 3>().diagonal().setConstant(n * noise.gyro_sigma_radps *
-                                                     noise.gyro_sigma_radps);
-  return S;
-}
-
 Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
-                        const State& s, const Matrix6d& S, double n) {
+                        const State& s, const Matrix10d& S, double n, const NoiseSums& sums,
+                        double n_samples) {
   Linearisation lin;
   lin.W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                              options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
               .inverse();
-  // Errors in variables: gyro (and velocity) noise inflate S by n * diag(S_v, S_w); removing that
-  // share keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
-  const Matrix6d S_fit = S - NoiseMoment(options.noise, n);
-  lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, lin.W, /*expected_roll=*/true);
+  // Errors in variables: gyro (and velocity) noise inflate S by their expected share; removing it
+  // keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
+  const Matrix10d S_fit = S - NoiseMoment(options.noise, sums, n, n / n_samples);
+  lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, lin.W, /*expected_roll=*/true);
   lin.prior = BuildPrior(options, R0_VB, s);
 
-  Matrix6d S_threshold = Matrix6d::Zero();
+  Matrix10d S_threshold = Matrix10d::Zero();
   const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
-  S_threshold.bottomRightCorner<3, 3>().diagonal().setConstant(
+  S_threshold.block<3, 3>(3, 3).diagonal().setConstant(
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
       n * kExcitationFloorRadps * kExcitationFloorRadps);
-  const Matrix6d H_threshold = BuildNormalEquations(S_threshold, s.R_VB, s.l_B, lin.W, true).H;
-  lin.lever =
-      AnalyzeLeverArmExcitation(lin.fit.H, H_threshold, s.R_VB, options.max_variance_inflation);
+  const Matrix8d H_threshold =
+      BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, lin.W, true).H;
+  lin.lever = AnalyzeLeverArmExcitation(lin.fit.H.topLeftCorner<6, 6>(),
+                                        H_threshold.topLeftCorner<6, 6>(), s.R_VB,
+                                        options.max_variance_inflation);
 
   // Step directions: roll only if a prior holds it; pitch, yaw always; the lever-arm directions the
-  // data determine, plus the others where a prior gives them information.
-  std::vector<Eigen::Matrix<double, 6, 1>> dirs;
-  if (!std::isinf(options.prior.roll_sigma_rad)) dirs.push_back(Vector6d::Unit(0));
-  dirs.push_back(Vector6d::Unit(1));
-  dirs.push_back(Vector6d::Unit(2));
+  // data determine, plus the others where a prior gives them information; K_y, K_z when estimated.
+  std::vector<Vector8d> dirs;
+  if (!std::isinf(options.prior.roll_sigma_rad)) dirs.push_back(Vector8d::Unit(0));
+  dirs.push_back(Vector8d::Unit(1));
+  dirs.push_back(Vector8d::Unit(2));
   lin.from_data = {false, true, true, false, false, false};
   for (Eigen::Index j = 0; j < lin.lever.determined_B.cols(); ++j) {
-    Vector6d d = Vector6d::Zero();
-    d.tail<3>() = lin.lever.determined_B.col(j);
+    Vector8d d = Vector8d::Zero();
+    d.segment<3>(3) = lin.lever.determined_B.col(j);
     dirs.push_back(d);
   }
+  std::vector<Vector8d> held;
+  if (std::isinf(options.prior.roll_sigma_rad)) held.push_back(Vector8d::Unit(0));
   for (Eigen::Index j = 0; j < lin.lever.undetermined_B.cols(); ++j) {
     const Eigen::Vector3d u = lin.lever.undetermined_B.col(j);
-    if (u.dot(lin.prior.H.bottomRightCorner<3, 3>() * u) <= 0.0) continue;
-    Vector6d d = Vector6d::Zero();
-    d.tail<3>() = u;
-    dirs.push_back(d);
+    Vector8d d = Vector8d::Zero();
+    d.segment<3>(3) = u;
+    (u.dot(lin.prior.H.block<3, 3>(3, 3) * u) > 0.0 ? dirs : held).push_back(d);
   }
   for (int k = 0; k < 3; ++k) {
-    double held = 0.0;
+    double along_held = 0.0;
     for (Eigen::Index j = 0; j < lin.lever.undetermined_B.cols(); ++j)
-      held += std::abs(lin.lever.undetermined_B(k, j));
-    lin.from_data[3 + k] = held < 1e-6;
+      along_held += std::abs(lin.lever.undetermined_B(k, j));
+    lin.from_data[3 + k] = along_held < 1e-6;
   }
-  lin.basis.resize(6, static_cast<Eigen::Index>(dirs.size()));
+  for (int k = 6; k < 8; ++k) (options.vehicle.estimate ? dirs : held).push_back(Vector8d::Unit(k));
+  lin.basis.resize(8, static_cast<Eigen::Index>(dirs.size()));
   for (std::size_t j = 0; j < dirs.size(); ++j) lin.basis.col(j) = dirs[j];
+  lin.held.resize(8, static_cast<Eigen::Index>(held.size()));
+  for (std::size_t j = 0; j < held.size(); ++j) lin.held.col(j) = held[j];
   return lin;
 }
 
-void Apply(const Vector6d& dx, State* s) {
+void Apply(const Vector8d& dx, State* s) {
   s->R_VB = Euler312(dx.head<3>()) * s->R_VB;  // seed: Rbar_VB <- euler312(e_hat) Rbar_VB
-  s->l_B += dx.tail<3>();
+  s->l_B += dx.segment<3>(3);
+  s->k += dx.tail<2>();
 }
 
 EstimatorSummary Failure(Status status, const std::string& message,
@@ -148,12 +180,143 @@ EstimatorSummary Failure(Status status, const std::string& message,
   EstimatorSummary summary = partial;
   summary.status = status;
   summary.message = message;
-  summary.covariance.setConstant(std::numeric_limits<double>::quiet_NaN());
+  summary.covariance.setConstant(kNaN);
   summary.covariance.diagonal().setConstant(kInf);
+  summary.covariance_full.setConstant(kNaN);
+  summary.covariance_full.diagonal().setConstant(kInf);
   summary.sigma.setConstant(kInf);
+  summary.vehicle.sigma.setConstant(kInf);
   summary.observability.determined.fill(false);
   summary.observability.from_data.fill(false);
+  summary.observability.unobservable.clear();
+  summary.observability.weak.clear();
   return summary;
+}
+
+// The moment the iteration uses at a state: fixed weights use the one-pass moment; Huber reweights
+// every iteration.
+WeightedMoments MomentsAt(const EstimatorOptions& options, const SampleSet& samples,
+                          const Matrix10d& S_raw, const State& at, bool with_squared) {
+  if (!options.robust) {
+    WeightedMoments m;
+    m.S = S_raw;
+    m.n = static_cast<double>(samples.size());
+    m.S_squared = S_raw;
+    m.n_squared = m.n;
+    return m;
+  }
+  const Eigen::Matrix2d W =
+      ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
+                         options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
+          .inverse();
+  return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B, at.k), W, options.huber_threshold,
+                              with_squared);
+}
+
+struct IterationResult {
+  Status status = Status::kMaxIterations;
+  int iterations = 0;
+  std::string error;
+};
+
+// Gauss-Newton from *s to convergence on the samples (moment S_raw).
+IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
+                        const SampleSet& samples, const Matrix10d& S_raw, State* s) {
+  IterationResult result;
+  const double n_raw = static_cast<double>(samples.size());
+  const NoiseSums& sums = samples.noise_sums();
+  for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
+    result.iterations = iteration;
+    const WeightedMoments m = MomentsAt(options, samples, S_raw, *s, false);
+    const Linearisation lin = Linearise(options, R0_VB, *s, m.S, m.n, sums, n_raw);
+    const Matrix8d H = lin.fit.H + lin.prior.H;
+    const Vector8d g = lin.fit.g + lin.prior.g;
+    const Eigen::MatrixXd& B = lin.basis;
+    const Eigen::LDLT<Eigen::MatrixXd> reduced(B.transpose() * H * B);
+    if (reduced.info() != Eigen::Success || !reduced.isPositive()) {
+      result.status = Status::kDiverged;
+      result.error =
+          "normal equations not positive definite at iteration " + std::to_string(iteration);
+      return result;
+    }
+    Vector8d dx = -B * reduced.solve(B.transpose() * g);
+    if (!options.robust) {
+      // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
+      const double cost0 = lin.fit.cost + lin.prior.cost;
+      const Matrix10d S_fit = S_raw - NoiseMoment(options.noise, sums, n_raw, 1.0);
+      for (int halving = 0; halving < 30; ++halving) {
+        State trial = *s;
+        Apply(dx, &trial);
+        const double cost =
+            BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k, lin.W, true).cost +
+            BuildPrior(options, R0_VB, trial).cost;
+        if (cost <= cost0 + 1e-12 * std::abs(cost0) || dx.lpNorm<Eigen::Infinity>() < 1e-9) break;
+        dx *= 0.5;
+      }
+    }
+    Apply(dx, s);
+    if (!s->R_VB.allFinite() || !s->l_B.allFinite() || !s->k.allFinite() ||
+        s->l_B.norm() > kDivergedLeverArmM) {
+      result.status = Status::kDiverged;
+      result.error =
+          "the lever arm ran away (|l_B| > 1e4 m) at iteration " + std::to_string(iteration);
+      return result;
+    }
+    if (dx.head<3>().lpNorm<Eigen::Infinity>() < options.angle_tolerance_rad &&
+        dx.segment<3>(3).lpNorm<Eigen::Infinity>() < options.lever_arm_tolerance_m &&
+        dx.tail<2>().lpNorm<Eigen::Infinity>() < options.vehicle_term_tolerance_s2pm) {
+      result.status = Status::kConverged;
+      return result;
+    }
+  }
+  return result;
+}
+
+// Screens the samples at the state: rejects those whose whitened residual exceeds the threshold in
+// robust sigmas (OutlierOptions). Returns the number rejected.
+int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* samples,
+                   std::vector<double>* rejected_times, double* robust_sigma) {
+  const Eigen::Matrix2d W =
+      ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
+                         options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
+          .inverse();
+  std::vector<double> m2;
+  samples->Mahalanobis2(ResidualMap(s.R_VB, s.l_B, s.k), W, &m2);
+  const std::size_t n = m2.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / kMedianSubsample);
+  std::vector<double> sub;
+  sub.reserve(n / stride + 1);
+  for (std::size_t i = 0; i < n; i += stride) sub.push_back(m2[i]);
+  std::nth_element(sub.begin(), sub.begin() + static_cast<std::ptrdiff_t>(sub.size() / 2),
+                   sub.end());
+  const double sigma2 = sub[sub.size() / 2] / kChi2Median2Dof;
+  *robust_sigma = std::sqrt(sigma2);
+  const double limit =
+      options.outliers.threshold_sigmas * options.outliers.threshold_sigmas * sigma2;
+  std::vector<char> keep(n, 1);
+  int rejected = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(m2[i] > limit)) continue;
+    keep[i] = 0;
+    ++rejected;
+    rejected_times->push_back(samples->time(i));
+  }
+  if (rejected > 0) samples->Keep(keep);
+  return rejected;
+}
+
+// Runs of rejected samples (times sorted) as [first, last] ranges: a gap of more than one median
+// sample interval of the log starts a new range.
+std::vector<std::array<double, 2>> TimeRanges(std::vector<double> times, double dt) {
+  std::sort(times.begin(), times.end());
+  std::vector<std::array<double, 2>> ranges;
+  for (double t : times) {
+    if (ranges.empty() || t - ranges.back()[1] > 1.5 * dt)
+      ranges.push_back({t, t});
+    else
+      ranges.back()[1] = t;
+  }
+  return ranges;
 }
 
 }  // namespace
@@ -194,6 +357,18 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   for (int k = 0; k < 3; ++k)
     if (!PositiveOrInf(prior.lever_arm_sigma_m[k]))
       return fail("lever-arm prior sigmas must be > 0 (inf: none)");
+  if (!std::isfinite(vehicle.K_y_prior_mean) || !std::isfinite(vehicle.K_z_prior_mean))
+    return fail("vehicle-dynamics prior means K_y, K_z must be finite");
+  if (!PositiveOrInf(vehicle.K_y_prior_sigma) || !PositiveOrInf(vehicle.K_z_prior_sigma))
+    return fail("vehicle-dynamics prior sigmas K_y, K_z must be > 0 (inf: none)");
+  if (!vehicle.estimate &&
+      (std::isinf(vehicle.K_y_prior_sigma) || std::isinf(vehicle.K_z_prior_sigma)))
+    return fail("vehicle-dynamics terms held (not estimated) need finite prior sigmas");
+  if (!(vehicle.accel_half_window_s > 0.0) || !std::isfinite(vehicle.accel_half_window_s))
+    return fail("acceleration half window must be finite and > 0 s");
+  if (!(outliers.threshold_sigmas > 0.0) || !(outliers.max_speed_mps > 0.0) ||
+      !(outliers.max_rate_radps > 0.0) || outliers.max_rounds < 1)
+    return fail("outlier threshold, max speed and max rate must be > 0, max rounds >= 1");
   if (nominal_R_VB) {
     const Eigen::Matrix3d& R = *nominal_R_VB;
     if (!R.allFinite() || (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
@@ -206,7 +381,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   if (!(huber_threshold > 0.0) || !std::isfinite(huber_threshold))
     return fail("Huber threshold must be > 0");
   if (max_iterations < 1) return fail("max iterations must be >= 1");
-  if (!(angle_tolerance_rad > 0.0) || !(lever_arm_tolerance_m > 0.0))
+  if (!(angle_tolerance_rad > 0.0) || !(lever_arm_tolerance_m > 0.0) ||
+      !(vehicle_term_tolerance_s2pm > 0.0))
     return fail("tolerances must be > 0");
   if (min_samples < 1) return fail("min samples must be >= 1");
   if (!(excitation_sigmas >= 0.0)) return fail("excitation sigmas must be >= 0");
@@ -219,170 +395,184 @@ bool EstimatorOptions::IsValid(std::string* error) const {
 EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   EstimatorSummary summary;
   summary.samples_total = static_cast<int>(log.size());
+  summary.vehicle.K = VehiclePriorMean(options);
+  summary.vehicle.estimated = options.vehicle.estimate;
   std::string error;
   if (!options.IsValid(&error))
     return Failure(Status::kBadInput, "invalid options: " + error, summary);
+  ImuLog plausible;  // the log without the samples the speed / rate screen rejects
+  const ImuLog* input = &log;
+  std::vector<double> rejected_times;
+  if (options.outliers.reject) {
+    const double v_max2 = options.outliers.max_speed_mps * options.outliers.max_speed_mps;
+    const double w_max2 = options.outliers.max_rate_radps * options.outliers.max_rate_radps;
+    // Non-finite samples are bad input (SampleSet::Assign names them), not outliers.
+    const auto implausible = [&](const ImuSample& sample) {
+      const double v2 = sample.v_B.squaredNorm(), w2 = sample.w_B.squaredNorm();
+      return std::isfinite(v2 + w2) && (v2 > v_max2 || w2 > w_max2);
+    };
+    for (const ImuSample& sample : log) {
+      if (implausible(sample)) rejected_times.push_back(sample.t);
+    }
+    if (!rejected_times.empty()) {
+      plausible.reserve(log.size());
+      for (const ImuSample& sample : log) {
+        if (!implausible(sample)) plausible.push_back(sample);
+      }
+      input = &plausible;
+    }
+  }
+  summary.outliers.implausible = static_cast<int>(rejected_times.size());
   SampleSet samples;
-  if (!samples.Assign(log, options.min_speed_mps, &error))
+  if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error))
     return Failure(Status::kBadInput, error, summary);
-  summary.samples_used = static_cast<int>(samples.size());
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;
   summary.mounting_rpy_rad = MountingRpyFromR_VB(summary.R_VB);
-  if (static_cast<int>(samples.size()) < options.min_samples) {
+  summary.samples_used = static_cast<int>(samples.size());
+  auto not_enough = [&] {
     return Failure(Status::kNotEnoughMotion,
                    std::to_string(samples.size()) + " samples at or above " +
                        Format("%.3g", options.min_speed_mps) + " m/s; at least " +
                        std::to_string(options.min_samples) + " needed",
                    summary);
-  }
-
-  Eigen::Matrix<double, 6, 1> sum_z;
-  const Matrix6d S_raw = samples.SecondMoment(&sum_z);
-  const double n_raw = static_cast<double>(samples.size());
-  const InitialAttitude init = InitialR_VB(n_raw, S_raw, sum_z.head<3>(), options.nominal_R_VB);
-  const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
-  State s{init.R_VB, options.nominal_l_B};
-
-  // The weighted moment at a state: fixed weights use the one-pass moment; Huber reweights every
-  // iteration.
-  auto moments = [&](const State& at, bool with_squared) {
-    if (!options.robust) {
-      WeightedMoments m;
-      m.S = S_raw;
-      m.n = n_raw;
-      m.S_squared = S_raw;
-      m.n_squared = n_raw;
-      return m;
-    }
-    const Eigen::Matrix2d W =
-        ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
-                           options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
-            .inverse();
-    return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B), W, options.huber_threshold,
-                                with_squared);
   };
+  if (static_cast<int>(samples.size()) < options.min_samples) return not_enough();
 
-  Status status = Status::kMaxIterations;
-  int iteration = 0;
-  for (iteration = 1; iteration <= options.max_iterations; ++iteration) {
-    const WeightedMoments m = moments(s, false);
-    const Linearisation lin = Linearise(options, R0_VB, s, m.S, m.n);
-    const Matrix6d H = lin.fit.H + lin.prior.H;
-    const Vector6d g = lin.fit.g + lin.prior.g;
-    const Eigen::MatrixXd& B = lin.basis;
-    const Eigen::LDLT<Eigen::MatrixXd> reduced(B.transpose() * H * B);
-    if (reduced.info() != Eigen::Success || !reduced.isPositive()) {
-      status = Status::kDiverged;
-      error = "normal equations not positive definite at iteration " + std::to_string(iteration);
+  Vector10d sum_z;
+  Matrix10d S_raw = samples.SecondMoment(&sum_z);
+  const InitialAttitude init =
+      InitialR_VB(static_cast<double>(samples.size()), S_raw.topLeftCorner<6, 6>(),
+                  sum_z.head<3>(), options.nominal_R_VB);
+  const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
+  State s{init.R_VB, options.nominal_l_B, VehiclePriorMean(options)};
+
+  IterationResult it = Iterate(options, R0_VB, samples, S_raw, &s);
+  int iterations = it.iterations;
+  for (int round = 0; options.outliers.reject && it.status == Status::kConverged &&
+                      round < options.outliers.max_rounds;
+       ++round) {
+    if (ScreenOutliers(options, s, &samples, &rejected_times, &summary.outliers.robust_sigma) == 0)
       break;
-    }
-    Vector6d dx = -B * reduced.solve(B.transpose() * g);
-    if (!options.robust) {
-      // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
-      const double cost0 = lin.fit.cost + lin.prior.cost;
-      for (int halving = 0; halving < 30; ++halving) {
-        State trial = s;
-        Apply(dx, &trial);
-        const double cost = BuildNormalEquations(S_raw - NoiseMoment(options.noise, n_raw),
-                                                 trial.R_VB, trial.l_B, lin.W, true)
-                                .cost +
-                            BuildPrior(options, R0_VB, trial).cost;
-        if (cost <= cost0 + 1e-12 * std::abs(cost0) || dx.lpNorm<Eigen::Infinity>() < 1e-9) break;
-        dx *= 0.5;
-      }
-    }
-    Apply(dx, &s);
-    if (!s.R_VB.allFinite() || !s.l_B.allFinite() || s.l_B.norm() > kDivergedLeverArmM) {
-      status = Status::kDiverged;
-      error = "the lever arm ran away (|l_B| > 1e4 m) at iteration " + std::to_string(iteration);
-      break;
-    }
-    if (dx.head<3>().lpNorm<Eigen::Infinity>() < options.angle_tolerance_rad &&
-        dx.tail<3>().lpNorm<Eigen::Infinity>() < options.lever_arm_tolerance_m) {
-      status = Status::kConverged;
-      break;
-    }
+    if (static_cast<int>(samples.size()) < options.min_samples) return not_enough();
+    S_raw = samples.SecondMoment();
+    it = Iterate(options, R0_VB, samples, S_raw, &s);
+    iterations += it.iterations;
   }
-  summary.iterations = std::min(iteration, options.max_iterations);
+  summary.samples_used = static_cast<int>(samples.size());
+  summary.outliers.rejected = static_cast<int>(rejected_times.size());
+  {
+    std::vector<double> dts;
+    for (std::size_t i = 1; i < input->size(); i += std::max<std::size_t>(1, input->size() / 1000))
+      dts.push_back((*input)[i].t - (*input)[i - 1].t);
+    std::nth_element(dts.begin(), dts.begin() + static_cast<std::ptrdiff_t>(dts.size() / 2),
+                     dts.end());
+    summary.outliers.time_ranges_s =
+        TimeRanges(rejected_times, dts.empty() ? 0.0 : dts[dts.size() / 2]);
+  }
+  summary.iterations = iterations;
   summary.R_VB = s.R_VB;
   summary.l_B = s.l_B;
+  summary.vehicle.K = s.k;
   summary.mounting_rpy_rad = MountingRpyFromR_VB(s.R_VB);
-  if (status == Status::kDiverged) return Failure(status, error, summary);
+  if (it.status == Status::kDiverged) return Failure(it.status, it.error, summary);
 
   // Covariance at the estimate: sandwich A^-1 B A^-1 on the step subspace, A from the
-  // noise-corrected moment (the estimating equations), B = sum J^T W J from the measured moment
-  // (their scatter); roll from its expected value.
-  const WeightedMoments m = moments(s, true);
-  const Linearisation lin = Linearise(options, R0_VB, s, m.S, m.n);
-  const NormalEquations measured = BuildNormalEquations(m.S_squared, s.R_VB, s.l_B, lin.W, true);
-  const NormalEquations raw = BuildNormalEquations(S_raw, s.R_VB, s.l_B, lin.W, true);
+  // noise-corrected moment (the estimating equations) plus the priors, B the HAC estimate of the
+  // scores' covariance (score_covariance.h: NHC violations are correlated in time) plus the
+  // priors' information (so the roll prior's sigma comes out unscaled).
+  const double n_raw = static_cast<double>(samples.size());
+  const WeightedMoments m = MomentsAt(options, samples, S_raw, s, true);
+  const Linearisation lin = Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n_raw);
   const Eigen::MatrixXd& B = lin.basis;
-  const Eigen::MatrixXd A_inv = (B.transpose() * (lin.fit.H + lin.prior.H) * B).inverse();
-  const Eigen::MatrixXd C = A_inv * (B.transpose() * (measured.H + lin.prior.H) * B) * A_inv;
-  // Variance factor: residuals larger than the noise model says (real NHC violations) inflate the
-  // covariance.
-  const double dof = 2.0 * m.n - static_cast<double>(B.cols());
-  const double variance_factor =
-      dof > 0.0 ? 2.0 * (options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost) / dof : 1.0;
-  summary.covariance = B * C * B.transpose() * std::max(1.0, variance_factor);
-  summary.final_cost = (options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost) + lin.prior.cost;
-  const Eigen::Matrix<double, 2, 6> Tyz = ResidualMap(s.R_VB, s.l_B);
+  const Eigen::MatrixXd A = B.transpose() * (lin.fit.H + lin.prior.H) * B;
+  const Eigen::MatrixXd A_inv = A.inverse();
+  const ScoreCovariance hac =
+      HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, lin.W,
+                         options.robust ? options.huber_threshold : 0.0, B);
+  const Eigen::MatrixXd C = A_inv * (hac.B + B.transpose() * lin.prior.H * B) * A_inv;
+  summary.covariance_report.hac_batch_samples = hac.batch_samples;
+  summary.covariance_report.hac_batches = hac.batches;
+  summary.covariance_report.lag1_correlation = hac.lag1_correlation;
+
+  // Consider (Schmidt) analysis: a held direction with a finite prior sigma moves the estimate by
+  // S = -A^-1 B^T H U_h per unit; its prior covariance P enters as S P S^T, cross terms S P.
+  const Eigen::MatrixXd& U = lin.held;
+  const Eigen::Index p = B.cols(), h = U.cols();
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(h, h);
+  std::vector<bool> held_finite(static_cast<std::size_t>(h), false);
+  const Eigen::Vector2d k_sigma = VehiclePriorSigma(options);
+  for (Eigen::Index j = 0; j < h; ++j) {
+    // Held directions with a prior: K_y, K_z when not estimated (lever-arm and roll directions
+    // with a prior are estimated, so a held one has none).
+    for (int t = 0; t < 2; ++t) {
+      if (std::abs(U(6 + t, j)) > 0.5) {
+        P(j, j) = k_sigma[t] * k_sigma[t];
+        held_finite[static_cast<std::size_t>(j)] = true;
+      }
+    }
+  }
+  Eigen::MatrixXd T(8, p + h);
+  T << B, U;
+  Eigen::MatrixXd C_all = Eigen::MatrixXd::Zero(p + h, p + h);
+  const Eigen::MatrixXd Sens = -A_inv * (B.transpose() * lin.fit.H * U);
+  C_all.topLeftCorner(p, p) = C + Sens * P * Sens.transpose();
+  C_all.topRightCorner(p, h) = Sens * P;
+  C_all.bottomLeftCorner(h, p) = P * Sens.transpose();
+  C_all.bottomRightCorner(h, h) = P;
+  Matrix8d full = T * C_all * T.transpose();
+  // A parameter with a component along a held direction without prior has no finite variance.
+  Eigen::Matrix<bool, 8, 1> infinite = Eigen::Matrix<bool, 8, 1>::Constant(false);
+  for (Eigen::Index j = 0; j < h; ++j) {
+    if (held_finite[static_cast<std::size_t>(j)]) continue;
+    for (int k = 0; k < 8; ++k) infinite[k] = infinite[k] || std::abs(U(k, j)) > 1e-6;
+  }
+  for (int k = 0; k < 8; ++k) {
+    if (!infinite[k]) continue;
+    full.row(k).setConstant(kNaN);
+    full.col(k).setConstant(kNaN);
+    full(k, k) = kInf;
+  }
+  summary.covariance_full = full;
+  summary.covariance = full.topLeftCorner<6, 6>();
+  summary.sigma = summary.covariance.diagonal().cwiseSqrt();
+  summary.vehicle.sigma = full.diagonal().tail<2>().cwiseSqrt();
+
+  const NormalEquations raw = BuildNormalEquations(S_raw, s.R_VB, s.l_B, s.k, lin.W, true);
+  const double data_cost = options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost;
+  summary.final_cost = data_cost + lin.prior.cost;
+  summary.covariance_report.residual_ratio = std::sqrt(raw.cost / n_raw);
+  const ResidualMatrix Tyz = ResidualMap(s.R_VB, s.l_B, s.k);
   summary.residual_rms_mps =
       std::sqrt(std::max(0.0, (Tyz * S_raw * Tyz.transpose()).trace() / (2.0 * n_raw)));
 
   Observability& obs = summary.observability;
-  FillSpectrum(lin.fit.H, &obs);
+  FillSpectrum(lin.fit.H.topLeftCorner<6, 6>(), &obs);
   obs.from_data = lin.from_data;
-  obs.determined = lin.from_data;
-  obs.determined[0] = !std::isinf(options.prior.roll_sigma_rad);
-  for (int k = 0; k < 3; ++k) {
-    if (!obs.from_data[3 + k] && !std::isinf(options.prior.lever_arm_sigma_m[k]))
-      obs.determined[3 + k] = true;
+  for (int k = 0; k < 6; ++k) obs.determined[k] = !infinite[k];
+  ObservabilityFacts facts;
+  for (int t = 0; t < 2; ++t) {
+    const double prior_info = std::isinf(k_sigma[t]) ? 0.0 : 1.0 / (k_sigma[t] * k_sigma[t]);
+    summary.vehicle.source[t] = options.vehicle.estimate
+                                    ? ClassifyVehicleTerm(lin.fit.H, B, 6 + t, prior_info,
+                                                          options.max_variance_inflation)
+                                    : VehicleTermSource::kHeld;
+    facts.vehicle[t] = summary.vehicle.source[t];
   }
-  // A parameter with a component along a held direction has no finite variance.
-  for (int k = 0; k < 6; ++k) {
-    if (obs.determined[k]) continue;
-    summary.covariance.row(k).setConstant(std::numeric_limits<double>::quiet_NaN());
-    summary.covariance.col(k).setConstant(std::numeric_limits<double>::quiet_NaN());
-    summary.covariance(k, k) = kInf;
-  }
-  summary.sigma = summary.covariance.diagonal().cwiseSqrt();
+  facts.roll_prior_sigma_rad = options.prior.roll_sigma_rad;
+  facts.roll_prior_centre = options.nominal_R_VB ? "nominal" : init.roll_source;
+  facts.lever_undetermined = lin.lever.undetermined_axes;
+  facts.lever_prior = lin.prior.H.block<3, 3>(3, 3).trace() > 0.0;
+  facts.vehicle_value = {s.k[0], s.k[1]};
+  facts.vehicle_sigma = {summary.vehicle.sigma[0], summary.vehicle.sigma[1]};
+  facts.determined = obs.determined;
+  facts.sigma = summary.sigma;
+  facts.weak_angle_sigma_rad = options.weak_angle_sigma_rad;
+  facts.weak_lever_arm_sigma_m = options.weak_lever_arm_sigma_m;
+  DescribeObservability(facts, &obs);
 
-  obs.unobservable.push_back(
-      std::isinf(options.prior.roll_sigma_rad)
-          ? "roll: unobservable from NHC, held at the start (no prior)"
-          : "roll: unobservable from NHC, held at prior (sigma " +
-                Format("%.3g", options.prior.roll_sigma_rad * 180.0 / M_PI) +
-                " deg, centre: " + (options.nominal_R_VB ? "nominal" : init.roll_source) + ")");
-  const bool lever_prior = lin.prior.H.bottomRightCorner<3, 3>().trace() > 0.0;
-  bool confounded = false;
-  for (const std::string& reason : lin.lever.reasons) {
-    obs.unobservable.push_back(reason + (lever_prior ? ", held at prior" : ", held at nominal"));
-    confounded = confounded || reason.find("confounded") != std::string::npos;
-  }
-  if (confounded)
-    obs.weak.push_back("pitch, yaw: conditional on the confounded lever arm held at the " +
-                       std::string(lever_prior ? "prior" : "nominal") +
-                       "; their sigma excludes its error");
-  for (int k = 1; k < 6; ++k) {
-    if (!obs.determined[k] || !std::isfinite(summary.sigma[k])) continue;
-    const bool angle = k < 3;
-    const double limit = angle ? options.weak_angle_sigma_rad : options.weak_lever_arm_sigma_m;
-    if (summary.sigma[k] > limit)
-      obs.weak.push_back(std::string(kParameterNames[k]) + ": sigma " +
-                         (angle ? Format("%.3g deg", summary.sigma[k] * 180.0 / M_PI)
-                                : Format("%.3g m", summary.sigma[k])));
-  }
-
-  summary.status = status;
-  summary.message = status == Status::kConverged
-                        ? "converged in " + std::to_string(summary.iterations) + " iterations"
-                        : "stopped after " + std::to_string(summary.iterations) +
-                              " iterations without converging";
-  if (variance_factor > 1.0)
-    summary.message += "; residuals exceed the noise model by " +
-                       Format("%.3g", std::sqrt(variance_factor)) + "x, covariance scaled up";
+  summary.status = it.status;
+  summary.message = StatusSentence(summary);
   return summary;
 }
 

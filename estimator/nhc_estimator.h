@@ -2,18 +2,22 @@
 // docs/CONVENTIONS.md).
 //
 // Model (seed): v_V = R_VB * (v_B + w_B x l_B). The non-holonomic constraints say rows y and z of
-// v_V are zero. Parameters x = (e, l_B): e are small 3-1-2 Euler angles about the V axes with R_VB
-// = euler312(e) * Rbar_VB, l_B is the lever arm p_BoVo_B. Measurement: z = rows 2-3 of euler312(e)
-// * Rbar_VB * (v_B + w_B x l_B) = 0 + w. Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B):
-// H1 = [[a3, 0, -a1], [-a2, a1, 0]], H2 = rows 2-3 of Rbar_VB [w_B x]. Each Gauss-Newton step
-// solves the stacked weighted least squares and applies Rbar_VB <- euler312(e_hat) Rbar_VB, lbar_B
-// <- l_hat_B.
+// v_V are zero, up to the vehicle-dynamics terms (docs/vehicle_terms_derivation.txt): rear-tyre
+// slip v_y(Vo) = -K_y s a_y with a_y = s w_z(V), and squat/dive pitch v_z(Vo) = K_z s a_x (s the
+// speed, a_x its smoothed rate of change). Parameters x = (e, l_B, K_y, K_z): e are small 3-1-2
+// Euler angles about the V axes with R_VB = euler312(e) * Rbar_VB, l_B is the lever arm p_BoVo_B.
+// Measurement: rows 2-3 of euler312(e) * Rbar_VB * (v_B + w_B x l_B) + [K_y s^2 w_z(V); -K_z s
+// a_x] = 0 + w. Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B): the seed's H1 = [[a3, 0,
+// -a1], [-a2, a1, 0]] and H2 = rows 2-3 of Rbar_VB [w_B x], plus the vehicle terms'
+// (nhc_measurement.h). Each Gauss-Newton step solves the stacked weighted least squares and applies
+// Rbar_VB <- euler312(e_hat) Rbar_VB, lbar_B <- l_hat_B, k <- k_hat.
 //
 // Options -> Solve -> Summary: a failed solve is a Summary with a Status and a message, never an
 // exception.
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -51,9 +55,39 @@ struct Prior {
       Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
 };
 
+// The vehicle-dynamics terms of the measurement model (docs/vehicle_terms.md). Prior defaults from
+// the vehicle-dynamics literature: K_y is the rear axle's cornering compliance, alpha_r / a_y =
+// m_rear / C_alpha,rear, 2-4 deg/g on production cars (Bundorf & Leffert, SAE 760713, 1976;
+// Gillespie, Fundamentals of Vehicle Dynamics, 1992, ch. 6), i.e. 0.0036-0.0071 s^2/m; K_z = -(the
+// pitch gradient), 1-3 deg/g under braking and acceleration (Gillespie ch. 7; Milliken & Milliken,
+// Race Car Vehicle Dynamics, 1995, ch. 18), i.e. -(0.0018-0.0053) s^2/m. Weak priors: sigma equal
+// to the mean's magnitude, so a car without slip (K = 0) is one sigma away.
+struct VehicleDynamicsOptions {
+  bool estimate = true;  // false: K_y, K_z held at their prior means and considered (Schmidt)
+  double K_y_prior_mean = 0.005;    // s^2/m
+  double K_y_prior_sigma = 0.005;   // s^2/m, > 0 (inf: no prior)
+  double K_z_prior_mean = -0.0035;  // s^2/m
+  double K_z_prior_sigma = 0.0035;  // s^2/m, > 0 (inf: no prior)
+  double accel_half_window_s = 0.5;  // a_x: central difference of the speed over +- this
+};
+
+// Gross-outlier rejection (docs/vehicle_terms.md): samples with |v_B| > max_speed_mps or |w_B| >
+// max_rate_radps are rejected before the fit; after it, samples whose whitened residual exceeds
+// threshold_sigmas robust sigmas (sigma^2 = median(r^T W r) / (2 ln 2), the chi-square(2) median)
+// are rejected and the fit is repeated from its estimate, at most max_rounds times.
+struct OutlierOptions {
+  bool reject = true;
+  double threshold_sigmas = 10.0;
+  double max_speed_mps = 150.0;
+  double max_rate_radps = 20.0;
+  int max_rounds = 3;
+};
+
 struct EstimatorOptions {
   NoiseModel noise;
   Prior prior;
+  VehicleDynamicsOptions vehicle;
+  OutlierOptions outliers;
   // Nominal mounting; also the centre of the priors. Without R_VB the estimator initialises from
   // the data.
   std::optional<Eigen::Matrix3d> nominal_R_VB;
@@ -65,8 +99,10 @@ struct EstimatorOptions {
       2.0;  // Huber's k, in units of the residual's sigma (Mahalanobis norm of the y,z pair)
   int max_iterations = 50;
   // Converged when |delta e|_inf < angle_tolerance_rad and |delta l_B|_inf < lever_arm_tolerance_m.
+  // ... and |delta K|_inf < vehicle_term_tolerance_s2pm.
   double angle_tolerance_rad = 1e-12;
   double lever_arm_tolerance_m = 1e-12;
+  double vehicle_term_tolerance_s2pm = 1e-12;
   int min_samples = 20;  // fewer moving samples than this: Status::kNotEnoughMotion
   // A lever-arm direction is determined when its excitation (gyro second moment with the noise's
   // expected share removed) exceeds excitation_sigmas times the share's own statistical fluctuation
@@ -88,6 +124,30 @@ enum class Status { kConverged, kMaxIterations, kNotEnoughMotion, kDiverged, kBa
 const char* StatusName(
     Status status);  // "converged", "max_iterations", "not_enough_motion", "diverged", "bad_input"
 
+// The vehicle-dynamics terms as estimated (or held), with 1 sigma (s^2/m).
+struct VehicleDynamicsEstimate {
+  Eigen::Vector2d K = Eigen::Vector2d::Zero();      // (K_y, K_z)
+  Eigen::Vector2d sigma = Eigen::Vector2d::Zero();  // includes the prior's share
+  bool estimated = false;                           // false: held at the prior means
+  std::array<VehicleTermSource, 2> source{VehicleTermSource::kHeld, VehicleTermSource::kHeld};
+};
+
+// The samples rejected as gross outliers.
+struct OutlierReport {
+  int rejected = 0;                   // samples
+  int implausible = 0;                // of them, by the speed / rate screen
+  double robust_sigma = 0.0;          // robust sigma of the whitened residual at the last screen
+  std::vector<std::array<double, 2>> time_ranges_s;  // [first, last] time of each run of rejections
+};
+
+// How the covariance was built (docs/vehicle_terms.md, "Covariance").
+struct CovarianceReport {
+  int hac_batch_samples = 1;       // batch length of the batch-means HAC estimate
+  int hac_batches = 0;
+  double lag1_correlation = 0.0;   // largest lag-1 autocorrelation of the scores
+  double residual_ratio = 0.0;     // RMS whitened residual per component (1: as the noise model)
+};
+
 struct EstimatorSummary {
   Status status = Status::kBadInput;
   std::string message;  // human-readable: why it stopped, what is not determined
@@ -98,20 +158,30 @@ struct EstimatorSummary {
   Matrix6d covariance =
       Matrix6d::Zero();  // of (e about V axes, l_B); +inf on the diagonal where undetermined
   Vector6d sigma = Vector6d::Zero();  // sqrt of the covariance's diagonal
+  // Of (e, l_B, K_y, K_z): the top-left 6 x 6 is `covariance`.
+  Eigen::Matrix<double, 8, 8> covariance_full = Eigen::Matrix<double, 8, 8>::Zero();
+  VehicleDynamicsEstimate vehicle;
   Observability observability;
+  OutlierReport outliers;
+  CovarianceReport covariance_report;
 
   int iterations = 0;
   double final_cost = 0.0;  // 0.5 * sum of squared whitened residuals (robust-weighted if robust)
+                            // plus the priors' cost
   double residual_rms_mps =
       0.0;  // RMS over used samples of the (y, z) residual pair, per component
   int samples_total = 0;
   int samples_used = 0;
 
-  bool IsSolutionUsable() const {
-    return status == Status::kConverged || status == Status::kMaxIterations;
-  }
+  // Only a converged solve is usable (docs/vehicle_terms.md: `vfe estimate` exits with status 3
+  // otherwise).
+  bool IsSolutionUsable() const { return status == Status::kConverged; }
 };
 
 EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log);
+
+// The one-line status message of a summary: "converged in 5 iterations", "stopped after 50
+// iterations without converging", or the failure's reason.
+std::string StatusSentence(const EstimatorSummary& summary);
 
 }  // namespace vfe

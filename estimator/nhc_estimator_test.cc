@@ -19,10 +19,13 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // Options for noise-free data: no sensor noise (so no errors-in-variables correction), weights from
-// the NHC sigma.
+// the NHC sigma. The kinematic drive has no tyre slip or pitch compliance, so the vehicle-dynamics
+// priors are centred on the truth, K = 0 (the default centres, real-car values, would pull the
+// noise-free estimate by prior information / data information ~ 1e-7 relative).
 EstimatorOptions NoiseFreeOptions() {
   EstimatorOptions options;
   options.noise = {0.0, 0.0, 0.05};
+  options.vehicle.K_y_prior_mean = options.vehicle.K_z_prior_mean = 0.0;
   return options;
 }
 
@@ -90,7 +93,11 @@ TEST(NhcEstimatorTest, RollRecoveredWhenTheGyroAxisIsUpright) {
   drive.pitch_rate_amplitude_radps = 0.0;
   const ImuLog log = testing::MakeKinematicLog(drive, R_VB, Eigen::Vector3d(0.5, 0, 0));
   EstimatorOptions options = NoiseFreeOptions();
-  options.prior.lever_arm_sigma_m.setConstant(1.0);
+  // A weak lever-arm prior holds the unexcited directions (no roll rate). 100 m, not 1 m: with
+  // K_y estimated alongside, l_x along V is determined less strongly (the speed varies by only
+  // +-20 %), and a 1 m prior centred 0.5 m from the truth pulls it by 1 cm and the rotation by
+  // 2e-8 rad (measured); the pull scales with 1 / sigma^2.
+  options.prior.lever_arm_sigma_m.setConstant(100.0);
   const EstimatorSummary s = Solve(options, log);
   ASSERT_TRUE(s.IsSolutionUsable()) << s.message;
   EXPECT_LT(RotationErrorAngles(s.R_VB, R_VB).norm(), 1e-9);
@@ -196,6 +203,7 @@ TEST(NhcEstimatorTest, HuberResistsOutliers) {
   EstimatorOptions options;
   options.noise = {0.02, 1e-3, 0.02};
   options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  options.outliers.reject = false;  // Huber alone against the plain fit
   options.robust = true;
   const EstimatorSummary robust = Solve(options, log);
   options.robust = false;

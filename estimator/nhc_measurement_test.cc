@@ -1,6 +1,6 @@
-// The seed's analytic Jacobians H1, H2 against central finite differences, at random points (not at
-// a solution), and the moment form of the normal equations against explicit stacking of the
-// per-sample Jacobians.
+// The analytic Jacobians (the seed's H1, H2 and the vehicle-dynamics terms') against central finite
+// differences, at random points (not at a solution); the moment form of the normal equations and
+// of the HAC scores against explicit stacking of the per-sample Jacobians; the smoothed a_x.
 #include "estimator/nhc_measurement.h"
 
 #include <gtest/gtest.h>
@@ -10,13 +10,16 @@
 #include "estimator/nhc_normal_equations.h"
 #include "estimator/rotation.h"
 #include "estimator/sample_moments.h"
+#include "estimator/score_covariance.h"
 
 namespace vfe {
 namespace {
 
 struct RandomPoint {
   Eigen::Matrix3d Rbar_VB;
-  Eigen::Vector3d l_B, v_B, w_B;
+  Eigen::Vector3d l_B;
+  Eigen::Vector2d k;
+  NhcSample sample;
 };
 
 RandomPoint Draw(std::mt19937_64& rng) {
@@ -24,9 +27,17 @@ RandomPoint Draw(std::mt19937_64& rng) {
   RandomPoint p;
   p.Rbar_VB = Euler312(Eigen::Vector3d(u(rng), 3 * u(rng), 3 * u(rng)));
   p.l_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 2.0;
-  p.v_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 15.0;
-  p.w_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.8;
+  p.k = Eigen::Vector2d(u(rng), u(rng)) * 0.01;
+  p.sample.v_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 15.0;
+  p.sample.w_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.8;
+  p.sample.a_x = 3.0 * u(rng);
   return p;
+}
+
+Eigen::Matrix<double, 2, 8> FullJacobian(const NhcJacobians& J) {
+  Eigen::Matrix<double, 2, 8> out;
+  out << J.H1, J.H2, J.H3;
+  return out;
 }
 
 TEST(NhcMeasurementTest, JacobiansMatchCentralDifferences) {
@@ -34,22 +45,33 @@ TEST(NhcMeasurementTest, JacobiansMatchCentralDifferences) {
   const double h = 1e-6;
   for (int trial = 0; trial < 200; ++trial) {
     const RandomPoint p = Draw(rng);
-    const NhcJacobians J = NhcJacobiansAt(p.Rbar_VB, p.l_B, p.v_B, p.w_B);
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d dk = Eigen::Vector3d::Unit(k) * h;
-      const Eigen::Vector2d de = (NhcResidual(dk, p.Rbar_VB, p.l_B, p.v_B, p.w_B) -
-                                  NhcResidual(-dk, p.Rbar_VB, p.l_B, p.v_B, p.w_B)) /
-                                 (2 * h);
-      const Eigen::Vector2d dl =
-          (NhcResidual(Eigen::Vector3d::Zero(), p.Rbar_VB, p.l_B + dk, p.v_B, p.w_B) -
-           NhcResidual(Eigen::Vector3d::Zero(), p.Rbar_VB, p.l_B - dk, p.v_B, p.w_B)) /
-          (2 * h);
-      // Central differences: truncation O(h^2 |a|) ~ 1e-11, rounding O(eps |a| / h) ~ 3e-9 for |a|
-      // ~ 20 m/s.
-      EXPECT_LT((J.H1.col(k) - de).cwiseAbs().maxCoeff(), 1e-7) << "H1 col " << k;
-      EXPECT_LT((J.H2.col(k) - dl).cwiseAbs().maxCoeff(), 1e-7) << "H2 col " << k;
+    const Eigen::Matrix<double, 2, 8> J =
+        FullJacobian(NhcJacobiansAt(p.Rbar_VB, p.l_B, p.k, p.sample));
+    const Eigen::Vector3d e0 = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 8; ++k) {
+      Eigen::Matrix<double, 8, 1> d = Eigen::Matrix<double, 8, 1>::Unit(k) * h;
+      auto r = [&](double sign) {
+        return NhcResidual(e0 + sign * d.head<3>(), p.Rbar_VB, p.l_B + sign * d.segment<3>(3),
+                           p.k + sign * d.tail<2>(), p.sample);
+      };
+      const Eigen::Vector2d numeric = (r(1.0) - r(-1.0)) / (2 * h);
+      // Central differences: truncation O(h^2 |r|) ~ 1e-10, rounding O(eps |r| / h) ~ 3e-8 for
+      // |r| ~ 100 m/s (the slip term s^2 w reaches 10^2).
+      EXPECT_LT((J.col(k) - numeric).cwiseAbs().maxCoeff(), 2e-7) << "column " << k;
     }
   }
+}
+
+// a_x of SampleSet: the speed difference between the samples nearest t - h and t + h inside the
+// window, found by brute force.
+double WindowAccel(const ImuLog& log, std::size_t i, double h) {
+  std::size_t lo = i, hi = i;
+  for (std::size_t j = 0; j < log.size(); ++j) {
+    if (log[j].t >= log[i].t - h && j < lo) lo = j;
+    if (log[j].t <= log[i].t + h && j > hi) hi = j;
+  }
+  const double dt = log[hi].t - log[lo].t;
+  return dt > 0 ? (log[hi].v_B.norm() - log[lo].v_B.norm()) / dt : 0.0;
 }
 
 TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
@@ -58,27 +80,26 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   ImuLog log;
   for (int i = 0; i < 257; ++i) {  // not a multiple of the accumulator lanes
     const RandomPoint p = Draw(rng);
-    log.push_back({0.01 * i, p.v_B, p.w_B});
+    log.push_back({0.01 * i, p.sample.v_B, p.sample.w_B});
   }
+  const double half_window = 0.05;
   Eigen::Matrix2d W;
   W << 3.0, 0.4, 0.4, 2.0;
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
+  Matrix8d H = Matrix8d::Zero();
+  Vector8d g = Vector8d::Zero();
   double cost = 0.0;
-  for (const ImuSample& s : log) {
-    const NhcJacobians J = NhcJacobiansAt(at.Rbar_VB, at.l_B, s.v_B, s.w_B);
-    Eigen::Matrix<double, 2, 6> Jfull;
-    Jfull << J.H1, J.H2;
-    const Eigen::Vector2d r =
-        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, s.v_B, s.w_B);
-    H += Jfull.transpose() * W * Jfull;
-    g += Jfull.transpose() * W * r;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const NhcSample s{log[i].v_B, log[i].w_B, WindowAccel(log, i, half_window)};
+    const Eigen::Matrix<double, 2, 8> J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, s));
+    const Eigen::Vector2d r = NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, s);
+    H += J.transpose() * W * J;
+    g += J.transpose() * W * r;
     cost += 0.5 * r.dot(W * r);
   }
   SampleSet samples;
-  ASSERT_TRUE(samples.Assign(log, 0.0, nullptr));
+  ASSERT_TRUE(samples.Assign(log, 0.0, half_window, nullptr));
   const NormalEquations ne =
-      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, W, false);
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, W, false);
   // Same sums in a different order: relative agreement to ~1e-13 of their magnitude.
   EXPECT_LT((ne.H - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
   EXPECT_LT((ne.g - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
@@ -86,11 +107,62 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
 
   // The expected-information form differs only in the roll column: zero.
   const NormalEquations expected =
-      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, W, true);
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, W, true);
   EXPECT_EQ(expected.H.row(0).cwiseAbs().maxCoeff(), 0.0);
   EXPECT_LT(
-      (expected.H.bottomRightCorner<5, 5>() - H.bottomRightCorner<5, 5>()).cwiseAbs().maxCoeff(),
+      (expected.H.bottomRightCorner<7, 7>() - H.bottomRightCorner<7, 7>()).cwiseAbs().maxCoeff(),
       1e-12 * H.cwiseAbs().maxCoeff());
+
+  // The HAC scores: sums over batches of b samples (b as the estimator chose it) of the scores
+  // J^T W r (roll entry 0), their sum of outer products times the degrees-of-freedom correction
+  // n_b / (n_b - p).
+  const Eigen::MatrixXd basis = Matrix8d::Identity().rightCols<7>();
+  const ScoreCovariance hac = HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, W, 0.0, basis);
+  const std::size_t b = static_cast<std::size_t>(hac.batch_samples);
+  Matrix8d outer = Matrix8d::Zero();
+  Vector8d batch = Vector8d::Zero();
+  int batches = 0;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const NhcSample s{log[i].v_B, log[i].w_B, WindowAccel(log, i, half_window)};
+    Eigen::Matrix<double, 2, 8> J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, s));
+    J.col(0).setZero();
+    batch += J.transpose() * W * NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, s);
+    if ((i + 1) % b == 0 || i + 1 == log.size()) {
+      outer += batch * batch.transpose();
+      batch.setZero();
+      ++batches;
+    }
+  }
+  ASSERT_EQ(hac.batches, batches);
+  const Eigen::MatrixXd want = outer.bottomRightCorner<7, 7>() * batches / (batches - 7.0);
+  EXPECT_LT((hac.B - want).cwiseAbs().maxCoeff(), 1e-12 * want.cwiseAbs().maxCoeff());
+}
+
+TEST(NhcMeasurementTest, HacBatchesCorrelatedScores) {
+  // A residual that is constant over runs of 50 samples: the scores are correlated, Andrews'
+  // plug-in chooses batches longer than one sample, and the variance is larger than sum s s^T.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  ImuLog log;
+  double lateral = 0.0;
+  for (int i = 0; i < 20000; ++i) {
+    if (i % 50 == 0) lateral = 0.1 * gauss(rng);
+    const double t = 0.01 * i;
+    log.push_back({t, Eigen::Vector3d(10.0, lateral, 0.01 * gauss(rng)),
+                   Eigen::Vector3d(0.0, 0.0, 0.2 * std::sin(0.3 * t))});
+  }
+  SampleSet samples;
+  ASSERT_TRUE(samples.Assign(log, 1.0, 0.5, nullptr));
+  const Eigen::MatrixXd basis = Matrix8d::Identity().middleCols<2>(1);  // pitch, yaw
+  const ScoreCovariance hac = HacScoreCovariance(samples, Eigen::Matrix3d::Identity(),
+                                                 Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(),
+                                                 Eigen::Matrix2d::Identity(), 0.0, basis);
+  EXPECT_GT(hac.batch_samples, 10);
+  EXPECT_GT(hac.lag1_correlation, 0.9);
+  // Yaw score -r_y a1 = -10 lateral: batch sums of ~50 equal values give ~50x sum s s^T.
+  double white = 0.0;
+  for (const ImuSample& s : log) white += 100.0 * s.v_B.y() * s.v_B.y();
+  EXPECT_GT(hac.B(1, 1), 10.0 * white);
 }
 
 TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
@@ -99,38 +171,64 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
   ImuLog log;
   for (int i = 0; i < 101; ++i) {
     const RandomPoint p = Draw(rng);
-    log.push_back({0.01 * i, p.v_B, p.w_B});
+    log.push_back({0.01 * i, p.sample.v_B, p.sample.w_B});
   }
   const Eigen::Matrix2d W = Eigen::Matrix2d::Identity() * 4.0;
-  const double k = 2.0;
+  const double k = 2.0, half_window = 0.02;
   SampleSet samples;
-  ASSERT_TRUE(samples.Assign(log, 0.0, nullptr));
-  Matrix6d S = Matrix6d::Zero();
+  ASSERT_TRUE(samples.Assign(log, 0.0, half_window, nullptr));
+  Matrix10d S = Matrix10d::Zero();
   double n = 0.0;
-  for (const ImuSample& s : log) {
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const ImuSample& s = log[i];
+    const double a_x = WindowAccel(log, i, half_window);
     const Eigen::Vector2d r =
-        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, s.v_B, s.w_B);
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, {s.v_B, s.w_B, a_x});
     const double m = std::sqrt(r.dot(W * r));
     const double rho = m <= k ? 1.0 : k / m;
-    Eigen::Matrix<double, 6, 1> z;
-    z << s.v_B, s.w_B;
+    const double v = s.v_B.norm();
+    Vector10d z;
+    z << s.v_B, s.w_B, v * v * s.w_B, v * a_x;
     S += rho * z * z.transpose();
     n += rho;
   }
-  const WeightedMoments m = samples.HuberMoments(ResidualMap(at.Rbar_VB, at.l_B), W, k, false);
+  const WeightedMoments m =
+      samples.HuberMoments(ResidualMap(at.Rbar_VB, at.l_B, at.k), W, k, false);
   EXPECT_LT((m.S - S).cwiseAbs().maxCoeff(), 1e-12 * S.cwiseAbs().maxCoeff());
   EXPECT_NEAR(m.n, n, 1e-12 * n);
+}
+
+TEST(NhcMeasurementTest, AccelerationIsTheSmoothedRateOfChangeOfSpeed) {
+  // Speed 10 + 0.5 t (a_x = 0.5 m/s^2 exactly) along a direction that turns in B: the central
+  // difference of |v_B| is exact for a linear speed, one-sided at the ends.
+  ImuLog log;
+  for (int i = 0; i < 300; ++i) {
+    const double t = 0.02 * i, speed = 10.0 + 0.5 * t;
+    log.push_back({t, speed * Eigen::Vector3d(std::cos(0.1 * t), std::sin(0.1 * t), 0.0),
+                   Eigen::Vector3d::Zero()});
+  }
+  SampleSet samples;
+  ASSERT_TRUE(samples.Assign(log, 1.0, 0.5, nullptr));
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double speed = 10.0 + 0.5 * log[i].t;
+    EXPECT_NEAR(samples.column(9)[i], speed * 0.5, 1e-9) << i;
+  }
 }
 
 TEST(NhcMeasurementTest, GatingDropsSlowSamplesAndRejectsNonFinite) {
   ImuLog log = {{0.0, Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d::Zero()},
                 {0.1, Eigen::Vector3d(5.0, 0, 0), Eigen::Vector3d::Zero()}};
   SampleSet samples;
-  ASSERT_TRUE(samples.Assign(log, 1.0, nullptr));
+  ASSERT_TRUE(samples.Assign(log, 1.0, 0.5, nullptr));
   EXPECT_EQ(samples.size(), 1u);
-  log[1].w_B.x() = std::nan("");
+  EXPECT_EQ(samples.log_index(0), 1u);
   std::string error;
-  EXPECT_FALSE(samples.Assign(log, 1.0, &error));
+  log[1].t = 0.0;
+  EXPECT_FALSE(samples.Assign(log, 1.0, 0.5, &error));
+  EXPECT_NE(error.find("time does not increase"), std::string::npos) << error;
+  log[1].t = 0.1;
+  log[1].w_B.x() = std::nan("");
+  EXPECT_FALSE(samples.Assign(log, 1.0, 0.5, &error));
   EXPECT_NE(error.find("sample 1"), std::string::npos) << error;
 }
 

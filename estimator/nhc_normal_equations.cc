@@ -1,28 +1,29 @@
 #include "estimator/nhc_normal_equations.h"
 
-#include <array>
-
 #include "estimator/rotation.h"
 
 namespace vfe {
 
-Eigen::Matrix<double, 2, 6> ResidualMap(const Eigen::Matrix3d& Rbar_VB,
-                                        const Eigen::Vector3d& lbar_B) {
-  Eigen::Matrix<double, 3, 6> T;
-  T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
-  return T.bottomRows<2>();
+ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
+                           const Eigen::Vector2d& k) {
+  ResidualMatrix Tyz = ResidualMatrix::Zero();
+  Tyz.leftCols<3>() = Rbar_VB.bottomRows<2>();
+  Tyz.middleCols<3>(3) = (-Rbar_VB * Skew(lbar_B)).bottomRows<2>();
+  Tyz.block<1, 3>(0, 6) = k[0] * Rbar_VB.row(2);  // + K_y s^2 w_z(V)
+  Tyz(1, 9) = -k[1];                              // - K_z s a_x
+  return Tyz;
 }
 
-NormalEquations BuildNormalEquations(const Matrix6d& S, const Eigen::Matrix3d& Rbar_VB,
-                                     const Eigen::Vector3d& lbar_B, const Eigen::Matrix2d& W,
-                                     bool expected_roll) {
+std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
+    const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+    bool expected_roll) {
   Eigen::Matrix<double, 3, 6> T;
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
+  std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> M;
+  for (auto& m : M) m.setZero();
   // H1 = sum_k a_k B_k with B_1 (a1) = [[0,0,-1],[0,1,0]], B_2 (a2) = [[0,0,0],[-1,0,0]], B_3 (a3)
-  // = [[1,0,0],[0,0,0]].
-  std::array<Eigen::Matrix<double, 2, 6>, 6> M;
+  // = [[1,0,0],[0,0,0]]; a = T (v_B, w_B).
   for (int m = 0; m < 6; ++m) {
-    M[m].setZero();
     M[m](0, 2) = -T(0, m);
     M[m](1, 1) = T(0, m);
     if (!expected_roll) {
@@ -30,14 +31,30 @@ NormalEquations BuildNormalEquations(const Matrix6d& S, const Eigen::Matrix3d& R
       M[m](0, 0) = T(2, m);
     }
     if (m >= 3)
-      M[m].rightCols<3>() = (Rbar_VB * Skew(Eigen::Vector3d::Unit(m - 3))).bottomRows<2>();
+      M[m].middleCols<3>(3) = (Rbar_VB * Skew(Eigen::Vector3d::Unit(m - 3))).bottomRows<2>();
   }
-  const Eigen::Matrix<double, 2, 6> Tyz = T.bottomRows<2>();
+  // The slip term K_y (euler312(e) b)_z, b = Rbar_VB s^2 w_B: d/de = K_y [-b2, b1, 0] (the third
+  // row of the seed's H1' for the vector b), d/dK_y = b3.
+  for (int j = 0; j < 3; ++j) {
+    Eigen::Matrix<double, 2, kParamDim>& m = M[6 + j];
+    m(0, 1) = k[0] * Rbar_VB(0, j);
+    if (!expected_roll) m(0, 0) = -k[0] * Rbar_VB(1, j);
+    m(0, 6) = Rbar_VB(2, j);
+  }
+  M[9](1, 7) = -1.0;  // d/dK_z of -K_z s a_x
+  return M;
+}
+
+NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+                                     const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+                                     const Eigen::Matrix2d& W, bool expected_roll) {
+  const auto M = JacobianCoefficients(Rbar_VB, lbar_B, k, expected_roll);
+  const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k);
   NormalEquations ne;
-  for (int m = 0; m < 6; ++m) {
-    Eigen::Matrix<double, 2, 6> Q = Eigen::Matrix<double, 2, 6>::Zero();  // sum_n S_mn M_n
-    Eigen::Vector2d q = Eigen::Vector2d::Zero();                          // sum_n S_mn Tyz_n
-    for (int n = 0; n < 6; ++n) {
+  for (int m = 0; m < kDataDim; ++m) {
+    Eigen::Matrix<double, 2, kParamDim> Q = Eigen::Matrix<double, 2, kParamDim>::Zero();
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();  // sum_n S_mn Tyz_n
+    for (int n = 0; n < kDataDim; ++n) {
       Q += S(m, n) * M[n];
       q += S(m, n) * Tyz.col(n);
     }

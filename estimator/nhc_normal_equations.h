@@ -1,15 +1,22 @@
-// The stacked Gauss-Newton normal equations of the seed, built from the data's second moment.
+// The stacked Gauss-Newton normal equations of the seed, with the vehicle-dynamics terms
+// (docs/vehicle_terms_derivation.txt), built from the data's second moment.
 //
-// With z = (v_B, w_B) and a = Rbar_VB (v_B + w_B x lbar_B) = T z, T = Rbar_VB [I, -[lbar_B x]], the
-// residual r = rows y,z of a = Tyz z, and the seed's Jacobian J = [H1, H2] = sum_m z_m M_m is
-// linear in z as well (H1 = [[a3, 0, -a1], [-a2, a1, 0]], H2 = rows 2-3 of Rbar_VB [w_B x]). For a
-// weight W common to all samples:
+// With z = (v_B, w_B, s^2 w_B, s a_x) (sample_moments.h), a = Rbar_VB (v_B + w_B x lbar_B) and k =
+// (K_y, K_z), the residual
+//   r = rows y,z of a + [K_y (Rbar_VB s^2 w_B)_z ; -K_z s a_x] = Tyz z
+// is linear in z, and so is the Jacobian J = [H1 + H1k, H2, H3] = sum_m z_m M_m over x = (e, l_B,
+// K_y, K_z): H1 = [[a3, 0, -a1], [-a2, a1, 0]], H1k = K_y [[-b2, b1, 0], [0, 0, 0]] with b =
+// Rbar_VB s^2 w_B, H2 = rows 2-3 of Rbar_VB [w_B x], H3 = [[b3, 0], [0, -s a_x]]. For a weight W
+// common to all samples:
 //   sum J^T W J = sum_mn S_mn M_m^T W M_n,  sum J^T W r = sum_mn S_mn M_m^T W Tyz_n,  sum r^T W r =
 //   tr(W Tyz S Tyz^T),
 // with S = sum z z^T: one pass over the data builds S, every iteration after it costs O(1).
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+
+#include "estimator/sample_moments.h"
 
 namespace vfe {
 
@@ -17,21 +24,27 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct NormalEquations {
-  Matrix6d H = Matrix6d::Zero();  // sum J^T W J over (e, l_B)
-  Vector6d g = Vector6d::Zero();  // sum J^T W r
+  Matrix8d H = Matrix8d::Zero();  // sum J^T W J over (e, l_B, K_y, K_z)
+  Vector8d g = Vector8d::Zero();  // sum J^T W r
   double cost = 0.0;              // 0.5 sum r^T W r
 };
 
-// Tyz: the residual map r = Tyz z.
-Eigen::Matrix<double, 2, 6> ResidualMap(const Eigen::Matrix3d& Rbar_VB,
-                                        const Eigen::Vector3d& lbar_B);
+// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z)).
+ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
+                           const Eigen::Vector2d& k);
 
-// Normal equations from S = sum z z^T. expected_roll: H1's roll column from a2 = a3 = 0, i.e. zero,
-// which is its expected value where the NHC hold (CONVENTIONS fact 1); the data then carry no roll
-// information or gradient.
-NormalEquations BuildNormalEquations(const Matrix6d& S, const Eigen::Matrix3d& Rbar_VB,
-                                     const Eigen::Vector3d& lbar_B, const Eigen::Matrix2d& W,
-                                     bool expected_roll);
+// The Jacobian's coefficient matrices: J = sum_m z_m M_m (2 x 8 each). expected_roll: the roll
+// column at its expected value, zero (H1's roll column [a3, -a2] vanishes where the NHC hold,
+// CONVENTIONS fact 1; the slip term's roll entry -K_y b2 is left out with it, so the data carry no
+// roll information or gradient).
+std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
+    const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+    bool expected_roll);
+
+// Normal equations from S = sum z z^T.
+NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+                                     const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+                                     const Eigen::Matrix2d& W, bool expected_roll);
 
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =

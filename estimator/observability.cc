@@ -3,9 +3,50 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace vfe {
+namespace {
+
+std::string Format(const char* fmt, double a) {
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), fmt, a);
+  return buf;
+}
+
+// Information of direction k left after the directions in `others` (columns, orthonormal) are
+// estimated alongside: the Schur complement of H restricted to span(e_k, others).
+double SchurInformation(const Eigen::Matrix<double, 8, 8>& H, int k, const Eigen::MatrixXd& others) {
+  const double h_kk = H(k, k);
+  if (others.cols() == 0) return h_kk;
+  const Eigen::VectorXd h_ko = others.transpose() * H.col(k);
+  const Eigen::MatrixXd H_oo = others.transpose() * H * others;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(H_oo);
+  // A singular H_oo (a direction the data do not see, held by its prior) leaves k's information to
+  // the directions it does see: regularise by a negligible ridge.
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+    const double ridge = 1e-12 * std::max(1.0, H_oo.diagonal().cwiseAbs().maxCoeff());
+    const Eigen::MatrixXd R = H_oo + ridge * Eigen::MatrixXd::Identity(H_oo.rows(), H_oo.cols());
+    return h_kk - h_ko.dot(R.ldlt().solve(h_ko));
+  }
+  return h_kk - h_ko.dot(ldlt.solve(h_ko));
+}
+
+// The columns of basis except those along unit vector k and those for which drop(row) holds.
+template <typename Drop>
+Eigen::MatrixXd OtherColumns(const Eigen::MatrixXd& basis, int k, Drop drop) {
+  Eigen::MatrixXd out(8, basis.cols());
+  Eigen::Index n = 0;
+  for (Eigen::Index j = 0; j < basis.cols(); ++j) {
+    if (std::abs(basis(k, j)) > 0.5 || drop(basis.col(j))) continue;
+    out.col(n++) = basis.col(j);
+  }
+  out.conservativeResize(8, n);
+  return out;
+}
+
+}  // namespace
 
 LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& H_expected,
                                              const Eigen::Matrix<double, 6, 6>& H_threshold,
@@ -39,23 +80,34 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
   // Name the undetermined subspace by the vehicle axes it contains.
   if (!undetermined.empty()) {
     const Eigen::MatrixXd U_V = R_VB * result.undetermined_B;
-    static const char* kAxis[3] = {"x", "y", "z"};
     for (int a = 0; a < 3; ++a) {
       if (U_V.row(a).norm() < 0.5) continue;
       const Eigen::Vector3d u = (R_VB.transpose() * Eigen::Vector3d::Unit(a)).normalized();
       const bool excited_alone = u.dot(H_ll * u) > max_variance_inflation * u.dot(theta * u);
-      std::string reason = std::string("lever arm ") + kAxis[a] + " (vehicle axis): ";
-      if (excited_alone) {
-        reason += "confounded with pitch/yaw (turns in one direction at constant speed?)";
-      } else if (a == 0) {
-        reason += "no yaw- or pitch-rate excitation";
-      } else {
-        reason += "no roll-rate excitation";
-      }
-      result.reasons.push_back(reason);
+      const LeverArmCause cause = excited_alone ? LeverArmCause::kConfoundedWithAngles
+                                  : a == 0      ? LeverArmCause::kNoYawOrPitchRate
+                                                : LeverArmCause::kNoRollRate;
+      result.undetermined_axes.emplace_back(a, cause);
     }
   }
   return result;
+}
+
+VehicleTermSource ClassifyVehicleTerm(const Eigen::Matrix<double, 8, 8>& H_data,
+                                      const Eigen::MatrixXd& basis, int k,
+                                      double prior_information, double max_variance_inflation) {
+  const double alone = H_data(k, k);
+  const auto none = [](const auto&) { return false; };
+  const double with_all = SchurInformation(H_data, k, OtherColumns(basis, k, none));
+  if (with_all > prior_information && with_all * max_variance_inflation > alone)
+    return VehicleTermSource::kFromData;
+  if (!(alone > prior_information)) return VehicleTermSource::kPriorNoExcitation;
+  // Enough information alone: find what it is confounded with.
+  const auto lever = [](const auto& col) { return col.segment(3, 3).norm() > 0.5; };
+  const double without_lever = SchurInformation(H_data, k, OtherColumns(basis, k, lever));
+  if (without_lever > prior_information && without_lever * max_variance_inflation > alone)
+    return VehicleTermSource::kConfoundedLeverArm;
+  return VehicleTermSource::kConfoundedAngles;
 }
 
 void FillSpectrum(const Eigen::Matrix<double, 6, 6>& H_expected, Observability* observability) {
@@ -73,6 +125,91 @@ void FillSpectrum(const Eigen::Matrix<double, 6, 6>& H_expected, Observability* 
   const double smallest = data_part.eigenvalues()[0];
   observability->condition_number = smallest > 0.0 ? data_part.eigenvalues()[4] / smallest
                                                    : std::numeric_limits<double>::infinity();
+}
+
+void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) {
+  constexpr double kDegPerRad = 180.0 / M_PI;
+  obs->unobservable.push_back(
+      std::isinf(facts.roll_prior_sigma_rad)
+          ? "roll: unobservable from NHC, held at the start (no prior)"
+          : "roll: unobservable from NHC, held at prior (sigma " +
+                Format("%.3g", facts.roll_prior_sigma_rad * kDegPerRad) +
+                " deg, centre: " + facts.roll_prior_centre + ")");
+  static const char* kAxis[3] = {"x", "y", "z"};
+  bool confounded = false;
+  for (const auto& [axis, cause] : facts.lever_undetermined) {
+    std::string reason = std::string("lever arm ") + kAxis[axis] + " (vehicle axis): ";
+    switch (cause) {
+      case LeverArmCause::kConfoundedWithAngles:
+        reason += "confounded with pitch/yaw (turns in one direction at constant speed?)";
+        confounded = true;
+        break;
+      case LeverArmCause::kNoYawOrPitchRate:
+        reason += "no yaw- or pitch-rate excitation";
+        break;
+      case LeverArmCause::kNoRollRate:
+        reason += "no roll-rate excitation";
+        break;
+    }
+    obs->unobservable.push_back(reason + (facts.lever_prior ? ", held at prior" : ", held at nominal"));
+  }
+  if (confounded)
+    obs->weak.push_back("pitch, yaw: conditional on the confounded lever arm held at the " +
+                        std::string(facts.lever_prior ? "prior" : "nominal") +
+                        "; their sigma excludes its error");
+
+  // The vehicle-dynamics terms (docs/vehicle_terms.md).
+  static const char* kTerm[2] = {"tyre slip K_y", "pitch under acceleration K_z"};
+  static const char* kExcitation[2] = {"turns at speed (lateral acceleration)",
+                                       "speed changes (longitudinal acceleration)"};
+  for (int t = 0; t < 2; ++t) {
+    const std::string value = Format("%.3g", facts.vehicle_value[t]) + " +/- " +
+                              Format("%.2g s^2/m", facts.vehicle_sigma[t]);
+    switch (facts.vehicle[t]) {
+      case VehicleTermSource::kFromData:
+        break;
+      case VehicleTermSource::kHeld:
+        obs->unobservable.push_back(std::string(kTerm[t]) +
+                                    ": not estimated, held at its prior " + value +
+                                    " (its uncertainty is inside the other sigmas)");
+        break;
+      case VehicleTermSource::kPriorNoExcitation:
+        obs->unobservable.push_back(std::string(kTerm[t]) + ": the drive has too few " +
+                                    kExcitation[t] + " to determine it; rests on its prior, " +
+                                    value);
+        break;
+      case VehicleTermSource::kConfoundedLeverArm:
+        obs->unobservable.push_back(
+            t == 0 ? "tyre slip K_y and lever arm x (vehicle axis) are not separable: the drive "
+                     "has one speed; drive the turns at two speeds (K_y rests on its prior, " +
+                         value + ")"
+                   : "pitch under acceleration K_z and the lever arm are not separable; K_z "
+                     "rests on its prior, " +
+                         value);
+        break;
+      case VehicleTermSource::kConfoundedAngles:
+        obs->unobservable.push_back(
+            t == 0 ? "tyre slip K_y and yaw are not separable: the turns are all in one direction "
+                     "at one speed; drive left and right turns (K_y rests on its prior, " +
+                         value + ")"
+                   : "pitch under acceleration K_z and pitch are not separable: the speed only "
+                     "ever changes one way; accelerate and brake (K_z rests on its prior, " +
+                         value + ")");
+        break;
+    }
+  }
+
+  static const char* kNames[6] = {"roll",        "pitch",       "yaw",
+                                  "lever_arm_x", "lever_arm_y", "lever_arm_z"};
+  for (int k = 1; k < 6; ++k) {
+    if (!facts.determined[k] || !std::isfinite(facts.sigma[k])) continue;
+    const bool angle = k < 3;
+    const double limit = angle ? facts.weak_angle_sigma_rad : facts.weak_lever_arm_sigma_m;
+    if (facts.sigma[k] > limit)
+      obs->weak.push_back(std::string(kNames[k]) + ": sigma " +
+                          (angle ? Format("%.3g deg", facts.sigma[k] * kDegPerRad)
+                                 : Format("%.3g m", facts.sigma[k])));
+  }
 }
 
 }  // namespace vfe

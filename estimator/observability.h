@@ -1,5 +1,6 @@
-// What a drive determines: the information matrix's spectrum and the names of undetermined or weak
-// directions.
+// What a drive determines: the information matrix's spectrum, which lever-arm directions and
+// vehicle-dynamics terms the data determine, and the sentences that name what is not determined
+// (the only place in the estimator that builds user-facing text about observability).
 #pragma once
 
 #include <Eigen/Core>
@@ -26,9 +27,8 @@ struct Observability {
   std::vector<std::string> weak;          // e.g. "yaw: sigma 2.1 deg"
 };
 
-}  // namespace vfe
-
-namespace vfe {
+// Why a vehicle axis of the lever arm is not determined (CONVENTIONS fact 3).
+enum class LeverArmCause { kNoYawOrPitchRate, kNoRollRate, kConfoundedWithAngles };
 
 // Which lever-arm directions the drive excites (CONVENTIONS fact 3). H_expected is the data's
 // expected information about (e, l_B) (roll column zero, gyro noise's share removed); H_threshold
@@ -40,15 +40,55 @@ namespace vfe {
 struct LeverArmExcitation {
   Eigen::Matrix<double, 3, Eigen::Dynamic> determined_B;    // orthonormal columns in B
   Eigen::Matrix<double, 3, Eigen::Dynamic> undetermined_B;  // orthonormal columns in B
-  std::vector<std::string> reasons;                         // one per undetermined vehicle axis
+  std::vector<std::pair<int, LeverArmCause>> undetermined_axes;  // vehicle axis 0..2, cause
 };
 LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& H_expected,
                                              const Eigen::Matrix<double, 6, 6>& H_threshold,
                                              const Eigen::Matrix3d& R_VB,
                                              double max_variance_inflation);
 
+// Whether the data determine a vehicle-dynamics term (K_y, K_z; docs/vehicle_terms.md).
+enum class VehicleTermSource {
+  kFromData,             // the data's information exceeds the prior's, not confounded
+  kPriorNoExcitation,    // too little excitation (turns at speed / longitudinal acceleration)
+  kConfoundedLeverArm,   // not separable from the lever arm along V's x axis (one speed)
+  kConfoundedAngles,     // not separable from pitch/yaw
+  kHeld,                 // not estimated (option): held at the prior mean, considered
+};
+
+// k = 6 (K_y) or 7 (K_z) of the 8 parameters (e, l_B, K_y, K_z). H_data: the data's expected
+// information (8 x 8); basis: the estimated directions (8 x p, orthonormal, k among them);
+// prior_information: 1 / sigma_prior^2. The term is from the data when the Schur complement of its
+// information over the other estimated directions exceeds the prior's information and keeps more
+// than 1 / max_variance_inflation of its information alone; otherwise the cause is the first
+// confounding found (lever arm, then angles) or too little excitation.
+VehicleTermSource ClassifyVehicleTerm(const Eigen::Matrix<double, 8, 8>& H_data,
+                                      const Eigen::MatrixXd& basis, int k,
+                                      double prior_information, double max_variance_inflation);
+
 // Eigen-decomposition, condition number (over pitch, yaw and lever arm: roll's information is zero
 // by construction) and rank of the data's expected information.
 void FillSpectrum(const Eigen::Matrix<double, 6, 6>& H_expected, Observability* observability);
+
+// The facts the sentences are built from.
+struct ObservabilityFacts {
+  double roll_prior_sigma_rad = 0.0;  // inf: no prior
+  std::string roll_prior_centre;      // "nominal" or the initialisation's roll source
+  std::vector<std::pair<int, LeverArmCause>> lever_undetermined;
+  bool lever_prior = false;  // a lever-arm prior holds the undetermined directions
+  std::array<VehicleTermSource, 2> vehicle{VehicleTermSource::kFromData,
+                                           VehicleTermSource::kFromData};
+  std::array<double, 2> vehicle_value{};  // K_y, K_z, s^2/m
+  std::array<double, 2> vehicle_sigma{};
+  std::array<bool, 6> determined{};
+  Eigen::Matrix<double, 6, 1> sigma = Eigen::Matrix<double, 6, 1>::Zero();
+  double weak_angle_sigma_rad = 0.0, weak_lever_arm_sigma_m = 0.0;
+};
+
+// Fills observability->unobservable and ->weak with the sentences of docs/vehicle_terms.md, e.g.
+// "lever arm y (vehicle axis): no roll-rate excitation, held at nominal", "tyre slip K_y and lever
+// arm x (vehicle axis) are not separable: the drive has one speed; drive the turns at two speeds
+// (K_y rests on its prior)".
+void DescribeObservability(const ObservabilityFacts& facts, Observability* observability);
 
 }  // namespace vfe

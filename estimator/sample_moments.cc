@@ -1,80 +1,136 @@
 #include "estimator/sample_moments.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace vfe {
 namespace {
 
-constexpr int kLanes = 4;   // samples per SIMD register (AVX2: 4 doubles)
-constexpr int kPairs = 21;  // upper triangle of a 6x6 moment
+constexpr int kLanes = 4;  // samples per SIMD register (AVX2: 4 doubles)
+constexpr int kGroupSize = 7;
+constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 10x10 moment: 55
+constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 8 groups of 7 (one padded)
+constexpr int kSlots = kGroups * kGroupSize;
 constexpr int kTile =
-    256;  // samples per tile: its weighted rows (6 x 256 x 8 B = 12 KB) stay in L1
-
-constexpr int kPairRow[kPairs] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
-constexpr int kPairCol[kPairs] = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
+    256;  // samples per tile: its weighted rows (10 x 256 x 8 B = 20 KB) stay in L1
 
 using Lanes = Eigen::Array<double, kLanes, 1>;  // one SIMD register of samples (AVX2: 4 doubles)
 
-Matrix6d FromPairs(const Lanes (&acc)[kPairs]) {
-  Matrix6d S;
+struct PairTable {
+  int row[kSlots];
+  int col[kSlots];
+};
+constexpr PairTable MakePairTable() {
+  PairTable t{};
+  int p = 0;
+  for (int a = 0; a < kDataDim; ++a)
+    for (int b = a; b < kDataDim; ++b, ++p) t.row[p] = a, t.col[p] = b;
+  for (; p < kSlots; ++p) t.row[p] = 0, t.col[p] = 0;  // padding slot, never read back
+  return t;
+}
+constexpr PairTable kPair = MakePairTable();
+
+Matrix10d FromPairs(const Lanes (&acc)[kSlots]) {
+  Matrix10d S;
   for (int p = 0; p < kPairs; ++p) {
     const double sum = acc[p].sum();
-    S(kPairRow[p], kPairCol[p]) = sum;
-    S(kPairCol[p], kPairRow[p]) = sum;
+    S(kPair.row[p], kPair.col[p]) = sum;
+    S(kPair.col[p], kPair.row[p]) = sum;
   }
   return S;
 }
 
-// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 21 pairs are split in
-// 3 groups so that 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing
+using Columns = const double* const (&)[kDataDim];
+
+// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 55 pairs are split in
+// groups of 7 so that 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing
 // spills in the inner loop.
 template <int kGroup>
-inline void AccumulateGroup(const double* const (&rows)[6], const double* const (&cols)[6],
-                            std::size_t len, Lanes (&acc)[kPairs]) {
-  Lanes a[7];
-  for (int q = 0; q < 7; ++q) a[q] = acc[kGroup * 7 + q];
+inline void AccumulateGroup(Columns rows, Columns cols, std::size_t len, Lanes (&acc)[kSlots]) {
+  Lanes a[kGroupSize];
+  for (int q = 0; q < kGroupSize; ++q) a[q] = acc[kGroup * kGroupSize + q];
   for (std::size_t i = 0; i < len; i += kLanes) {
-    for (int q = 0; q < 7; ++q) {
-      const int p = kGroup * 7 + q;
-      a[q] += Lanes::Map(rows[kPairRow[p]] + i) * Lanes::Map(cols[kPairCol[p]] + i);
+    for (int q = 0; q < kGroupSize; ++q) {
+      constexpr int base = kGroup * kGroupSize;
+      a[q] += Lanes::Map(rows[kPair.row[base + q]] + i) * Lanes::Map(cols[kPair.col[base + q]] + i);
     }
   }
-  for (int q = 0; q < 7; ++q) acc[kGroup * 7 + q] = a[q];
+  for (int q = 0; q < kGroupSize; ++q) acc[kGroup * kGroupSize + q] = a[q];
 }
 
-inline void AccumulatePairs(const double* const (&rows)[6], const double* const (&cols)[6],
-                            std::size_t len, Lanes (&acc)[kPairs]) {
-  AccumulateGroup<0>(rows, cols, len, acc);
-  AccumulateGroup<1>(rows, cols, len, acc);
-  AccumulateGroup<2>(rows, cols, len, acc);
+template <int... kGroup>
+inline void AccumulateAll(Columns rows, Columns cols, std::size_t len, Lanes (&acc)[kSlots],
+                          std::integer_sequence<int, kGroup...>) {
+  (AccumulateGroup<kGroup>(rows, cols, len, acc), ...);
+}
+
+inline void AccumulatePairs(Columns rows, Columns cols, std::size_t len, Lanes (&acc)[kSlots]) {
+  AccumulateAll(rows, cols, len, acc, std::make_integer_sequence<int, kGroups>{});
 }
 
 }  // namespace
 
-bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, std::string* error) {
+bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
+                       std::string* error) {
   const double min_speed2 = min_speed_mps * min_speed_mps;
-  for (auto& c : columns_) c.resize(log.size() + kLanes);
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < log.size(); ++i) {
+  const std::size_t n_log = log.size();
+  std::vector<double> speed(n_log);
+  for (std::size_t i = 0; i < n_log; ++i) {
     const ImuSample& s = log[i];
-    const double v0 = s.v_B[0], v1 = s.v_B[1], v2 = s.v_B[2];
-    if (!std::isfinite(v0 + v1 + v2 + s.w_B[0] + s.w_B[1] + s.w_B[2] + s.t)) {
+    if (!std::isfinite(s.v_B[0] + s.v_B[1] + s.v_B[2] + s.w_B[0] + s.w_B[1] + s.w_B[2] + s.t)) {
       if (error)
         *error =
             "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) + " s) is not finite";
       return false;
     }
-    columns_[0][n] = v0;
-    columns_[1][n] = v1;
-    columns_[2][n] = v2;
+    if (i > 0 && !(s.t > log[i - 1].t)) {
+      if (error)
+        *error = "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) +
+                 " s): time does not increase";
+      return false;
+    }
+    speed[i] = s.v_B.norm();
+  }
+  for (auto& c : columns_) c.resize(n_log + kLanes);
+  time_.resize(n_log);
+  accel_var_factor_.resize(n_log);
+  log_index_.resize(n_log);
+  noise_sums_ = {};
+  std::size_t n = 0, lo = 0, hi = 0;
+  for (std::size_t i = 0; i < n_log; ++i) {
+    const ImuSample& s = log[i];
+    // The window's ends: the first sample at or after t - h, the last at or before t + h.
+    while (log[lo].t < s.t - accel_half_window_s) ++lo;
+    if (hi < i) hi = i;
+    while (hi + 1 < n_log && log[hi + 1].t <= s.t + accel_half_window_s) ++hi;
+    const double dt = log[hi].t - log[lo].t;
+    const double a_x = dt > 0.0 ? (speed[hi] - speed[lo]) / dt : 0.0;
+    const double v = speed[i], v2 = v * v;
+    columns_[0][n] = s.v_B[0];
+    columns_[1][n] = s.v_B[1];
+    columns_[2][n] = s.v_B[2];
     columns_[3][n] = s.w_B[0];
     columns_[4][n] = s.w_B[1];
     columns_[5][n] = s.w_B[2];
-    n += (v0 * v0 + v1 * v1 + v2 * v2 >= min_speed2) ? 1
-                                                     : 0;  // keep the moving samples, branch-free
+    columns_[6][n] = v2 * s.w_B[0];
+    columns_[7][n] = v2 * s.w_B[1];
+    columns_[8][n] = v2 * s.w_B[2];
+    columns_[9][n] = v * a_x;
+    time_[n] = s.t;
+    log_index_[n] = i;
+    accel_var_factor_[n] = dt > 0.0 ? 2.0 * v2 / (dt * dt) : 0.0;
+    if (v2 >= min_speed2) {  // keep the moving samples
+      noise_sums_.sum_s2 += v2;
+      noise_sums_.sum_s4 += v2 * v2;
+      noise_sums_.sum_s2_accel += accel_var_factor_[n];
+      ++n;
+    }
   }
   size_ = n;
+  time_.resize(n);
+  accel_var_factor_.resize(n);
+  log_index_.resize(n);
   // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
   for (auto& c : columns_) {
@@ -85,48 +141,72 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, std::string* err
   return true;
 }
 
-Matrix6d SampleSet::SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z) const {
-  Lanes acc[kPairs], sum[6];
+void SampleSet::Keep(const std::vector<char>& keep) {
+  std::size_t n = 0;
+  noise_sums_ = {};
+  for (std::size_t i = 0; i < size_; ++i) {
+    if (!keep[i]) continue;
+    for (auto& c : columns_) c[n] = c[i];
+    time_[n] = time_[i];
+    log_index_[n] = log_index_[i];
+    accel_var_factor_[n] = accel_var_factor_[i];
+    const double v2 = columns_[0][n] * columns_[0][n] + columns_[1][n] * columns_[1][n] +
+                      columns_[2][n] * columns_[2][n];
+    noise_sums_.sum_s2 += v2;
+    noise_sums_.sum_s4 += v2 * v2;
+    noise_sums_.sum_s2_accel += accel_var_factor_[n];
+    ++n;
+  }
+  size_ = n;
+  time_.resize(n);
+  accel_var_factor_.resize(n);
+  log_index_.resize(n);
+  const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
+  for (auto& c : columns_) {
+    c.resize(padded);
+    std::fill(c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), 0.0);
+  }
+}
+
+Matrix10d SampleSet::SecondMoment(Vector10d* sum_z) const {
+  Lanes acc[kSlots], sum[kDataDim];
   for (auto& a : acc) a.setZero();
   for (auto& a : sum) a.setZero();
   const std::size_t padded = columns_[0].size();
   for (std::size_t start = 0; start < padded; start += kTile) {
     const std::size_t len = std::min<std::size_t>(kTile, padded - start);
-    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start,
-                                columns_[2].data() + start, columns_[3].data() + start,
-                                columns_[4].data() + start, columns_[5].data() + start};
+    const double* z[kDataDim];
+    for (int q = 0; q < kDataDim; ++q) z[q] = columns_[q].data() + start;
     AccumulatePairs(z, z, len, acc);
     if (sum_z) {
-      for (int q = 0; q < 6; ++q)
+      for (int q = 0; q < kDataDim; ++q)
         for (std::size_t i = 0; i < len; i += kLanes) sum[q] += Lanes::Map(z[q] + i);
     }
   }
   if (sum_z) {
-    for (int q = 0; q < 6; ++q) (*sum_z)[q] = sum[q].sum();
+    for (int q = 0; q < kDataDim; ++q) (*sum_z)[q] = sum[q].sum();
   }
   return FromPairs(acc);
 }
 
-WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz,
-                                        const Eigen::Matrix2d& W, double k,
-                                        bool with_squared) const {
-  Lanes acc[kPairs], acc2[kPairs];
-  for (int p = 0; p < kPairs; ++p) acc[p].setZero(), acc2[p].setZero();
+WeightedMoments SampleSet::HuberMoments(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,
+                                        double k, bool with_squared) const {
+  Lanes acc[kSlots], acc2[kSlots];
+  for (int p = 0; p < kSlots; ++p) acc[p].setZero(), acc2[p].setZero();
   Lanes n = Lanes::Zero(), n2 = Lanes::Zero(), m2sum = Lanes::Zero();
   const double w00 = W(0, 0), w01 = 2.0 * W(0, 1), w11 = W(1, 1), tiny = k * k * 1e-300;
   alignas(32) double rho[kTile];
-  alignas(32) double weighted[6][kTile];
-  const double* const y[6] = {weighted[0], weighted[1], weighted[2],
-                              weighted[3], weighted[4], weighted[5]};
+  alignas(32) double weighted[kDataDim][kTile];
+  const double* y[kDataDim];
+  for (int q = 0; q < kDataDim; ++q) y[q] = weighted[q];
   const std::size_t padded = columns_[0].size();
   for (std::size_t start = 0; start < padded; start += kTile) {
     const std::size_t len = std::min<std::size_t>(kTile, padded - start);
-    const double* const z[6] = {columns_[0].data() + start, columns_[1].data() + start,
-                                columns_[2].data() + start, columns_[3].data() + start,
-                                columns_[4].data() + start, columns_[5].data() + start};
+    const double* z[kDataDim];
+    for (int q = 0; q < kDataDim; ++q) z[q] = columns_[q].data() + start;
     for (std::size_t i = 0; i < len; i += kLanes) {
       Lanes r0 = Tyz(0, 0) * Lanes::Map(z[0] + i), r1 = Tyz(1, 0) * Lanes::Map(z[0] + i);
-      for (int q = 1; q < 6; ++q) {
+      for (int q = 1; q < kDataDim; ++q) {
         r0 += Tyz(0, q) * Lanes::Map(z[q] + i);
         r1 += Tyz(1, q) * Lanes::Map(z[q] + i);
       }
@@ -136,14 +216,14 @@ WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz,
       Lanes::Map(rho + i) = r;
       n += r;
       m2sum += r * m2;
-      for (int q = 0; q < 6; ++q) Lanes::Map(weighted[q] + i) = r * Lanes::Map(z[q] + i);
+      for (int q = 0; q < kDataDim; ++q) Lanes::Map(weighted[q] + i) = r * Lanes::Map(z[q] + i);
     }
     AccumulatePairs(y, z, len, acc);
     if (with_squared) {
       for (std::size_t i = 0; i < len; i += kLanes) {
         const Lanes r = Lanes::Map(rho + i);
         n2 += r * r;
-        for (int q = 0; q < 6; ++q) Lanes::Map(weighted[q] + i) *= r;
+        for (int q = 0; q < kDataDim; ++q) Lanes::Map(weighted[q] + i) *= r;
       }
       AccumulatePairs(y, z, len, acc2);
     }
@@ -158,6 +238,23 @@ WeightedMoments SampleSet::HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz,
     m.n_squared = n2.sum() - padding;
   }
   return m;
+}
+
+void SampleSet::Mahalanobis2(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,
+                             std::vector<double>* out) const {
+  const std::size_t padded = columns_[0].size();
+  out->resize(padded);
+  const double w00 = W(0, 0), w01 = 2.0 * W(0, 1), w11 = W(1, 1);
+  for (std::size_t i = 0; i < padded; i += kLanes) {
+    Lanes r0 = Tyz(0, 0) * Lanes::Map(columns_[0].data() + i);
+    Lanes r1 = Tyz(1, 0) * Lanes::Map(columns_[0].data() + i);
+    for (int q = 1; q < kDataDim; ++q) {
+      r0 += Tyz(0, q) * Lanes::Map(columns_[q].data() + i);
+      r1 += Tyz(1, q) * Lanes::Map(columns_[q].data() + i);
+    }
+    Lanes::Map(out->data() + i) = w00 * r0 * r0 + w01 * r0 * r1 + w11 * r1 * r1;
+  }
+  out->resize(size_);
 }
 
 }  // namespace vfe

@@ -1,11 +1,13 @@
 // The moving samples of a log in structure-of-arrays form, and the one-pass moments the normal
 // equations need.
 //
-// With z = (v_B, w_B), the seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B) = Tyz z are linear
-// in z, and so are the Jacobians H1, H2. For weights that are the same for every sample, the
-// stacked normal equations therefore depend on the data only through the 6x6 second moment sum(z
-// z^T) (nhc_normal_equations.h). Robust (Huber) weights differ per sample, so each iteration
-// rebuilds the weighted moment in one pass.
+// Per sample the estimator uses the augmented data vector (docs/vehicle_terms_derivation.txt)
+//   z = (v_B, w_B, s^2 w_B, s a_x),  s = |v_B|, a_x the smoothed rate of change of s,
+// 10 numbers. The seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics
+// terms K_y s^2 w_z(V) and -K_z s a_x, is Tyz z: linear in z, and so are the Jacobians. For weights
+// that are the same for every sample, the stacked normal equations therefore depend on the data
+// only through the 10x10 second moment sum(z z^T) (nhc_normal_equations.h). Robust (Huber) weights
+// differ per sample, so each iteration rebuilds the weighted moment in one pass.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,36 +19,71 @@
 
 namespace vfe {
 
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
+inline constexpr int kDataDim = 10;   // z = (v_B, w_B, s^2 w_B, s a_x)
+inline constexpr int kParamDim = 8;   // x = (e, l_B, K_y, K_z)
+using Matrix10d = Eigen::Matrix<double, kDataDim, kDataDim>;
+using Vector10d = Eigen::Matrix<double, kDataDim, 1>;
+using Matrix8d = Eigen::Matrix<double, kParamDim, kParamDim>;
+using Vector8d = Eigen::Matrix<double, kParamDim, 1>;
+using ResidualMatrix = Eigen::Matrix<double, 2, kDataDim>;  // r = Tyz z
 
 struct WeightedMoments {
-  Matrix6d S = Matrix6d::Zero();          // sum rho_i z_i z_i^T
-  double n = 0.0;                         // sum rho_i
-  Matrix6d S_squared = Matrix6d::Zero();  // sum rho_i^2 z_i z_i^T (only when requested)
-  double n_squared = 0.0;                 // sum rho_i^2
-  double sum_rho_mahalanobis2 = 0.0;      // sum rho_i r_i^T W r_i
+  Matrix10d S = Matrix10d::Zero();          // sum rho_i z_i z_i^T
+  double n = 0.0;                           // sum rho_i
+  Matrix10d S_squared = Matrix10d::Zero();  // sum rho_i^2 z_i z_i^T (only when requested)
+  double n_squared = 0.0;                   // sum rho_i^2
+  double sum_rho_mahalanobis2 = 0.0;        // sum rho_i r_i^T W r_i
+};
+
+// Sums over the kept samples that the noise's expected share of the moment needs (errors in
+// variables): with white gyro noise sigma_w, E[noise share of sum (s^2 w)(s^2 w)^T] = sigma_w^2
+// sum_s4 I, of sum w (s^2 w)^T = sigma_w^2 sum_s2 I; a_x = (s_+ - s_-) / dt_i from two samples
+// dt_i apart has noise variance 2 sigma_v^2 / dt_i^2, so E[noise share of sum (s a_x)^2] =
+// sigma_v^2 sum_s2_accel.
+struct NoiseSums {
+  double sum_s2 = 0.0;        // sum s_i^2
+  double sum_s4 = 0.0;        // sum s_i^4
+  double sum_s2_accel = 0.0;  // sum s_i^2 * 2 / dt_i^2
 };
 
 class SampleSet {
  public:
-  // Keeps the samples with |v_B| >= min_speed_mps. Returns false and names the first non-finite
-  // sample in *error.
-  bool Assign(const ImuLog& log, double min_speed_mps, std::string* error);
+  // Keeps the samples with |v_B| >= min_speed_mps, and computes a_x of each by a central difference
+  // of the speed over the samples nearest t - half_window_s and t + half_window_s (all samples of
+  // the log, moving or not; one-sided at the ends). Returns false and names the first non-finite
+  // sample, or the first whose time does not increase, in *error.
+  bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
+              std::string* error);
 
   std::size_t size() const { return size_; }
-  const double* column(int k) const { return columns_[k].data(); }  // k: vx, vy, vz, wx, wy, wz
+  // k: vx, vy, vz, wx, wy, wz, s^2 wx, s^2 wy, s^2 wz, s a_x.
+  const double* column(int k) const { return columns_[k].data(); }
+  double time(std::size_t i) const { return time_[i]; }
+  std::size_t log_index(std::size_t i) const { return log_index_[i]; }
+  const NoiseSums& noise_sums() const { return noise_sums_; }
+
+  // Keeps sample i where keep[i] (size() entries), in order; the noise sums follow.
+  void Keep(const std::vector<char>& keep);
 
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
-  Matrix6d SecondMoment(Eigen::Matrix<double, 6, 1>* sum_z = nullptr) const;
+  Matrix10d SecondMoment(Vector10d* sum_z = nullptr) const;
 
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
   // weighted moments.
-  WeightedMoments HuberMoments(const Eigen::Matrix<double, 2, 6>& Tyz, const Eigen::Matrix2d& W,
-                               double k, bool with_squared) const;
+  WeightedMoments HuberMoments(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W, double k,
+                               bool with_squared) const;
+
+  // m_i^2 = r_i^T W r_i, r_i = Tyz z_i, for every sample, into *out (resized to size()).
+  void Mahalanobis2(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,
+                    std::vector<double>* out) const;
 
  private:
   std::size_t size_ = 0;
-  std::vector<double> columns_[6];
+  std::vector<double> columns_[kDataDim];
+  std::vector<double> time_;
+  std::vector<double> accel_var_factor_;  // 2 s_i^2 / dt_i^2 per kept sample
+  std::vector<std::size_t> log_index_;
+  NoiseSums noise_sums_;
 };
 
 }  // namespace vfe

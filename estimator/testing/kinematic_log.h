@@ -1,7 +1,9 @@
 // Test support: IMU logs from an analytic drive on which the NHC hold exactly at Vo (v_V = (speed,
 // 0, 0)), with sinusoidal yaw, pitch and roll rates, mapped into B by rigid-body kinematics
-// (CONVENTIONS): w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Independent of sim/ so that
-// estimator tests depend on Eigen only.
+// (CONVENTIONS): w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Optionally the vehicle-dynamics
+// violations of docs/vehicle_terms_derivation.txt are added at Vo: v_V.y = -K_y v a_y with a_y = v
+// w_z, v_V.z = K_z v a_x with a_x = dv/dt (exact). Independent of sim/ so that estimator tests
+// depend on Eigen only.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +22,8 @@ struct KinematicDrive {
   double yaw_rate_amplitude_radps = 0.3, yaw_rate_period_s = 20.0, yaw_rate_offset_radps = 0.0;
   double pitch_rate_amplitude_radps = 0.02, pitch_rate_period_s = 3.0;
   double roll_rate_amplitude_radps = 0.05, roll_rate_period_s = 2.0;
+  double K_y = 0.0;  // s^2/m, rear-tyre slip: v_y(Vo) = -K_y v a_y
+  double K_z = 0.0;  // s^2/m, squat/dive: v_z(Vo) = K_z v a_x
 };
 
 struct KinematicNoise {
@@ -38,14 +42,18 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
   ImuLog log(n);
   for (int i = 0; i < n; ++i) {
     const double t = i / d.rate_hz;
-    Eigen::Vector3d v_V(
-        d.speed_mps + d.speed_amplitude_mps * std::sin(two_pi * t / d.speed_period_s), 0.0, 0.0);
+    const double speed =
+        d.speed_mps + d.speed_amplitude_mps * std::sin(two_pi * t / d.speed_period_s);
+    const double a_x = d.speed_amplitude_mps * two_pi / d.speed_period_s *
+                       std::cos(two_pi * t / d.speed_period_s);
+    Eigen::Vector3d v_V(speed, 0.0, 0.0);
     const Eigen::Vector3d w_V(
         d.roll_rate_amplitude_radps * std::sin(two_pi * t / d.roll_rate_period_s),
         d.pitch_rate_amplitude_radps * std::sin(two_pi * t / d.pitch_rate_period_s),
         d.yaw_rate_offset_radps +
             d.yaw_rate_amplitude_radps * std::sin(two_pi * t / d.yaw_rate_period_s));
-    v_V.y() += noise.nhc_sigma_mps * gauss(rng);
+    v_V.y() += -d.K_y * speed * speed * w_V.z() + noise.nhc_sigma_mps * gauss(rng);
+    v_V.z() += d.K_z * speed * a_x;
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);
     ImuSample& s = log[i];
     s.t = t;

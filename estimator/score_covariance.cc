@@ -1,0 +1,136 @@
+#include "estimator/score_covariance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "estimator/nhc_normal_equations.h"
+#include "estimator/rotation.h"
+
+namespace vfe {
+namespace {
+
+constexpr int kLanes = 4;
+using Lanes = Eigen::Array<double, kLanes, 1>;
+constexpr double kMaxRho = 0.9999;  // keeps the plug-in finite for a (near) unit-root series
+constexpr int kMinBatches = 20;
+
+}  // namespace
+
+ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix3d& Rbar_VB,
+                                   const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+                                   const Eigen::Matrix2d& W, double huber_k,
+                                   const Eigen::MatrixXd& basis) {
+  const std::size_t n = samples.size();
+  const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
+  const Eigen::Index p = basis.cols();
+  ScoreCovariance out;
+  out.B = Eigen::MatrixXd::Zero(p, p);
+  if (n == 0 || p == 0) return out;
+
+  // Per-sample scores J_i^T W r_i in structure-of-arrays form (nhc_normal_equations.h): with g =
+  // W r, a1 = row x of Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB s^2 w_B, q = Rbar_VB^T (0, g):
+  // pitch g_z a1 + K_y g_y b1, yaw -g_y a1, lever arm H2^T g = q x w_B, K_y g_y b3, K_z -g_z s a_x.
+  const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k);
+  Eigen::Matrix<double, 1, 6> T0;
+  T0 << Rbar_VB.row(0), (-Rbar_VB * Skew(lbar_B)).row(0);
+  std::vector<double> score[kParamDim];
+  for (auto& c : score) c.assign(padded, 0.0);
+  const double* z[kDataDim];
+  for (int q = 0; q < kDataDim; ++q) z[q] = samples.column(q);
+  const double tiny = huber_k * huber_k * 1e-300;
+  for (std::size_t i = 0; i < padded; i += kLanes) {
+    Lanes zl[kDataDim];
+    for (int q = 0; q < kDataDim; ++q) zl[q] = Lanes::Map(z[q] + i);
+    Lanes ry = Tyz(0, 0) * zl[0], rz = Tyz(1, 0) * zl[0];
+    for (int q = 1; q < kDataDim; ++q) ry += Tyz(0, q) * zl[q], rz += Tyz(1, q) * zl[q];
+    Lanes gy = W(0, 0) * ry + W(0, 1) * rz, gz = W(1, 0) * ry + W(1, 1) * rz;
+    if (huber_k > 0.0) {
+      const Lanes m2 = ry * gy + rz * gz;
+      const Lanes rho = (huber_k * m2.max(tiny).rsqrt()).min(1.0);
+      gy *= rho, gz *= rho;
+    }
+    Lanes a1 = T0(0) * zl[0];
+    for (int q = 1; q < 6; ++q) a1 += T0(q) * zl[q];
+    const Lanes b1 = Rbar_VB(0, 0) * zl[6] + Rbar_VB(0, 1) * zl[7] + Rbar_VB(0, 2) * zl[8];
+    const Lanes b3 = Rbar_VB(2, 0) * zl[6] + Rbar_VB(2, 1) * zl[7] + Rbar_VB(2, 2) * zl[8];
+    Lanes qB[3];
+    for (int j = 0; j < 3; ++j) qB[j] = Rbar_VB(1, j) * gy + Rbar_VB(2, j) * gz;
+    Lanes::Map(score[1].data() + i) = gz * a1 + k[0] * gy * b1;
+    Lanes::Map(score[2].data() + i) = -gy * a1;
+    Lanes::Map(score[3].data() + i) = qB[1] * zl[5] - qB[2] * zl[4];
+    Lanes::Map(score[4].data() + i) = qB[2] * zl[3] - qB[0] * zl[5];
+    Lanes::Map(score[5].data() + i) = qB[0] * zl[4] - qB[1] * zl[3];
+    Lanes::Map(score[6].data() + i) = gy * b3;
+    Lanes::Map(score[7].data() + i) = -gz * zl[9];
+  }
+
+  // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded
+  // samples have z = 0 and so score 0.
+  double num = 0.0, den = 0.0;
+  for (int a = 0; a < kParamDim; ++a) {
+    if (basis.row(a).norm() < 1e-12) continue;
+    const double* c = score[a].data();
+    Lanes l0 = Lanes::Zero(), l1 = Lanes::Zero(), l_sum = Lanes::Zero();
+    for (std::size_t i = 0; i < padded; i += kLanes) {
+      const Lanes x = Lanes::Map(c + i);
+      l_sum += x;
+      l0 += x * x;
+      if (i > 0) l1 += x * Lanes::Map(c + i - 1);
+    }
+    double c1 = l1.sum();
+    for (std::size_t i = 1; i < std::min<std::size_t>(kLanes, n); ++i) c1 += c[i] * c[i - 1];
+    // Centred (the mean is ~0 at the estimate anyway): autocovariances about the mean.
+    const double mean = l_sum.sum() / static_cast<double>(n);
+    const double c0 = l0.sum() - static_cast<double>(n) * mean * mean;
+    c1 -= static_cast<double>(n - 1) * mean * mean;
+    if (!(c0 > 0.0)) continue;
+    const double rho = std::clamp(c1 / c0, -kMaxRho, kMaxRho);
+    const double sigma2 = c0 / static_cast<double>(n) * (1.0 - rho * rho);
+    const double s4 = sigma2 * sigma2;
+    num += 4.0 * rho * rho * s4 / (std::pow(1.0 - rho, 6) * std::pow(1.0 + rho, 2));
+    den += s4 / std::pow(1.0 - rho, 4);
+    out.lag1_correlation = std::max(out.lag1_correlation, std::abs(rho));
+  }
+  const double alpha = den > 0.0 ? num / den : 0.0;
+  const double bandwidth = 1.1447 * std::cbrt(alpha * static_cast<double>(n));
+  const std::size_t max_batch = std::max<std::size_t>(1, n / kMinBatches);
+  const std::size_t b = std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::lround(std::min(bandwidth, 1e15))), 1, max_batch);
+
+  // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them.
+  std::size_t batches = n;
+  if (b > 1) {
+    batches = (n + b - 1) / b;
+    for (auto& c : score) {
+      for (std::size_t j = 0; j < batches; ++j) {
+        double acc = 0.0;
+        const std::size_t end = std::min(n, (j + 1) * b);
+        for (std::size_t i = j * b; i < end; ++i) acc += c[i];
+        c[j] = acc;
+      }
+      std::fill(c.begin() + static_cast<std::ptrdiff_t>(batches), c.end(), 0.0);
+    }
+  }
+  const std::size_t rows = (batches + kLanes - 1) / kLanes * kLanes;
+  Lanes acc[kParamDim][kParamDim];
+  for (auto& row : acc)
+    for (auto& a : row) a.setZero();
+  for (std::size_t i = 0; i < rows; i += kLanes) {
+    Lanes x[kParamDim];
+    for (int a = 0; a < kParamDim; ++a) x[a] = Lanes::Map(score[a].data() + i);
+    for (int a = 1; a < kParamDim; ++a)
+      for (int c = a; c < kParamDim; ++c) acc[a][c] += x[a] * x[c];
+  }
+  Matrix8d sum_outer = Matrix8d::Zero();  // roll's score is 0 (expected roll)
+  for (int a = 1; a < kParamDim; ++a)
+    for (int c = a; c < kParamDim; ++c) sum_outer(a, c) = sum_outer(c, a) = acc[a][c].sum();
+  const double nb = static_cast<double>(batches);
+  const double correction = nb > static_cast<double>(p) ? nb / (nb - static_cast<double>(p)) : 1.0;
+  out.B = correction * (basis.transpose() * sum_outer * basis);
+  out.batch_samples = static_cast<int>(b);
+  out.batches = static_cast<int>(batches);
+  return out;
+}
+
+}  // namespace vfe
