@@ -129,11 +129,10 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
   S_threshold.block<3, 3>(3, 3).diagonal().setConstant(
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
       n * kExcitationFloorRadps * kExcitationFloorRadps);
-  const Matrix8d H_threshold =
-      BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, lin.W, true).H;
-  lin.lever = AnalyzeLeverArmExcitation(lin.fit.H.topLeftCorner<6, 6>(),
-                                        H_threshold.topLeftCorner<6, 6>(), s.R_VB,
-                                        options.max_variance_inflation);
+  const Matrix8d H_threshold = BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, lin.W, true).H;
+  lin.lever =
+      AnalyzeLeverArmExcitation(lin.fit.H.topLeftCorner<6, 6>(), H_threshold.topLeftCorner<6, 6>(),
+                                s.R_VB, options.max_variance_inflation);
 
   // Step directions: roll only if a prior holds it; pitch, yaw always; the lever-arm directions the
   // data determine, plus the others where a prior gives them information; K_y, K_z when estimated.
@@ -240,9 +239,11 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
       return result;
     }
     Vector8d dx = -B * reduced.solve(B.transpose() * g);
+    const double cost0 = lin.fit.cost + lin.prior.cost;
+    // The Gauss-Newton decrement: the cost the step is predicted to remove.
+    const double decrement = -0.5 * g.dot(dx);
     if (!options.robust) {
       // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
-      const double cost0 = lin.fit.cost + lin.prior.cost;
       const Matrix10d S_fit = S_raw - NoiseMoment(options.noise, sums, n_raw, 1.0);
       for (int halving = 0; halving < 30; ++halving) {
         State trial = *s;
@@ -262,9 +263,10 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
           "the lever arm ran away (|l_B| > 1e4 m) at iteration " + std::to_string(iteration);
       return result;
     }
-    if (dx.head<3>().lpNorm<Eigen::Infinity>() < options.angle_tolerance_rad &&
-        dx.segment<3>(3).lpNorm<Eigen::Infinity>() < options.lever_arm_tolerance_m &&
-        dx.tail<2>().lpNorm<Eigen::Infinity>() < options.vehicle_term_tolerance_s2pm) {
+    if ((dx.head<3>().lpNorm<Eigen::Infinity>() < options.angle_tolerance_rad &&
+         dx.segment<3>(3).lpNorm<Eigen::Infinity>() < options.lever_arm_tolerance_m &&
+         dx.tail<2>().lpNorm<Eigen::Infinity>() < options.vehicle_term_tolerance_s2pm) ||
+        decrement <= options.decrement_tolerance * (1.0 + std::abs(cost0))) {
       result.status = Status::kConverged;
       return result;
     }
@@ -275,7 +277,8 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
 // Screens the samples at the state: rejects those whose whitened residual exceeds the threshold in
 // robust sigmas (OutlierOptions). Returns the number rejected.
 int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* samples,
-                   std::vector<double>* rejected_times, double* robust_sigma) {
+                   std::vector<double>* rejected_times, std::vector<char>* rejected_log,
+                   double* robust_sigma) {
   const Eigen::Matrix2d W =
       ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                          options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
@@ -300,6 +303,7 @@ int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* s
     keep[i] = 0;
     ++rejected;
     rejected_times->push_back(samples->time(i));
+    (*rejected_log)[samples->log_index(i)] = 1;
   }
   if (rejected > 0) samples->Keep(keep);
   return rejected;
@@ -382,7 +386,7 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("Huber threshold must be > 0");
   if (max_iterations < 1) return fail("max iterations must be >= 1");
   if (!(angle_tolerance_rad > 0.0) || !(lever_arm_tolerance_m > 0.0) ||
-      !(vehicle_term_tolerance_s2pm > 0.0))
+      !(vehicle_term_tolerance_s2pm > 0.0) || !(decrement_tolerance > 0.0))
     return fail("tolerances must be > 0");
   if (min_samples < 1) return fail("min samples must be >= 1");
   if (!(excitation_sigmas >= 0.0)) return fail("excitation sigmas must be >= 0");
@@ -424,7 +428,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   summary.outliers.implausible = static_cast<int>(rejected_times.size());
   SampleSet samples;
-  if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error))
+  if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
+                      options.nominal_l_B))
     return Failure(Status::kBadInput, error, summary);
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;
@@ -442,19 +447,31 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   Vector10d sum_z;
   Matrix10d S_raw = samples.SecondMoment(&sum_z);
   const InitialAttitude init =
-      InitialR_VB(static_cast<double>(samples.size()), S_raw.topLeftCorner<6, 6>(),
-                  sum_z.head<3>(), options.nominal_R_VB);
+      InitialR_VB(static_cast<double>(samples.size()), S_raw.topLeftCorner<6, 6>(), sum_z.head<3>(),
+                  options.nominal_R_VB);
   const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
   State s{init.R_VB, options.nominal_l_B, VehiclePriorMean(options)};
 
   IterationResult it = Iterate(options, R0_VB, samples, S_raw, &s);
   int iterations = it.iterations;
+  std::vector<char> rejected_log(input->size(), 0);
   for (int round = 0; options.outliers.reject && it.status == Status::kConverged &&
                       round < options.outliers.max_rounds;
        ++round) {
-    if (ScreenOutliers(options, s, &samples, &rejected_times, &summary.outliers.robust_sigma) == 0)
+    if (ScreenOutliers(options, s, &samples, &rejected_times, &rejected_log,
+                       &summary.outliers.robust_sigma) == 0)
       break;
     if (static_cast<int>(samples.size()) < options.min_samples) return not_enough();
+    S_raw = samples.SecondMoment();
+    it = Iterate(options, R0_VB, samples, S_raw, &s);
+    iterations += it.iterations;
+  }
+  // The vehicle terms' features use the speed of Vo, |v_B + w_B x l_B|: rebuilt once at the
+  // estimated lever arm (they were built at the nominal) and solved again from the estimate.
+  if (it.status == Status::kConverged && (s.l_B - options.nominal_l_B).norm() > 0.0) {
+    if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
+                        s.l_B, rejected_log))
+      return Failure(Status::kBadInput, error, summary);
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, &s);
     iterations += it.iterations;
@@ -487,9 +504,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   const Eigen::MatrixXd& B = lin.basis;
   const Eigen::MatrixXd A = B.transpose() * (lin.fit.H + lin.prior.H) * B;
   const Eigen::MatrixXd A_inv = A.inverse();
-  const ScoreCovariance hac =
-      HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, lin.W,
-                         options.robust ? options.huber_threshold : 0.0, B);
+  const ScoreCovariance hac = HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, lin.W,
+                                                 options.robust ? options.huber_threshold : 0.0, B);
   const Eigen::MatrixXd C = A_inv * (hac.B + B.transpose() * lin.prior.H * B) * A_inv;
   summary.covariance_report.hac_batch_samples = hac.batch_samples;
   summary.covariance_report.hac_batches = hac.batches;
@@ -512,11 +528,26 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
       }
     }
   }
+  // Roll rests on its prior (the data's roll column is taken at zero), but where the vehicle terms
+  // are non-zero a roll error moves the other parameters (RollCrossInformation): consider it.
+  Eigen::MatrixXd C_roll = C;
+  if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
+    const Matrix10d S_fit =
+        m.S - NoiseMoment(options.noise, samples.noise_sums(), m.n, m.n / n_raw);
+    Vector8d h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, lin.W);
+    h_roll[0] = 0.0;
+    const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_roll);  // per rad of roll error
+    const double var_roll = C(0, 0);
+    Eigen::VectorXd sens_others = sens;
+    sens_others[0] = 0.0;
+    C_roll += var_roll * sens_others * sens_others.transpose();
+    for (Eigen::Index j = 1; j < p; ++j) C_roll(0, j) = C_roll(j, 0) = C(0, j) + var_roll * sens[j];
+  }
   Eigen::MatrixXd T(8, p + h);
   T << B, U;
   Eigen::MatrixXd C_all = Eigen::MatrixXd::Zero(p + h, p + h);
   const Eigen::MatrixXd Sens = -A_inv * (B.transpose() * lin.fit.H * U);
-  C_all.topLeftCorner(p, p) = C + Sens * P * Sens.transpose();
+  C_all.topLeftCorner(p, p) = C_roll + Sens * P * Sens.transpose();
   C_all.topRightCorner(p, h) = Sens * P;
   C_all.bottomLeftCorner(h, p) = P * Sens.transpose();
   C_all.bottomRightCorner(h, h) = P;
@@ -553,10 +584,10 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   ObservabilityFacts facts;
   for (int t = 0; t < 2; ++t) {
     const double prior_info = std::isinf(k_sigma[t]) ? 0.0 : 1.0 / (k_sigma[t] * k_sigma[t]);
-    summary.vehicle.source[t] = options.vehicle.estimate
-                                    ? ClassifyVehicleTerm(lin.fit.H, B, 6 + t, prior_info,
-                                                          options.max_variance_inflation)
-                                    : VehicleTermSource::kHeld;
+    summary.vehicle.source[t] =
+        options.vehicle.estimate
+            ? ClassifyVehicleTerm(lin.fit.H, B, 6 + t, prior_info, options.max_variance_inflation)
+            : VehicleTermSource::kHeld;
     facts.vehicle[t] = summary.vehicle.source[t];
   }
   facts.roll_prior_sigma_rad = options.prior.roll_sigma_rad;

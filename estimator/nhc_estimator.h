@@ -64,11 +64,11 @@ struct Prior {
 // to the mean's magnitude, so a car without slip (K = 0) is one sigma away.
 struct VehicleDynamicsOptions {
   bool estimate = true;  // false: K_y, K_z held at their prior means and considered (Schmidt)
-  double K_y_prior_mean = 0.005;    // s^2/m
-  double K_y_prior_sigma = 0.005;   // s^2/m, > 0 (inf: no prior)
-  double K_z_prior_mean = -0.0035;  // s^2/m
-  double K_z_prior_sigma = 0.0035;  // s^2/m, > 0 (inf: no prior)
-  double accel_half_window_s = 0.5;  // a_x: central difference of the speed over +- this
+  double K_y_prior_mean = 0.005;      // s^2/m
+  double K_y_prior_sigma = 0.005;     // s^2/m, > 0 (inf: no prior)
+  double K_z_prior_mean = -0.0035;    // s^2/m
+  double K_z_prior_sigma = 0.0035;    // s^2/m, > 0 (inf: no prior)
+  double accel_half_window_s = 0.25;  // a_x: central difference of the speed over +- this, s
 };
 
 // Gross-outlier rejection (docs/vehicle_terms.md): samples with |v_B| > max_speed_mps or |w_B| >
@@ -99,10 +99,14 @@ struct EstimatorOptions {
       2.0;  // Huber's k, in units of the residual's sigma (Mahalanobis norm of the y,z pair)
   int max_iterations = 50;
   // Converged when |delta e|_inf < angle_tolerance_rad and |delta l_B|_inf < lever_arm_tolerance_m.
-  // ... and |delta K|_inf < vehicle_term_tolerance_s2pm.
+  // ... and |delta K|_inf < vehicle_term_tolerance_s2pm; or when the step's Gauss-Newton decrement
+  // -g^T dx / 2 (the cost it is predicted to remove) is at most decrement_tolerance * (1 + cost):
+  // the step is then below round-off along every direction, however weakly determined (a
+  // direction held by a weak prior never gets an absolute step below 1e-12).
   double angle_tolerance_rad = 1e-12;
   double lever_arm_tolerance_m = 1e-12;
   double vehicle_term_tolerance_s2pm = 1e-12;
+  double decrement_tolerance = 1e-14;
   int min_samples = 20;  // fewer moving samples than this: Status::kNotEnoughMotion
   // A lever-arm direction is determined when its excitation (gyro second moment with the noise's
   // expected share removed) exceeds excitation_sigmas times the share's own statistical fluctuation
@@ -134,18 +138,18 @@ struct VehicleDynamicsEstimate {
 
 // The samples rejected as gross outliers.
 struct OutlierReport {
-  int rejected = 0;                   // samples
-  int implausible = 0;                // of them, by the speed / rate screen
-  double robust_sigma = 0.0;          // robust sigma of the whitened residual at the last screen
+  int rejected = 0;           // samples
+  int implausible = 0;        // of them, by the speed / rate screen
+  double robust_sigma = 0.0;  // robust sigma of the whitened residual at the last screen
   std::vector<std::array<double, 2>> time_ranges_s;  // [first, last] time of each run of rejections
 };
 
 // How the covariance was built (docs/vehicle_terms.md, "Covariance").
 struct CovarianceReport {
-  int hac_batch_samples = 1;       // batch length of the batch-means HAC estimate
+  int hac_batch_samples = 1;  // batch length of the batch-means HAC estimate
   int hac_batches = 0;
-  double lag1_correlation = 0.0;   // largest lag-1 autocorrelation of the scores
-  double residual_ratio = 0.0;     // RMS whitened residual per component (1: as the noise model)
+  double lag1_correlation = 0.0;  // largest lag-1 autocorrelation of the scores
+  double residual_ratio = 0.0;    // RMS whitened residual per component (1: as the noise model)
 };
 
 struct EstimatorSummary {

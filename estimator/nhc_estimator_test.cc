@@ -215,21 +215,28 @@ TEST(NhcEstimatorTest, HuberResistsOutliers) {
   EXPECT_GT(std::abs(plain_yaw), 5 * std::abs(robust_yaw));
 }
 
-// Monte Carlo consistency (GTSAM-style): the scatter of 500 seeded trials equals the reported
-// covariance.
-TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
-  const int kTrials = 500;
-  const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
+// Monte Carlo consistency (GTSAM-style): the scatter of seeded trials equals the reported
+// covariance, for every parameter (e, l_B, K_y, K_z) the data determine.
+struct MonteCarloCase {
+  int trials = 500;
+  testing::KinematicDrive drive;
+  testing::KinematicNoise noise{0.05, 2e-3, 0.05};
+  bool check_roll = true;
+};
+
+void ExpectConsistent(const MonteCarloCase& c) {
   EstimatorOptions options;
-  options.noise = {noise.velocity_sigma_mps, noise.gyro_sigma_radps, noise.nhc_sigma_mps};
+  options.noise = {c.noise.velocity_sigma_mps, c.noise.gyro_sigma_radps, c.noise.nhc_sigma_mps};
   const Eigen::Matrix3d R_nominal = R_VB_FromMountingRpy(Eigen::Vector3d(2, -1, 3) * kDeg);
   const Eigen::Vector3d l_nominal(0.5, -0.2, 0.3);
   options.nominal_R_VB = R_nominal;
   options.nominal_l_B = l_nominal;
   std::mt19937_64 rng(2026);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  Vector6d sum = Vector6d::Zero(), sum2 = Vector6d::Zero(), var_reported = Vector6d::Zero();
-  for (int trial = 0; trial < kTrials; ++trial) {
+  using Vector8 = Eigen::Matrix<double, 8, 1>;
+  Vector8 sum = Vector8::Zero(), sum2 = Vector8::Zero(), var_reported = Vector8::Zero();
+  Vector8 outside3 = Vector8::Zero();
+  for (int trial = 0; trial < c.trials; ++trial) {
     // True roll drawn from the prior about V's x axis; pitch, yaw and lever arm off the nominal by
     // a few deg / cm.
     const Eigen::Matrix3d R_VB =
@@ -238,25 +245,49 @@ TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) {
     const Eigen::Vector3d l_B =
         l_nominal + 0.05 * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
     const EstimatorSummary s =
-        Solve(options, testing::MakeKinematicLog({}, R_VB, l_B, noise, 1000 + trial));
+        Solve(options, testing::MakeKinematicLog(c.drive, R_VB, l_B, c.noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
-    Vector6d err;
-    err.head<3>() = RotationErrorAngles(s.R_VB, R_VB);
-    err.tail<3>() = s.l_B - l_B;
+    Vector8 err, sigma;
+    err << RotationErrorAngles(s.R_VB, R_VB), s.l_B - l_B, s.vehicle.K[0] - c.drive.K_y,
+        s.vehicle.K[1] - c.drive.K_z;
+    sigma << s.sigma, s.vehicle.sigma;
     sum += err;
     sum2 += err.cwiseProduct(err);
-    var_reported += s.sigma.cwiseProduct(s.sigma);
+    var_reported += sigma.cwiseProduct(sigma);
+    for (int k = 0; k < 8; ++k) outside3[k] += std::abs(err[k]) > 3.0 * sigma[k];
   }
-  for (int k = 0; k < 6; ++k) {
-    const double mean = sum[k] / kTrials;
-    const double spread = std::sqrt((sum2[k] - kTrials * mean * mean) / (kTrials - 1));
-    const double reported = std::sqrt(var_reported[k] / kTrials);
-    std::printf("%-12s spread/reported %.3f  mean/SE %+.2f\n", kParameterNames[k],
-                spread / reported, mean / (spread / std::sqrt(kTrials)));
-    // 500 trials estimate a sigma to 1/sqrt(2*500) = 3.2%: 10% is about 3 standard errors.
-    EXPECT_NEAR(spread / reported, 1.0, 0.10) << kParameterNames[k];
-    EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(kTrials)) << kParameterNames[k];
+  static const char* kNames[8] = {"roll",        "pitch",       "yaw", "lever_arm_x",
+                                  "lever_arm_y", "lever_arm_z", "K_y", "K_z"};
+  for (int k = c.check_roll ? 0 : 1; k < 8; ++k) {
+    const double mean = sum[k] / c.trials;
+    const double spread = std::sqrt((sum2[k] - c.trials * mean * mean) / (c.trials - 1));
+    const double reported = std::sqrt(var_reported[k] / c.trials);
+    std::printf("%-12s spread/reported %.3f  mean/SE %+.2f  outside 3 sigma %.0f of %d\n",
+                kNames[k], spread / reported, mean / (spread / std::sqrt(c.trials)), outside3[k],
+                c.trials);
+    // N trials estimate a sigma to 1/sqrt(2N) (3.2 % at 500, 4.1 % at 300): 10 % is 2.5-3
+    // standard errors.
+    EXPECT_NEAR(spread / reported, 1.0, 0.10) << kNames[k];
+    EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(c.trials)) << kNames[k];
+    // Gaussian: 0.27 % outside 3 sigma; allow 1 % (3 of 300) for the tails of finite samples.
+    EXPECT_LE(outside3[k], 0.01 * c.trials) << kNames[k];
   }
+}
+
+TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) { ExpectConsistent({}); }
+
+// The kinematic backend with the truth violating the NHC as a real car does (rear-tyre slip K_y,
+// squat/dive pitch K_z, docs/vehicle_terms_derivation.txt), at speeds spanning two levels (7 and
+// 17 m/s, so that K_y separates from the lever arm): K_y, K_z and the lever arm recovered.
+TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
+  MonteCarloCase c;
+  c.trials = 300;
+  c.drive.speed_mps = 12.0;
+  c.drive.speed_amplitude_mps = 5.0;
+  c.drive.yaw_rate_amplitude_radps = 0.25;  // a_y up to 4 m/s^2 at 17 m/s
+  c.drive.K_y = 0.006;
+  c.drive.K_z = -0.004;
+  ExpectConsistent(c);
 }
 
 }  // namespace

@@ -154,9 +154,9 @@ TEST(NhcMeasurementTest, HacBatchesCorrelatedScores) {
   SampleSet samples;
   ASSERT_TRUE(samples.Assign(log, 1.0, 0.5, nullptr));
   const Eigen::MatrixXd basis = Matrix8d::Identity().middleCols<2>(1);  // pitch, yaw
-  const ScoreCovariance hac = HacScoreCovariance(samples, Eigen::Matrix3d::Identity(),
-                                                 Eigen::Vector3d::Zero(), Eigen::Vector2d::Zero(),
-                                                 Eigen::Matrix2d::Identity(), 0.0, basis);
+  const ScoreCovariance hac =
+      HacScoreCovariance(samples, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
+                         Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity(), 0.0, basis);
   EXPECT_GT(hac.batch_samples, 10);
   EXPECT_GT(hac.lag1_correlation, 0.9);
   // Yaw score -r_y a1 = -10 lateral: batch sums of ~50 equal values give ~50x sum s s^T.

@@ -65,6 +65,24 @@ NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& 
   return ne;
 }
 
+Vector8d RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+                              const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+                              const Eigen::Matrix2d& W) {
+  const auto M = JacobianCoefficients(Rbar_VB, lbar_B, k, /*expected_roll=*/true);
+  std::array<Eigen::Vector2d, kDataDim> roll;
+  for (auto& r : roll) r.setZero();
+  for (int j = 0; j < 3; ++j)
+    roll[6 + j] = Eigen::Vector2d(-k[0] * Rbar_VB(1, j), k[0] * Rbar_VB(2, j));
+  roll[9] = Eigen::Vector2d(k[1], 0.0);
+  Vector8d h = Vector8d::Zero();
+  for (int m = 0; m < kDataDim; ++m) {
+    Eigen::Vector2d q = Eigen::Vector2d::Zero();  // sum_n S_mn roll_n
+    for (int n = 6; n < kDataDim; ++n) q += S(m, n) * roll[n];
+    h += M[m].transpose() * W * q;
+  }
+  return h;
+}
+
 Eigen::Matrix2d ResidualCovariance(double velocity_sigma_mps, double gyro_sigma_radps,
                                    double nhc_sigma_mps, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B) {

@@ -46,6 +46,16 @@ NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& 
                                      const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
                                      const Eigen::Matrix2d& W, bool expected_roll);
 
+// The residual's sensitivity to roll where the model holds: H1's roll column [a3 - K_y b2, -a2]
+// with a2, a3 at their model values a2 = -K_y b3, a3 = K_z s a_x, i.e. [K_z s a_x - K_y b2, K_y
+// b3]: zero without vehicle terms (CONVENTIONS fact 1), but with tyre slip the lateral velocity at
+// Vo turns into the vertical under a roll error. Returns sum J^T W J_roll over (e, l_B, K_y, K_z),
+// J with the expected (zero) roll column: the cross information through which a roll error moves
+// the other parameters (consider analysis in Solve).
+Vector8d RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+                              const Eigen::Vector3d& lbar_B, const Eigen::Vector2d& k,
+                              const Eigen::Matrix2d& W);
+
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =
 // sigma_w^2 I.

@@ -17,7 +17,8 @@ std::string Format(const char* fmt, double a) {
 
 // Information of direction k left after the directions in `others` (columns, orthonormal) are
 // estimated alongside: the Schur complement of H restricted to span(e_k, others).
-double SchurInformation(const Eigen::Matrix<double, 8, 8>& H, int k, const Eigen::MatrixXd& others) {
+double SchurInformation(const Eigen::Matrix<double, 8, 8>& H, int k,
+                        const Eigen::MatrixXd& others) {
   const double h_kk = H(k, k);
   if (others.cols() == 0) return h_kk;
   const Eigen::VectorXd h_ko = others.transpose() * H.col(k);
@@ -94,8 +95,8 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
 }
 
 VehicleTermSource ClassifyVehicleTerm(const Eigen::Matrix<double, 8, 8>& H_data,
-                                      const Eigen::MatrixXd& basis, int k,
-                                      double prior_information, double max_variance_inflation) {
+                                      const Eigen::MatrixXd& basis, int k, double prior_information,
+                                      double max_variance_inflation) {
   const double alone = H_data(k, k);
   const auto none = [](const auto&) { return false; };
   const double with_all = SchurInformation(H_data, k, OtherColumns(basis, k, none));
@@ -129,12 +130,11 @@ void FillSpectrum(const Eigen::Matrix<double, 6, 6>& H_expected, Observability* 
 
 void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) {
   constexpr double kDegPerRad = 180.0 / M_PI;
-  obs->unobservable.push_back(
-      std::isinf(facts.roll_prior_sigma_rad)
-          ? "roll: unobservable from NHC, held at the start (no prior)"
-          : "roll: unobservable from NHC, held at prior (sigma " +
-                Format("%.3g", facts.roll_prior_sigma_rad * kDegPerRad) +
-                " deg, centre: " + facts.roll_prior_centre + ")");
+  obs->unobservable.push_back(std::isinf(facts.roll_prior_sigma_rad)
+                                  ? "roll: unobservable from NHC, held at the start (no prior)"
+                                  : "roll: unobservable from NHC, held at prior (sigma " +
+                                        Format("%.3g", facts.roll_prior_sigma_rad * kDegPerRad) +
+                                        " deg, centre: " + facts.roll_prior_centre + ")");
   static const char* kAxis[3] = {"x", "y", "z"};
   bool confounded = false;
   for (const auto& [axis, cause] : facts.lever_undetermined) {
@@ -151,7 +151,8 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
         reason += "no roll-rate excitation";
         break;
     }
-    obs->unobservable.push_back(reason + (facts.lever_prior ? ", held at prior" : ", held at nominal"));
+    obs->unobservable.push_back(reason +
+                                (facts.lever_prior ? ", held at prior" : ", held at nominal"));
   }
   if (confounded)
     obs->weak.push_back("pitch, yaw: conditional on the confounded lever arm held at the " +
@@ -169,9 +170,8 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
       case VehicleTermSource::kFromData:
         break;
       case VehicleTermSource::kHeld:
-        obs->unobservable.push_back(std::string(kTerm[t]) +
-                                    ": not estimated, held at its prior " + value +
-                                    " (its uncertainty is inside the other sigmas)");
+        obs->unobservable.push_back(std::string(kTerm[t]) + ": not estimated, held at its prior " +
+                                    value + " (its uncertainty is inside the other sigmas)");
         break;
       case VehicleTermSource::kPriorNoExcitation:
         obs->unobservable.push_back(std::string(kTerm[t]) + ": the drive has too few " +

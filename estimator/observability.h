@@ -38,8 +38,8 @@ enum class LeverArmCause { kNoYawOrPitchRate, kNoRollRate, kConfoundedWithAngles
 // u^T Theta u and the direction is not confounded with pitch/yaw, i.e. the Schur complement keeps
 // more than 1 / max_variance_inflation of the information u^T H_ll u it would have alone.
 struct LeverArmExcitation {
-  Eigen::Matrix<double, 3, Eigen::Dynamic> determined_B;    // orthonormal columns in B
-  Eigen::Matrix<double, 3, Eigen::Dynamic> undetermined_B;  // orthonormal columns in B
+  Eigen::Matrix<double, 3, Eigen::Dynamic> determined_B;         // orthonormal columns in B
+  Eigen::Matrix<double, 3, Eigen::Dynamic> undetermined_B;       // orthonormal columns in B
   std::vector<std::pair<int, LeverArmCause>> undetermined_axes;  // vehicle axis 0..2, cause
 };
 LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& H_expected,
@@ -49,11 +49,11 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
 
 // Whether the data determine a vehicle-dynamics term (K_y, K_z; docs/vehicle_terms.md).
 enum class VehicleTermSource {
-  kFromData,             // the data's information exceeds the prior's, not confounded
-  kPriorNoExcitation,    // too little excitation (turns at speed / longitudinal acceleration)
-  kConfoundedLeverArm,   // not separable from the lever arm along V's x axis (one speed)
-  kConfoundedAngles,     // not separable from pitch/yaw
-  kHeld,                 // not estimated (option): held at the prior mean, considered
+  kFromData,            // the data's information exceeds the prior's, not confounded
+  kPriorNoExcitation,   // too little excitation (turns at speed / longitudinal acceleration)
+  kConfoundedLeverArm,  // not separable from the lever arm along V's x axis (one speed)
+  kConfoundedAngles,    // not separable from pitch/yaw
+  kHeld,                // not estimated (option): held at the prior mean, considered
 };
 
 // k = 6 (K_y) or 7 (K_z) of the 8 parameters (e, l_B, K_y, K_z). H_data: the data's expected
@@ -63,8 +63,8 @@ enum class VehicleTermSource {
 // than 1 / max_variance_inflation of its information alone; otherwise the cause is the first
 // confounding found (lever arm, then angles) or too little excitation.
 VehicleTermSource ClassifyVehicleTerm(const Eigen::Matrix<double, 8, 8>& H_data,
-                                      const Eigen::MatrixXd& basis, int k,
-                                      double prior_information, double max_variance_inflation);
+                                      const Eigen::MatrixXd& basis, int k, double prior_information,
+                                      double max_variance_inflation);
 
 // Eigen-decomposition, condition number (over pitch, yaw and lever arm: roll's information is zero
 // by construction) and rank of the data's expected information.

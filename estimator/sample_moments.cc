@@ -1,5 +1,6 @@
 #include "estimator/sample_moments.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -72,7 +73,8 @@ inline void AccumulatePairs(Columns rows, Columns cols, std::size_t len, Lanes (
 }  // namespace
 
 bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
-                       std::string* error) {
+                       std::string* error, const Eigen::Vector3d& lbar_B,
+                       const std::vector<char>& drop) {
   const double min_speed2 = min_speed_mps * min_speed_mps;
   const std::size_t n_log = log.size();
   std::vector<double> speed(n_log);
@@ -90,10 +92,11 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
                  " s): time does not increase";
       return false;
     }
-    speed[i] = s.v_B.norm();
+    speed[i] = (s.v_B + s.w_B.cross(lbar_B)).norm();
   }
   for (auto& c : columns_) c.resize(n_log + kLanes);
   time_.resize(n_log);
+  speed2_.resize(n_log);
   accel_var_factor_.resize(n_log);
   log_index_.resize(n_log);
   noise_sums_ = {};
@@ -118,9 +121,11 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
     columns_[8][n] = v2 * s.w_B[2];
     columns_[9][n] = v * a_x;
     time_[n] = s.t;
+    speed2_[n] = v2;
     log_index_[n] = i;
     accel_var_factor_[n] = dt > 0.0 ? 2.0 * v2 / (dt * dt) : 0.0;
-    if (v2 >= min_speed2) {  // keep the moving samples
+    const bool dropped = !drop.empty() && drop[i];
+    if (s.v_B.squaredNorm() >= min_speed2 && !dropped) {  // keep the moving samples
       noise_sums_.sum_s2 += v2;
       noise_sums_.sum_s4 += v2 * v2;
       noise_sums_.sum_s2_accel += accel_var_factor_[n];
@@ -129,6 +134,7 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   }
   size_ = n;
   time_.resize(n);
+  speed2_.resize(n);
   accel_var_factor_.resize(n);
   log_index_.resize(n);
   // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
@@ -150,8 +156,8 @@ void SampleSet::Keep(const std::vector<char>& keep) {
     time_[n] = time_[i];
     log_index_[n] = log_index_[i];
     accel_var_factor_[n] = accel_var_factor_[i];
-    const double v2 = columns_[0][n] * columns_[0][n] + columns_[1][n] * columns_[1][n] +
-                      columns_[2][n] * columns_[2][n];
+    speed2_[n] = speed2_[i];
+    const double v2 = speed2_[n];
     noise_sums_.sum_s2 += v2;
     noise_sums_.sum_s4 += v2 * v2;
     noise_sums_.sum_s2_accel += accel_var_factor_[n];
@@ -161,6 +167,7 @@ void SampleSet::Keep(const std::vector<char>& keep) {
   time_.resize(n);
   accel_var_factor_.resize(n);
   log_index_.resize(n);
+  speed2_.resize(n);
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
   for (auto& c : columns_) {
     c.resize(padded);

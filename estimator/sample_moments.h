@@ -2,7 +2,8 @@
 // equations need.
 //
 // Per sample the estimator uses the augmented data vector (docs/vehicle_terms_derivation.txt)
-//   z = (v_B, w_B, s^2 w_B, s a_x),  s = |v_B|, a_x the smoothed rate of change of s,
+//   z = (v_B, w_B, s^2 w_B, s a_x),  s = |v_B + w_B x lbar_B| the speed of Vo at the lever arm
+//   lbar_B the features were built with, a_x the smoothed rate of change of s,
 // 10 numbers. The seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics
 // terms K_y s^2 w_z(V) and -K_z s a_x, is Tyz z: linear in z, and so are the Jacobians. For weights
 // that are the same for every sample, the stacked normal equations therefore depend on the data
@@ -19,8 +20,8 @@
 
 namespace vfe {
 
-inline constexpr int kDataDim = 10;   // z = (v_B, w_B, s^2 w_B, s a_x)
-inline constexpr int kParamDim = 8;   // x = (e, l_B, K_y, K_z)
+inline constexpr int kDataDim = 10;  // z = (v_B, w_B, s^2 w_B, s a_x)
+inline constexpr int kParamDim = 8;  // x = (e, l_B, K_y, K_z)
 using Matrix10d = Eigen::Matrix<double, kDataDim, kDataDim>;
 using Vector10d = Eigen::Matrix<double, kDataDim, 1>;
 using Matrix8d = Eigen::Matrix<double, kParamDim, kParamDim>;
@@ -48,12 +49,14 @@ struct NoiseSums {
 
 class SampleSet {
  public:
-  // Keeps the samples with |v_B| >= min_speed_mps, and computes a_x of each by a central difference
-  // of the speed over the samples nearest t - half_window_s and t + half_window_s (all samples of
-  // the log, moving or not; one-sided at the ends). Returns false and names the first non-finite
-  // sample, or the first whose time does not increase, in *error.
+  // Keeps the samples with |v_B| >= min_speed_mps and not marked in `drop` (indexed like the log,
+  // empty: none), computes the speed s = |v_B + w_B x lbar_B| of Vo and a_x of each by a central
+  // difference of s over the samples nearest t - half_window_s and t + half_window_s (all samples
+  // of the log, moving or not; one-sided at the ends). Returns false and names the first
+  // non-finite sample, or the first whose time does not increase, in *error.
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
-              std::string* error);
+              std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
+              const std::vector<char>& drop = {});
 
   std::size_t size() const { return size_; }
   // k: vx, vy, vz, wx, wy, wz, s^2 wx, s^2 wy, s^2 wz, s a_x.
@@ -81,6 +84,7 @@ class SampleSet {
   std::size_t size_ = 0;
   std::vector<double> columns_[kDataDim];
   std::vector<double> time_;
+  std::vector<double> speed2_;            // s_i^2 per kept sample
   std::vector<double> accel_var_factor_;  // 2 s_i^2 / dt_i^2 per kept sample
   std::vector<std::size_t> log_index_;
   NoiseSums noise_sums_;

@@ -20,9 +20,9 @@
 namespace vfe {
 
 struct ScoreCovariance {
-  Eigen::MatrixXd B;           // p x p: HAC Var(sum of projected scores) over basis directions
-  int batch_samples = 1;       // batch length b
-  int batches = 0;             // n_b
+  Eigen::MatrixXd B;              // p x p: HAC Var(sum of projected scores) over basis directions
+  int batch_samples = 1;          // batch length b
+  int batches = 0;                // n_b
   double lag1_correlation = 0.0;  // largest |rho_a| over the estimated directions
 };
 

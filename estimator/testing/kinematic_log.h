@@ -44,8 +44,8 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double t = i / d.rate_hz;
     const double speed =
         d.speed_mps + d.speed_amplitude_mps * std::sin(two_pi * t / d.speed_period_s);
-    const double a_x = d.speed_amplitude_mps * two_pi / d.speed_period_s *
-                       std::cos(two_pi * t / d.speed_period_s);
+    const double a_x =
+        d.speed_amplitude_mps * two_pi / d.speed_period_s * std::cos(two_pi * t / d.speed_period_s);
     Eigen::Vector3d v_V(speed, 0.0, 0.0);
     const Eigen::Vector3d w_V(
         d.roll_rate_amplitude_radps * std::sin(two_pi * t / d.roll_rate_period_s),
