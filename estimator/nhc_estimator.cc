@@ -437,9 +437,11 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   summary.samples_used = static_cast<int>(samples.size());
   auto not_enough = [&] {
     return Failure(Status::kNotEnoughMotion,
-                   std::to_string(samples.size()) + " samples at or above " +
-                       Format("%.3g", options.min_speed_mps) + " m/s; at least " +
-                       std::to_string(options.min_samples) + " needed",
+                   "too few moving samples: " + std::to_string(samples.size()) + " of " +
+                       std::to_string(log.size()) + " have speed |v_B| >= " +
+                       Format("%.3g", options.min_speed_mps) +
+                       " m/s and are not outliers; the estimator needs at least " +
+                       std::to_string(options.min_samples),
                    summary);
   };
   if (static_cast<int>(samples.size()) < options.min_samples) return not_enough();

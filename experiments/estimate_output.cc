@@ -86,6 +86,16 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
     j["nominal_rpy_deg"] = nullptr;
   }
   j["nominal_lever_arm_B"] = VectorJson(o.nominal_l_B);
+  j["vehicle_dynamics"] = {{"estimate", o.vehicle.estimate},
+                           {"K_y_prior_mean", o.vehicle.K_y_prior_mean},
+                           {"K_y_prior_sigma", NumberOrNull(o.vehicle.K_y_prior_sigma)},
+                           {"K_z_prior_mean", o.vehicle.K_z_prior_mean},
+                           {"K_z_prior_sigma", NumberOrNull(o.vehicle.K_z_prior_sigma)},
+                           {"accel_half_window_s", o.vehicle.accel_half_window_s}};
+  j["outlier_rejection"] = {{"enabled", o.outliers.reject},
+                            {"threshold_sigmas", o.outliers.threshold_sigmas},
+                            {"max_speed_mps", o.outliers.max_speed_mps},
+                            {"max_rate_radps", o.outliers.max_rate_radps}};
   j["min_speed_mps"] = o.min_speed_mps;
   j["robust"] = o.robust;
   j["huber_threshold"] = o.huber_threshold;
@@ -94,7 +104,58 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
   return j;
 }
 
+const char* VehicleSourceName(VehicleTermSource source) {
+  switch (source) {
+    case VehicleTermSource::kFromData:
+      return "from_data";
+    case VehicleTermSource::kPriorNoExcitation:
+      return "prior_no_excitation";
+    case VehicleTermSource::kConfoundedLeverArm:
+      return "prior_confounded_lever_arm";
+    case VehicleTermSource::kConfoundedAngles:
+      return "prior_confounded_angles";
+    case VehicleTermSource::kHeld:
+      return "held";
+  }
+  return "unknown";
+}
+
+std::string TimeRangesText(const OutlierReport& o) {
+  std::string out;
+  const std::size_t shown = std::min<std::size_t>(o.time_ranges_s.size(), 8);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& r = o.time_ranges_s[i];
+    out += (i ? ", " : "") + (r[0] == r[1] ? Format("%.2f", r[0]) : Format("%.2f-%.2f", r[0], r[1]));
+  }
+  if (o.time_ranges_s.size() > shown)
+    out += Format(" and %zu more ranges", o.time_ranges_s.size() - shown);
+  return out;
+}
+
 }  // namespace
+
+LeverArmV LeverArmInVehicleAxes(const EstimatorSummary& s) {
+  LeverArmV out;
+  out.l_V = s.R_VB * s.l_B;
+  Eigen::Matrix<double, 3, 6> J;
+  J << Skew(out.l_V), s.R_VB;
+  Matrix6d C = s.covariance;
+  std::array<bool, 6> infinite{};
+  for (int k = 0; k < 6; ++k) {
+    infinite[k] = !std::isfinite(C(k, k));
+    if (infinite[k]) C.row(k).setZero(), C.col(k).setZero();
+  }
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j)
+      if (!std::isfinite(C(i, j))) C(i, j) = 0.0;
+  out.sigma = (J * C * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
+  for (int k = 0; k < 6; ++k) {
+    if (!infinite[k]) continue;
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(J(a, k)) > 1e-6) out.sigma[a] = std::numeric_limits<double>::infinity();
+  }
+  return out;
+}
 
 Eigen::Matrix3d MountingRpyJacobian(const Eigen::Matrix3d& R_VB) {
   // rpy is smooth away from |roll| = 90 deg; step 1e-6 rad keeps the truncation error ~1e-12
@@ -162,7 +223,13 @@ std::string FormatEstimateText(const EstimateRun& run) {
                   run.read.rows_skipped - run.read.skip_messages.size());
   }
   out += Format("status: %s: %s\n", StatusName(s.status), s.message.c_str());
-  if (!s.IsSolutionUsable()) out += "WARNING: the solution is not usable.\n";
+  const bool usable = s.IsSolutionUsable();
+  if (!usable) {
+    out += Format(
+        "NOT USABLE (%s): no parameter below is determined; the values are the start, not an "
+        "estimate (exit status 3).\n",
+        StatusName(s.status));
+  }
 
   const Eigen::Matrix3d cov_e = s.covariance.topLeftCorner<3, 3>();
   const Eigen::Vector3d rpy_sigma = MountingRpySigma(s.R_VB, cov_e);
@@ -184,13 +251,29 @@ std::string FormatEstimateText(const EstimateRun& run) {
     out += Format("  %s     %9.4f m    %-22s%s\n", kAxis[k], s.l_B[k],
                   Sigma(s.sigma[3 + k], 1.0, "m").c_str(), LeverSource(obs, 3 + k));
   }
+  const LeverArmV lv = LeverArmInVehicleAxes(s);
+  out += "  in vehicle axes, R_VB l_B (x forward, y left, z up): ";
+  for (int k = 0; k < 3; ++k)
+    out += Format("%s %.4f m %s%s", kAxis[k], lv.l_V[k], Sigma(lv.sigma[k], 1.0, "m").c_str(),
+                  k < 2 ? ", " : "\n");
+  out += "\nVehicle dynamics (docs/vehicle_terms.md): v_y(Vo) = -K_y v a_y, v_z(Vo) = K_z v a_x\n";
+  static const char* kTerm[2] = {"K_y (rear-tyre slip)      ", "K_z (squat/dive pitch)    "};
+  for (int t = 0; t < 2; ++t) {
+    const VehicleTermSource src = s.vehicle.source[t];
+    out += Format("  %s %9.5f s^2/m  %-22s  (%s)\n", kTerm[t], s.vehicle.K[t],
+                  Sigma(s.vehicle.sigma[t], 1.0, "s^2/m").c_str(),
+                  !usable                                ? "not determined"
+                  : src == VehicleTermSource::kFromData ? "from the data"
+                  : src == VehicleTermSource::kHeld     ? "held at its prior"
+                                                        : "rests on its prior");
+  }
   out += "\nR_VB (maps IMU components to vehicle components, x_V = R_VB x_B):\n";
   for (int i = 0; i < 3; ++i) {
     out += Format("  [%10.7f %10.7f %10.7f]\n", s.R_VB(i, 0), s.R_VB(i, 1), s.R_VB(i, 2));
   }
 
   out += "\nWhat this drive does not determine:\n";
-  if (obs.unobservable.empty()) out += "  (nothing: every parameter is determined by the data)\n";
+  if (!usable) out += Format("  - everything: the solve is not usable (%s)\n", StatusName(s.status));
   for (const std::string& u : obs.unobservable) out += "  - " + u + "\n";
   if (!obs.weak.empty()) {
     out += "Weakly determined:\n";
@@ -206,18 +289,38 @@ std::string FormatEstimateText(const EstimateRun& run) {
       "m/s, gyro %g rad/s)\n",
       s.residual_rms_mps, expected, run.options.noise.nhc_sigma_mps,
       run.options.noise.velocity_sigma_mps, run.options.noise.gyro_sigma_radps);
-  if (s.residual_rms_mps > 1.5 * expected) {
+  if (usable && s.residual_rms_mps > 1.5 * expected) {
     out += Format(
-        "  the residuals are %.2gx the assumed noise: real NHC violations; sigmas are scaled up by "
-        "that "
-        "factor (--nhc-sigma-mps %.2g would match)\n",
+        "  the residuals are %.2gx the assumed noise: real NHC violations; the covariance comes "
+        "from the residuals themselves (--nhc-sigma-mps %.2g would match the weights)\n",
         s.residual_rms_mps / expected, s.residual_rms_mps);
+  }
+  if (usable) {
+    const CovarianceReport& c = s.covariance_report;
+    out += Format(
+        "Covariance: sandwich with a HAC middle term, batch means of %d samples (%d batches; "
+        "largest lag-1 score correlation %.3f)\n",
+        c.hac_batch_samples, c.hac_batches, c.lag1_correlation);
+  }
+  if (run.options.outliers.reject) {
+    const OutlierReport& o = s.outliers;
+    if (o.rejected == 0) {
+      out += "Outliers: none rejected\n";
+    } else {
+      out += Format("Outliers: %d samples rejected (%d with implausible speed or rate", o.rejected,
+                    o.implausible);
+      if (o.robust_sigma > 0.0)
+        out += Format(", the others beyond %g robust sigmas", run.options.outliers.threshold_sigmas);
+      out += ") at t = " + TimeRangesText(o) + " s\n";
+    }
+  } else {
+    out += "Outliers: rejection off (--no-outlier-rejection)\n";
   }
   const std::size_t not_used = static_cast<std::size_t>(s.samples_total - s.samples_used);
   out += Format("Samples: %d used of %d; %zu not used (%zu slower than %g m/s", s.samples_used,
                 s.samples_total, not_used, run.samples_slow, run.options.min_speed_mps);
   if (not_used > run.samples_slow)
-    out += Format(", %zu rejected by the estimator", not_used - run.samples_slow);
+    out += Format(", %zu rejected as outliers", not_used - run.samples_slow);
   out += ")\n";
   out += Format("Time: read %.3f s, solve %.3f s\n", run.read_seconds, run.solve_seconds);
   return out;
@@ -240,10 +343,32 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
   j["rpy_std_deg"] =
       VectorJson(MountingRpySigma(s.R_VB, s.covariance.topLeftCorner<3, 3>()) * kDegPerRad);
   j["lever_arm_B"] = VectorJson(s.l_B);
+  const LeverArmV lv = LeverArmInVehicleAxes(s);
+  j["lever_arm_V"] = VectorJson(lv.l_V);
+  j["lever_arm_V_std"] = VectorJson(lv.sigma);
   j["std"] = VectorJson(s.sigma);
   j["covariance"] = MatrixJson(s.covariance);
+  j["covariance_full"] = MatrixJson(s.covariance_full);
+  j["vehicle_dynamics"] = {
+      {"K_y", s.vehicle.K[0]},
+      {"K_z", s.vehicle.K[1]},
+      {"K_y_std", NumberOrNull(s.vehicle.sigma[0])},
+      {"K_z_std", NumberOrNull(s.vehicle.sigma[1])},
+      {"estimated", s.vehicle.estimated},
+      {"source", {VehicleSourceName(s.vehicle.source[0]), VehicleSourceName(s.vehicle.source[1])}}};
+  nlohmann::json ranges = nlohmann::json::array();
+  for (const auto& r : s.outliers.time_ranges_s) ranges.push_back({r[0], r[1]});
+  j["outliers"] = {{"rejected", s.outliers.rejected},
+                   {"implausible", s.outliers.implausible},
+                   {"robust_sigma", s.outliers.robust_sigma},
+                   {"time_ranges_s", ranges}};
+  j["covariance_method"] = {{"hac_batch_samples", s.covariance_report.hac_batch_samples},
+                            {"hac_batches", s.covariance_report.hac_batches},
+                            {"lag1_correlation", s.covariance_report.lag1_correlation},
+                            {"residual_ratio", s.covariance_report.residual_ratio}};
   j["converged"] = s.status == Status::kConverged;
   j["usable"] = s.IsSolutionUsable();
+  j["exit_status"] = s.IsSolutionUsable() ? 0 : 3;
   j["status"] = StatusName(s.status);
   j["message"] = s.message;
   j["iterations"] = s.iterations;

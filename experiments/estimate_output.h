@@ -29,6 +29,14 @@ Eigen::Vector3d MountingRpySigma(const Eigen::Matrix3d& R_VB, const Eigen::Matri
 double ExpectedResidualSigma(const NoiseModel& noise, const Eigen::Matrix3d& R_VB,
                              const Eigen::Vector3d& l_B);
 
+// The lever arm along the vehicle axes, l_V = R_VB l_B, and its 1 sigma from the covariance of (e,
+// l_B): dl_V = [l_V x] e + R_VB dl_B. +inf where it depends on an undetermined parameter.
+struct LeverArmV {
+  Eigen::Vector3d l_V = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();
+};
+LeverArmV LeverArmInVehicleAxes(const EstimatorSummary& summary);
+
 // The human-readable report (several lines, ends in '\n').
 std::string FormatEstimateText(const EstimateRun& run);
 

@@ -38,12 +38,11 @@ EstimateRun EstimateFromLog(const ImuLog& log, const std::string& path,
   run.path = path;
   run.read.path = path;
   run.options = options;
-  CheckEnoughMotion(log, options, path);
   run.samples_slow = log.size() - CountMovingSamples(log, options.min_speed_mps);
   const auto start = std::chrono::steady_clock::now();
   run.summary = Solve(options, log);
   run.solve_seconds = SecondsSince(start);
-  if (run.summary.status == Status::kNotEnoughMotion || run.summary.status == Status::kBadInput) {
+  if (run.summary.status == Status::kBadInput) {
     throw ImuLogError(path, -1, 0, "",
                       std::string(StatusName(run.summary.status)) + ": " + run.summary.message);
   }

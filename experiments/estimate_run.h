@@ -27,9 +27,9 @@ std::size_t CountMovingSamples(const ImuLog& log, double min_speed_mps);
 // options.min_speed_mps or more.
 void CheckEnoughMotion(const ImuLog& log, const EstimatorOptions& options, const std::string& path);
 
-// Reads PATH, checks the motion and solves. Throws ImuLogError on bad input: the reader's errors,
-// too few moving samples, and a Solve that ends in Status::kNotEnoughMotion or kBadInput. Any other
-// status is a result (returned).
+// Reads PATH and solves. Throws ImuLogError on bad input: the reader's errors and a Solve that ends
+// in Status::kBadInput. Any other status is a result (returned), too few moving samples
+// (Status::kNotEnoughMotion) included: `vfe estimate` writes it and exits with status 3.
 EstimateRun EstimateFromFile(const std::string& path, const EstimatorOptions& options,
                              const ImuLogReadOptions& read_options = {});
 

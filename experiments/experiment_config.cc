@@ -26,7 +26,7 @@ struct Unit {
 };
 constexpr Unit kOne{"1", 1.0}, kSeconds{"s", 1.0}, kMeters{"m", 1.0}, kMps{"m/s", 1.0},
     kMps2{"m/s^2", 1.0}, kRadps{"rad/s", 1.0}, kRad{"rad", 1.0}, kHz{"Hz", 1.0},
-    kDeg{"deg", kPi / 180.0}, kRadpsPerSqrtS{"rad/s/sqrt(s)", 1.0};
+    kDeg{"deg", kPi / 180.0}, kRadpsPerSqrtS{"rad/s/sqrt(s)", 1.0}, kS2pm{"s^2/m", 1.0};
 
 // Allowed values of a number, in the file's unit.
 struct Range {
@@ -109,6 +109,8 @@ void VisitFields(Archive& a, PointConfig& c) {
       a.Number("speed_amplitude_mps", k.speed_amplitude_mps, kMps, kNonNegative,
                "speed = speed_mps + amplitude sin(2 pi t / period)");
       a.Number("speed_period_s", k.speed_period_s, kSeconds, kPositive, "speed-variation period");
+      a.Number("K_y", k.K_y, kS2pm, kAnyFinite, "truth: rear-tyre slip, v_y(Vo) = -K_y v a_y");
+      a.Number("K_z", k.K_z, kS2pm, kAnyFinite, "truth: squat/dive pitch, v_z(Vo) = K_z v a_x");
     });
   });
   a.Table("imu", "the IMU/INS output and its errors (sim/imu_model.h)", [&] {
@@ -190,6 +192,24 @@ void VisitFields(Archive& a, PointConfig& c) {
              "angle reported weak above");
     a.Number("weak_lever_arm_sigma_m", o.weak_lever_arm_sigma_m, kMeters, kPositiveOrInf,
              "lever-arm component reported weak above");
+    a.Table("vehicle_dynamics", "K_y, K_z terms (docs/vehicle_terms.md)", [&] {
+      VehicleDynamicsOptions& v = o.vehicle;
+      a.Boolean("estimate", v.estimate, "false: held at the prior means and considered");
+      a.Number("K_y_prior_mean", v.K_y_prior_mean, kS2pm, kAnyFinite, "rear-tyre slip prior mean");
+      a.Number("K_y_prior_sigma", v.K_y_prior_sigma, kS2pm, kPositiveOrInf, "its sigma");
+      a.Number("K_z_prior_mean", v.K_z_prior_mean, kS2pm, kAnyFinite, "squat/dive prior mean");
+      a.Number("K_z_prior_sigma", v.K_z_prior_sigma, kS2pm, kPositiveOrInf, "its sigma");
+      a.Number("accel_half_window_s", v.accel_half_window_s, kSeconds, kPositive,
+               "a_x: central difference of the speed over +- this");
+    });
+    a.Table("outliers", "gross-outlier rejection", [&] {
+      OutlierOptions& r = o.outliers;
+      a.Boolean("reject", r.reject, "reject gross outliers");
+      a.Number("threshold_sigmas", r.threshold_sigmas, kOne, kPositive,
+               "reject beyond this many robust sigmas");
+      a.Number("max_speed_mps", r.max_speed_mps, kMps, kPositive, "implausible speed");
+      a.Number("max_rate_radps", r.max_rate_radps, kRadps, kPositive, "implausible rate");
+    });
     a.Table("noise", "the noise model the estimator assumes", [&] {
       a.Boolean("from_imu", c.estimator.noise_from_imu,
                 "take velocity and gyro sigma from [imu] (velocity sqrt(white^2 + markov^2)); "

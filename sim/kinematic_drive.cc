@@ -64,8 +64,17 @@ struct Profile {
     return config.manoeuvre.speed_mps +
            k.speed_amplitude_mps * std::sin(kTwoPi * t / k.speed_period_s);
   }
-  // v_WVo_V: the NHC hold exactly.
-  Eigen::Vector3d v_V(double t) const { return Eigen::Vector3d(Speed(t), 0.0, 0.0); }
+  double Accel(double t) const {
+    const KinematicConfig& k = config.kinematic;
+    return k.speed_amplitude_mps * kTwoPi / k.speed_period_s *
+           std::cos(kTwoPi * t / k.speed_period_s);
+  }
+  // v_WVo_V: the NHC hold exactly, up to the vehicle-dynamics terms K_y, K_z (zero by default).
+  Eigen::Vector3d v_V(double t) const {
+    const double v = Speed(t);
+    return Eigen::Vector3d(v, -config.kinematic.K_y * v * v * w_V(t).z(),
+                           config.kinematic.K_z * v * Accel(t));
+  }
   // w_WV_V = (roll rate, pitch rate, yaw rate).
   Eigen::Vector3d w_V(double t) const {
     const KinematicConfig& k = config.kinematic;

@@ -1,6 +1,8 @@
 // The subcommands of the `vfe` executable. Each Add*Command registers its options and callback on
 // the app; the callbacks only parse arguments and call the libraries. A callback reports bad user
-// input by throwing UsageError (exit status 2, message printed as "vfe: error: ...").
+// input by throwing UsageError (exit status 2, message printed as "vfe: error: ..."), and a
+// finished run that must end with another status by throwing ExitStatus (e.g. 3: `vfe estimate`'s
+// result is not usable; its output is already written).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,6 +12,10 @@ namespace vfe::cli {
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+struct ExitStatus {
+  int code;
 };
 
 void AddEstimateCommand(CLI::App& app);

@@ -1,7 +1,8 @@
 // `vfe estimate LOG [options]`: the mounting (R_VB, l_B) of the IMU of a logged drive, with what
 // the drive could not determine. Parses arguments, maps them onto vfe::EstimatorOptions and calls
 // the libraries (experiments/estimate_run.h, experiments/estimate_output.h). Bad input: UsageError,
-// exit status 2.
+// exit status 2. A result that is not usable (not converged, too few moving samples): its report
+// and JSON are written, exit status 3.
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -31,6 +32,12 @@ struct EstimateArgs {
   std::string roll_prior_deg;
   std::optional<double> min_speed_mps;
   bool robust = false;
+  std::string ky_prior;
+  std::string kz_prior;
+  bool no_vehicle_terms = false;
+  std::optional<double> accel_half_window_s;
+  bool no_outlier_rejection = false;
+  std::optional<double> outlier_threshold_sigmas;
   bool skip_bad_rows = false;
   std::string json_path;
   bool quiet = false;
@@ -61,6 +68,24 @@ double Positive(double value, const char* option) {
     throw UsageError(std::string(option) + " must be a positive number, got " + Num(value));
   }
   return value;
+}
+
+// "MEAN,SIGMA" of a vehicle-dynamics prior (s^2/m; SIGMA > 0 or 'inf').
+void ParsePrior(const std::string& text, const char* option, double* mean, double* sigma) {
+  const std::vector<std::string_view> fields = SplitOn(text, ',');
+  bool ok = fields.size() == 2 && ParseFiniteDouble(fields[0], mean);
+  if (ok) {
+    if (fields[1] == "inf") {
+      *sigma = std::numeric_limits<double>::infinity();
+    } else {
+      ok = ParseFiniteDouble(fields[1], sigma) && *sigma > 0.0;
+    }
+  }
+  if (!ok) {
+    throw UsageError(std::string(option) +
+                     " expects MEAN,SIGMA in s^2/m with SIGMA > 0 or 'inf', e.g. 0.005,0.005; got '" +
+                     text + "'");
+  }
 }
 
 EstimatorOptions MakeOptions(const EstimateArgs& a) {
@@ -94,6 +119,17 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
     o.min_speed_mps = *a.min_speed_mps;
   }
   o.robust = a.robust;
+  if (!a.ky_prior.empty())
+    ParsePrior(a.ky_prior, "--ky-prior-s2pm", &o.vehicle.K_y_prior_mean, &o.vehicle.K_y_prior_sigma);
+  if (!a.kz_prior.empty())
+    ParsePrior(a.kz_prior, "--kz-prior-s2pm", &o.vehicle.K_z_prior_mean, &o.vehicle.K_z_prior_sigma);
+  o.vehicle.estimate = !a.no_vehicle_terms;
+  if (a.accel_half_window_s)
+    o.vehicle.accel_half_window_s = Positive(*a.accel_half_window_s, "--accel-half-window-s");
+  o.outliers.reject = !a.no_outlier_rejection;
+  if (a.outlier_threshold_sigmas)
+    o.outliers.threshold_sigmas =
+        Positive(*a.outlier_threshold_sigmas, "--outlier-threshold-sigmas");
   std::string error;
   if (!o.IsValid(&error)) throw UsageError("invalid estimator options: " + error);
   return o;
@@ -111,6 +147,11 @@ void Run(const EstimateArgs& args) {
   }
   if (!args.quiet) std::fputs(FormatEstimateText(run).c_str(), stdout);
   if (!args.json_path.empty()) WriteJsonFile(args.json_path, EstimateToJson(run));
+  if (!run.summary.IsSolutionUsable()) {
+    std::fprintf(stderr, "vfe: estimate: the solution is not usable (%s): %s\n",
+                 StatusName(run.summary.status), run.summary.message.c_str());
+    throw ExitStatus{3};
+  }
 }
 
 }  // namespace
@@ -154,6 +195,28 @@ void AddEstimateCommand(CLI::App& app) {
       "samples slower than this are not used, m/s (default " + Num(defaults.min_speed_mps) + ")");
   cmd->add_flag("--robust", args->robust,
                 "Huber loss (iteratively reweighted least squares) against outliers");
+  cmd->add_option("--ky-prior-s2pm", args->ky_prior,
+                  "MEAN,SIGMA: prior of the rear-tyre slip coefficient K_y, v_y(Vo) = -K_y v a_y, "
+                  "s^2/m (default " +
+                      Num(defaults.vehicle.K_y_prior_mean) + "," +
+                      Num(defaults.vehicle.K_y_prior_sigma) + "; docs/vehicle_terms.md)");
+  cmd->add_option("--kz-prior-s2pm", args->kz_prior,
+                  "MEAN,SIGMA: prior of the squat/dive pitch coefficient K_z, v_z(Vo) = K_z v a_x, "
+                  "s^2/m (default " +
+                      Num(defaults.vehicle.K_z_prior_mean) + "," +
+                      Num(defaults.vehicle.K_z_prior_sigma) + ")");
+  cmd->add_flag("--no-vehicle-terms", args->no_vehicle_terms,
+                "hold K_y, K_z at their prior means instead of estimating them (their prior sigma "
+                "still enters the other sigmas)");
+  cmd->add_option("--accel-half-window-s", args->accel_half_window_s,
+                  "a_x is the speed's central difference over +- this, s (default " +
+                      Num(defaults.vehicle.accel_half_window_s) + ")");
+  cmd->add_flag("--no-outlier-rejection", args->no_outlier_rejection,
+                "keep every sample (default: reject gross outliers, listed in the output)");
+  cmd->add_option("--outlier-threshold-sigmas", args->outlier_threshold_sigmas,
+                  "reject samples whose whitened residual exceeds this many robust sigmas "
+                  "(default " +
+                      Num(defaults.outliers.threshold_sigmas) + ")");
   cmd->add_flag("--skip-bad-rows", args->skip_bad_rows,
                 "skip rows with bad values (non-numeric, NaN/Inf, time not increasing) and count "
                 "them in the output, "

@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  } catch (const vfe::cli::ExitStatus& e) {
+    return e.code;
   } catch (const vfe::cli::UsageError& e) {
     std::fprintf(stderr, "vfe: error: %s\n", e.what());
     return 2;
