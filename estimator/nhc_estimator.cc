@@ -83,20 +83,28 @@ PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0
   return p;
 }
 
-// The noise's expected share of the moment (errors in variables, sample_moments.h NoiseSums),
-// for `weight` times the samples' sums (Huber: the weighted count over the count).
-Matrix10d NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, double weight) {
+// The noise's expected share of the moment S (errors in variables, sample_moments.h NoiseSums),
+// for `weight` times the samples' sums (Huber: the weighted count over the count). The share of
+// the vehicle terms' regressors (s^2 w_B, s a_x) is capped at half of the measured moment: their
+// parameters are always estimated (they have priors), so the corrected moment must stay positive
+// there; a drive whose regressor is mostly noise keeps a little information and K rests on its
+// prior. (The lever-arm block is not capped: undetermined lever directions leave the step.)
+Matrix10d NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, double weight,
+                      const Matrix10d& S) {
   const double sv2 = noise.velocity_sigma_mps * noise.velocity_sigma_mps;
   const double sw2 = noise.gyro_sigma_radps * noise.gyro_sigma_radps;
-  Matrix10d S = Matrix10d::Zero();
+  Matrix10d N = Matrix10d::Zero();
   for (int j = 0; j < 3; ++j) {
-    S(j, j) = n * sv2;
-    S(3 + j, 3 + j) = n * sw2;
-    S(6 + j, 6 + j) = weight * sums.sum_s4 * sw2;
-    S(3 + j, 6 + j) = S(6 + j, 3 + j) = weight * sums.sum_s2 * sw2;
+    N(j, j) = n * sv2;
+    N(3 + j, 3 + j) = n * sw2;
+    const double share = weight * sums.sum_s4 * sw2;
+    const double cap = share > 0.5 * S(6 + j, 6 + j) ? 0.5 * S(6 + j, 6 + j) / share : 1.0;
+    N(6 + j, 6 + j) = cap * share;
+    N(3 + j, 6 + j) = N(6 + j, 3 + j) = cap * weight * sums.sum_s2 * sw2;
   }
-  S(9, 9) = weight * sums.sum_s2_accel * sv2;
-  return S;
+  const double share_f = weight * sums.sum_s2_accel * sv2;
+  N(9, 9) = std::min(share_f, 0.5 * S(9, 9));
+  return N;
 }
 
 // Everything one linearisation gives: the normal equations used for the step and the subspace they
@@ -120,7 +128,7 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
               .inverse();
   // Errors in variables: gyro (and velocity) noise inflate S by their expected share; removing it
   // keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
-  const Matrix10d S_fit = S - NoiseMoment(options.noise, sums, n, n / n_samples);
+  const Matrix10d S_fit = S - NoiseMoment(options.noise, sums, n, n / n_samples, S);
   lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, lin.W, /*expected_roll=*/true);
   lin.prior = BuildPrior(options, R0_VB, s);
 
@@ -244,7 +252,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     const double decrement = -0.5 * g.dot(dx);
     if (!options.robust) {
       // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
-      const Matrix10d S_fit = S_raw - NoiseMoment(options.noise, sums, n_raw, 1.0);
+      const Matrix10d S_fit = S_raw - NoiseMoment(options.noise, sums, n_raw, 1.0, S_raw);
       for (int halving = 0; halving < 30; ++halving) {
         State trial = *s;
         Apply(dx, &trial);
@@ -535,7 +543,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   Eigen::MatrixXd C_roll = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
     const Matrix10d S_fit =
-        m.S - NoiseMoment(options.noise, samples.noise_sums(), m.n, m.n / n_raw);
+        m.S - NoiseMoment(options.noise, samples.noise_sums(), m.n, m.n / n_raw, m.S);
     Vector8d h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, lin.W);
     h_roll[0] = 0.0;
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_roll);  // per rad of roll error

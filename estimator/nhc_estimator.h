@@ -100,13 +100,14 @@ struct EstimatorOptions {
   int max_iterations = 50;
   // Converged when |delta e|_inf < angle_tolerance_rad and |delta l_B|_inf < lever_arm_tolerance_m.
   // ... and |delta K|_inf < vehicle_term_tolerance_s2pm; or when the step's Gauss-Newton decrement
-  // -g^T dx / 2 (the cost it is predicted to remove) is at most decrement_tolerance * (1 + cost):
-  // the step is then below round-off along every direction, however weakly determined (a
-  // direction held by a weak prior never gets an absolute step below 1e-12).
+  // -g^T dx / 2 = dx^T H dx / 2 (the cost it is predicted to remove; H ~ the inverse covariance,
+  // so the step is sqrt(2 decrement) sigmas long) is at most decrement_tolerance * (1 + |cost|).
+  // Needed because the weights follow the lever arm (the iteration then converges linearly) and a
+  // direction held by a weak prior never gets an absolute step below 1e-12.
   double angle_tolerance_rad = 1e-12;
   double lever_arm_tolerance_m = 1e-12;
   double vehicle_term_tolerance_s2pm = 1e-12;
-  double decrement_tolerance = 1e-14;
+  double decrement_tolerance = 1e-10;
   int min_samples = 20;  // fewer moving samples than this: Status::kNotEnoughMotion
   // A lever-arm direction is determined when its excitation (gyro second moment with the noise's
   // expected share removed) exceeds excitation_sigmas times the share's own statistical fluctuation

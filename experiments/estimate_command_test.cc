@@ -79,8 +79,6 @@ TEST_F(VfeCommand, BadInputExitsWithStatus2AndNamesFileLineColumn) {
       {"time", h + "1,1,0,0,0,0,0\n0.5,1,0,0,0,0,0\n", ":3: column 1 (t): time 0.5 s is not after"},
       {"empty", "", ": empty file"},
       {"header_only", h, ": no data rows"},
-      {"too_few_moving", h + "0,0.1,0,0,0,0,0\n0.1,5,0,0,0,0,0\n0.2,0.1,0,0,0,0,0\n",
-       ": too few moving samples: 1 of 3"},
   };
   for (const Case& c : cases) {
     const std::string path = Temp(std::string(c.name) + ".csv");
@@ -101,6 +99,27 @@ TEST_F(VfeCommand, BadInputExitsWithStatus2AndNamesFileLineColumn) {
                    "/kitti_raw_oxts/2011_09_30_drive_0018.csv' --nhc-sigma-mps -1")
                 .status,
             2);
+}
+
+// A result that is not usable is not bad input (issue 11): its report and JSON are written with the
+// status, and vfe exits with status 3. Too few moving samples is such a result.
+TEST_F(VfeCommand, UnusableResultExitsWithStatus3AndWritesJson) {
+  const std::string path = Temp("too_few_moving.csv"), json = Temp("too_few_moving.json");
+  std::ofstream(path) << "t,vx,vy,vz,wx,wy,wz\n0,0.1,0,0,0,0,0\n0.1,5,0,0,0,0,0\n0.2,0.1,0,0,0,0,0\n";
+  const Result r = RunVfe("estimate '" + path + "' --json '" + json + "'");
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("not usable (not_enough_motion): too few moving samples: 1 of 3"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("NOT USABLE (not_enough_motion)"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("every parameter is determined"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(std::ifstream(json));
+  EXPECT_EQ(j["status"], "not_enough_motion");
+  EXPECT_EQ(j["usable"], false);
+  EXPECT_EQ(j["exit_status"], 3);
+  for (int k = 0; k < 6; ++k) EXPECT_TRUE(j["std"][k].is_null()) << k;
+  std::remove(path.c_str());
+  std::remove(json.c_str());
 }
 
 TEST_F(VfeCommand, SkipBadRowsCountsThemInTheOutput) {

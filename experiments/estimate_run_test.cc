@@ -179,21 +179,18 @@ TEST(EstimateOutput, TextSaysWhichMountingAngleRestsOnTheRollPrior) {
   EXPECT_NE(line("yaw").find("89.9"), std::string::npos) << text;
 }
 
-TEST(EstimateInput, TooFewMovingSamplesIsAnErrorNamingTheFile) {
+TEST(EstimateInput, TooFewMovingSamplesIsAnUnusableResult) {
   ImuLog log(200);
   for (std::size_t k = 0; k < log.size(); ++k) {
     log[k].t = 0.01 * k;
     log[k].v_B = Eigen::Vector3d(k < 10 ? 5.0 : 0.2, 0, 0);  // 10 moving samples, 190 creeping
   }
   EstimatorOptions options;  // min_samples 20, min_speed 1 m/s
-  try {
-    EstimateFromLog(log, "parked.csv", options);
-    ADD_FAILURE() << "no error";
-  } catch (const ImuLogError& e) {
-    EXPECT_EQ(e.file(), "parked.csv");
-    EXPECT_NE(std::string(e.what()).find("too few moving samples: 10 of 200"), std::string::npos)
-        << e.what();
-  }
+  const EstimateRun run = EstimateFromLog(log, "parked.csv", options);
+  EXPECT_EQ(run.summary.status, Status::kNotEnoughMotion);
+  EXPECT_FALSE(run.summary.IsSolutionUsable());
+  EXPECT_NE(run.summary.message.find("too few moving samples: 10 of 200"), std::string::npos)
+      << run.summary.message;
   options.min_speed_mps = 0.1;  // now all 200 count as moving: no error from the check
   EXPECT_NO_THROW(CheckEnoughMotion(log, options, "parked.csv"));
 }
