@@ -419,9 +419,13 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     const double v_max2 = options.outliers.max_speed_mps * options.outliers.max_speed_mps;
     const double w_max2 = options.outliers.max_rate_radps * options.outliers.max_rate_radps;
     // Non-finite samples are bad input (SampleSet::Assign names them), not outliers.
+    // Component-wise first: |v| of a row of 1e308 overflows.
     const auto implausible = [&](const ImuSample& sample) {
-      const double v2 = sample.v_B.squaredNorm(), w2 = sample.w_B.squaredNorm();
-      return std::isfinite(v2 + w2) && (v2 > v_max2 || w2 > w_max2);
+      if (!sample.v_B.allFinite() || !sample.w_B.allFinite()) return false;
+      if (sample.v_B.cwiseAbs().maxCoeff() > options.outliers.max_speed_mps ||
+          sample.w_B.cwiseAbs().maxCoeff() > options.outliers.max_rate_radps)
+        return true;
+      return sample.v_B.squaredNorm() > v_max2 || sample.w_B.squaredNorm() > w_max2;
     };
     for (const ImuSample& sample : log) {
       if (implausible(sample)) rejected_times.push_back(sample.t);

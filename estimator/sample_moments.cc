@@ -80,7 +80,7 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   std::vector<double> speed(n_log);
   for (std::size_t i = 0; i < n_log; ++i) {
     const ImuSample& s = log[i];
-    if (!std::isfinite(s.v_B[0] + s.v_B[1] + s.v_B[2] + s.w_B[0] + s.w_B[1] + s.w_B[2] + s.t)) {
+    if (!s.v_B.allFinite() || !s.w_B.allFinite() || !std::isfinite(s.t)) {
       if (error)
         *error =
             "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) + " s) is not finite";

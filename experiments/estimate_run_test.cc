@@ -179,6 +179,56 @@ TEST(EstimateOutput, TextSaysWhichMountingAngleRestsOnTheRollPrior) {
   EXPECT_NE(line("yaw").find("89.9"), std::string::npos) << text;
 }
 
+// A single corrupted row in a real drive (issue 11): rejected as a gross outlier, listed with its
+// time, and no determined parameter moves by more than 0.5 sigma.
+TEST(EstimateRealLog, SpikeRowIsRejectedAndMovesNothing) {
+  const std::string path = DataDir() + "/kitti_raw_oxts/2011_10_03_drive_0027.csv";
+  const ImuLog log = ReadImuLog(path);
+  const EstimatorOptions options;
+  const EstimateRun clean = EstimateFromLog(log, path, options);
+  ASSERT_EQ(clean.summary.status, Status::kConverged) << clean.summary.message;
+  for (const double spike : {1000.0, 1e308}) {
+    SCOPED_TRACE("v_y = " + std::to_string(spike));
+    ImuLog bad = log;
+    const std::size_t k = bad.size() / 2;
+    bad[k].v_B.y() = spike;
+    const EstimateRun run = EstimateFromLog(bad, path, options);
+    const EstimatorSummary& s = run.summary;
+    ASSERT_EQ(s.status, Status::kConverged) << s.message;
+    ASSERT_GE(s.outliers.rejected, 1);
+    bool listed = false;
+    for (const auto& r : s.outliers.time_ranges_s) listed |= r[0] <= bad[k].t && bad[k].t <= r[1];
+    EXPECT_TRUE(listed) << "the spike at t = " << bad[k].t << " s is not in the rejected ranges";
+    const Eigen::Vector3d e = RotationErrorAngles(s.R_VB, clean.summary.R_VB);
+    for (int j = 1; j < 3; ++j)
+      EXPECT_LT(std::abs(e[j]), 0.5 * clean.summary.sigma[j]) << kParameterNames[j];
+    for (int j = 3; j < 6; ++j) {
+      if (!clean.summary.observability.determined[j]) continue;
+      EXPECT_LT(std::abs(s.l_B[j - 3] - clean.summary.l_B[j - 3]), 0.5 * clean.summary.sigma[j])
+          << kParameterNames[j];
+    }
+    for (int t = 0; t < 2; ++t)
+      EXPECT_LT(std::abs(s.vehicle.K[t] - clean.summary.vehicle.K[t]),
+                0.5 * clean.summary.vehicle.sigma[t])
+          << "K " << t;
+  }
+}
+
+// The roll prior's sigma is the prior's, whatever the residuals (issue 11: it was scaled by the
+// variance factor, 1 deg became 8.8 deg with a too-small declared noise).
+TEST(EstimateRealLog, RollPriorSigmaIsNeverScaled) {
+  const std::string path = DataDir() + "/kitti_raw_oxts/2011_10_03_drive_0027.csv";
+  EstimatorOptions options;
+  options.noise.nhc_sigma_mps = 0.005;
+  options.noise.velocity_sigma_mps = 0.005;
+  const EstimateRun run = EstimateFromFile(path, options);
+  ASSERT_EQ(run.summary.status, Status::kConverged) << run.summary.message;
+  // Roll's own variance is the prior's; the prior-angle coupling with pitch/yaw (a few hundredths
+  // of a degree here) adds < 1e-3 relative.
+  EXPECT_NEAR(run.summary.sigma[0], options.prior.roll_sigma_rad,
+              1e-3 * options.prior.roll_sigma_rad);
+}
+
 TEST(EstimateInput, TooFewMovingSamplesIsAnUnusableResult) {
   ImuLog log(200);
   for (std::size_t k = 0; k < log.size(); ++k) {
