@@ -1,10 +1,13 @@
 // Benchmarks of the NHC solve against Ceres on the same least-squares problem (issue 2).
 //
-// The problem: noisy kinematic drive, N samples; weights fixed and isotropic (velocity and gyro
-// sigma declared 0, NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and Ceres minimise the identical
-// cost
-//   sum_i |rows y,z of euler312(e) R0_VB (v_B + w_B x l_B)|^2 / sigma^2 + (d1 / sigma_roll)^2.
-// Before the timings, main() solves once with each and checks that R_VB and l_B agree to 1e-9.
+// The problem: noisy kinematic drive with rear-tyre slip and squat/dive pitch in the truth, N
+// samples; the default model (vehicle terms K_y, K_z estimated with their priors, outlier screen,
+// HAC covariance); weights fixed and isotropic (velocity and gyro sigma declared 0, NHC sigma 0.1
+// m/s) so that vfe's Gauss-Newton and Ceres minimise the identical cost
+//   sum_i |rows y,z of R_VB (v_B + w_B x l_B) + [K_y s_i^2 w_z(V); -K_z s_i a_x,i]|^2 / sigma^2
+//   + (d1 / sigma_roll)^2 + ((K - K_prior) / sigma_K)^2,
+// with the features s_i, a_x,i those vfe's final solve holds (at its feature lever arm). Before the
+// timings, main() solves once with each and checks that R_VB, l_B and K agree to 1e-9.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
@@ -28,6 +31,8 @@ const Eigen::Vector3d kTrueL_B(0.9, -0.3, 0.6);
 ImuLog MakeLog(int n) {
   testing::KinematicDrive drive;
   drive.duration_s = n / drive.rate_hz;
+  drive.K_y = 0.005;
+  drive.K_z = -0.004;
   return testing::MakeKinematicLog(drive, kTrueR_VB, kTrueL_B, {0.05, 1e-3, 0.05}, 77);
 }
 
@@ -48,25 +53,38 @@ EstimatorOptions Options(bool robust) {
 // the spurious ~2N roll information of noisy data. (With the naive euler312(e) parameterisation
 // Ceres's LM stalls along roll: 100 iterations without converging, measured.)
 struct NhcResidualFunctor {
-  NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s)
-      : R0_VB(R0), v_B(s.v_B), w_B(s.w_B) {}
+  NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s, double speed2, double s_a_x)
+      : R0_VB(R0), v_B(s.v_B), w_B(s.w_B), s2(speed2), f(s_a_x) {}
   template <typename T>
-  bool operator()(const T* d23, const T* l, T* residual) const {
+  bool operator()(const T* d23, const T* l, const T* k, T* residual) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
     using M3 = Eigen::Matrix<T, 3, 3>;
     const V3 l_B(l[0], l[1], l[2]);
     const V3 u = v_B.cast<T>() + w_B.cast<T>().cross(l_B);
-    const T c2 = cos(d23[0]), s2 = sin(d23[0]), c3 = cos(d23[1]), s3 = sin(d23[1]);
+    const T c2 = cos(d23[0]), s2_ = sin(d23[0]), c3 = cos(d23[1]), s3 = sin(d23[1]);
     M3 Ry, Rz;  // passive elementary rotations (CONVENTIONS)
-    Ry << c2, T(0), -s2, T(0), T(1), T(0), s2, T(0), c2;
+    Ry << c2, T(0), -s2_, T(0), T(1), T(0), s2_, T(0), c2;
     Rz << c3, s3, T(0), -s3, c3, T(0), T(0), T(0), T(1);
-    const V3 v_V = Ry * Rz * R0_VB.cast<T>() * u;
-    residual[0] = v_V[1] / kNhcSigma;
-    residual[1] = v_V[2] / kNhcSigma;
+    const M3 R = Ry * Rz * R0_VB.cast<T>();
+    const V3 v_V = R * u;
+    const T w_z_V = R.row(2).dot(w_B.cast<T>());
+    residual[0] = (v_V[1] + k[0] * s2 * w_z_V) / kNhcSigma;
+    residual[1] = (v_V[2] - k[1] * f) / kNhcSigma;
     return true;
   }
   Eigen::Matrix3d R0_VB;
   Eigen::Vector3d v_B, w_B;
+  double s2, f;
+};
+
+struct VehiclePriorFunctor {
+  template <typename T>
+  bool operator()(const T* k, T* residual) const {
+    const VehicleDynamicsOptions d;  // the default priors
+    residual[0] = (k[0] - d.K_y_prior_mean) / d.K_y_prior_sigma;
+    residual[1] = (k[1] - d.K_z_prior_mean) / d.K_z_prior_sigma;
+    return true;
+  }
 };
 
 struct RollPriorFunctor {
@@ -80,19 +98,43 @@ struct RollPriorFunctor {
 struct CeresResult {
   Eigen::Matrix3d R_VB;
   Eigen::Vector3d l_B;
+  Eigen::Vector2d K;
   int iterations = 0;
 };
 
-CeresResult SolveWithCeres(const ImuLog& log, double min_speed) {
+// The samples with their vehicle-term features (s^2, s a_x) at lever arm lbar_B, as vfe's
+// SampleSet builds them: the same data for both solvers.
+struct FeatureSamples {
+  std::vector<ImuSample> samples;
+  std::vector<double> speed2, s_a_x;
+};
+FeatureSamples Features(const ImuLog& log, double min_speed, const Eigen::Vector3d& lbar_B) {
+  SampleSet set;
+  set.Assign(log, min_speed, VehicleDynamicsOptions().accel_half_window_s, nullptr, lbar_B);
+  FeatureSamples out;
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    out.samples.push_back(log[set.log_index(i)]);
+    out.speed2.push_back(set.speed2(i));
+    out.s_a_x.push_back(set.column(9)[i]);
+  }
+  return out;
+}
+
+CeresResult SolveWithCeres(const FeatureSamples& data) {
+  const VehicleDynamicsOptions prior;
   double d1 = 0.0, d23[2] = {0, 0}, l[3] = {0, 0, 0};
+  double k[2] = {prior.K_y_prior_mean, prior.K_z_prior_mean};
   ceres::Problem problem;
   const Eigen::Matrix3d R0 = Eigen::Matrix3d::Identity();
-  for (const ImuSample& s : log) {
-    if (s.v_B.norm() < min_speed) continue;
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3>(new NhcResidualFunctor(R0, s)),
-        nullptr, d23, l);
+  for (std::size_t i = 0; i < data.samples.size(); ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 2>(
+                                 new NhcResidualFunctor(R0, data.samples[i], data.speed2[i],
+                                                        data.s_a_x[i])),
+                             nullptr, d23, l, k);
   }
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<VehiclePriorFunctor, 2, 2>(new VehiclePriorFunctor), nullptr,
+      k);
   problem.AddResidualBlock(
       new ceres::AutoDiffCostFunction<RollPriorFunctor, 1, 1>(new RollPriorFunctor), nullptr, &d1);
   ceres::Solver::Options options;
@@ -107,6 +149,7 @@ CeresResult SolveWithCeres(const ImuLog& log, double min_speed) {
   CeresResult result;
   result.R_VB = R1(d1) * R2(d23[0]) * R3(d23[1]) * R0;
   result.l_B = Eigen::Vector3d(l[0], l[1], l[2]);
+  result.K = Eigen::Vector2d(k[0], k[1]);
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   return result;
 }
@@ -143,9 +186,10 @@ BENCHMARK(BM_EstimatorSolveRobust)->Arg(100000)->Unit(benchmark::kMicrosecond);
 void BM_WeightedPass(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   SampleSet samples;
-  samples.Assign(MakeLog(n), 1.0, nullptr);
-  Eigen::Matrix<double, 2, 6> Tyz;
-  Tyz << kTrueR_VB.bottomRows<2>(), kTrueR_VB.bottomRows<2>();
+  samples.Assign(MakeLog(n), 1.0, 0.25, nullptr);
+  ResidualMatrix Tyz = ResidualMatrix::Zero();
+  Tyz.leftCols<3>() = kTrueR_VB.bottomRows<2>();
+  Tyz.middleCols<3>(3) = kTrueR_VB.bottomRows<2>();
   const Eigen::Matrix2d W = Eigen::Matrix2d::Identity() * 100.0;
   for (auto _ : state) {
     WeightedMoments m = samples.HuberMoments(Tyz, W, 2.0, false);
@@ -162,7 +206,7 @@ void BM_GateSamples(benchmark::State& state) {
   const ImuLog log = MakeLog(static_cast<int>(state.range(0)));
   SampleSet samples;
   for (auto _ : state) {
-    samples.Assign(log, 1.0, nullptr);
+    samples.Assign(log, 1.0, 0.25, nullptr);
     benchmark::DoNotOptimize(samples.column(0));
   }
   state.counters["time_per_sample"] =
@@ -173,9 +217,9 @@ BENCHMARK(BM_GateSamples)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 void BM_SecondMoment(benchmark::State& state) {
   SampleSet samples;
-  samples.Assign(MakeLog(static_cast<int>(state.range(0))), 1.0, nullptr);
+  samples.Assign(MakeLog(static_cast<int>(state.range(0))), 1.0, 0.25, nullptr);
   for (auto _ : state) {
-    Matrix6d S = samples.SecondMoment();
+    Matrix10d S = samples.SecondMoment();
     benchmark::DoNotOptimize(S.data());
   }
   state.counters["time_per_sample"] =
@@ -189,7 +233,7 @@ BENCHMARK(BM_SecondMoment)->Arg(100000)->Unit(benchmark::kMicrosecond);
 void BM_ReadColumns(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   SampleSet samples;
-  samples.Assign(MakeLog(n), 1.0, nullptr);
+  samples.Assign(MakeLog(n), 1.0, 0.25, nullptr);
   for (auto _ : state) {
     Eigen::Array4d sum = Eigen::Array4d::Zero();
     for (int q = 0; q < 6; ++q) {
@@ -209,9 +253,11 @@ BENCHMARK(BM_ReadColumns)->Arg(100000)->Unit(benchmark::kMicrosecond);
 void BM_CeresSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const ImuLog log = MakeLog(n);
+  const FeatureSamples data =
+      Features(log, Options(false).min_speed_mps, Solve(Options(false), log).vehicle.feature_lever_arm_B);
   int iterations = 0;
   for (auto _ : state) {
-    const CeresResult r = SolveWithCeres(log, Options(false).min_speed_mps);
+    const CeresResult r = SolveWithCeres(data);
     iterations = r.iterations;
     benchmark::DoNotOptimize(r.R_VB.data());
   }
@@ -223,16 +269,19 @@ bool SameEstimate() {
   const ImuLog log = MakeLog(100000);
   const EstimatorSummary ours = Solve(Options(false), log);
   const EstimatorSummary robust = Solve(Options(true), log);
-  const CeresResult ceres = SolveWithCeres(log, Options(false).min_speed_mps);
+  const CeresResult ceres = SolveWithCeres(
+      Features(log, Options(false).min_speed_mps, ours.vehicle.feature_lever_arm_B));
   const double dR = (ours.R_VB - ceres.R_VB).cwiseAbs().maxCoeff();
   const double dl = (ours.l_B - ceres.l_B).cwiseAbs().maxCoeff();
+  const double dK = (ours.vehicle.K - ceres.K).cwiseAbs().maxCoeff();
   std::printf(
       "check: vfe %s in %d iterations, Ceres %d iterations; |R_VB diff|max %.2e, |l_B diff|max "
-      "%.2e m\n",
-      StatusName(ours.status), ours.iterations, ceres.iterations, dR, dl);
+      "%.2e m, |K diff|max %.2e s^2/m (K_y %.6f, K_z %.6f)\n",
+      StatusName(ours.status), ours.iterations, ceres.iterations, dR, dl, dK, ours.vehicle.K[0],
+      ours.vehicle.K[1]);
   std::printf("check: robust path %s in %d iterations\n", StatusName(robust.status),
               robust.iterations);
-  return ours.status == Status::kConverged && dR < 1e-9 && dl < 1e-9;
+  return ours.status == Status::kConverged && dR < 1e-9 && dl < 1e-9 && dK < 1e-9;
 }
 
 }  // namespace

@@ -469,6 +469,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   IterationResult it = Iterate(options, R0_VB, samples, S_raw, &s);
   int iterations = it.iterations;
   std::vector<char> rejected_log(input->size(), 0);
+  summary.vehicle.feature_lever_arm_B = options.nominal_l_B;
   for (int round = 0; options.outliers.reject && it.status == Status::kConverged &&
                       round < options.outliers.max_rounds;
        ++round) {
@@ -486,6 +487,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                         s.l_B, rejected_log))
       return Failure(Status::kBadInput, error, summary);
+    summary.vehicle.feature_lever_arm_B = s.l_B;
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, &s);
     iterations += it.iterations;

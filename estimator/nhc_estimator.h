@@ -134,6 +134,9 @@ struct VehicleDynamicsEstimate {
   Eigen::Vector2d K = Eigen::Vector2d::Zero();      // (K_y, K_z)
   Eigen::Vector2d sigma = Eigen::Vector2d::Zero();  // includes the prior's share
   bool estimated = false;                           // false: held at the prior means
+  // The lever arm at which the terms' speed s = |v_B + w_B x l_B| was evaluated (the estimate of
+  // the first converged solve; the final solve holds these features fixed).
+  Eigen::Vector3d feature_lever_arm_B = Eigen::Vector3d::Zero();
   std::array<VehicleTermSource, 2> source{VehicleTermSource::kHeld, VehicleTermSource::kHeld};
 };
 

@@ -62,6 +62,7 @@ class SampleSet {
   // k: vx, vy, vz, wx, wy, wz, s^2 wx, s^2 wy, s^2 wz, s a_x.
   const double* column(int k) const { return columns_[k].data(); }
   double time(std::size_t i) const { return time_[i]; }
+  double speed2(std::size_t i) const { return speed2_[i]; }  // s_i^2
   std::size_t log_index(std::size_t i) const { return log_index_[i]; }
   const NoiseSums& noise_sums() const { return noise_sums_; }
 
