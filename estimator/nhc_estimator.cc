@@ -450,8 +450,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   auto not_enough = [&] {
     return Failure(Status::kNotEnoughMotion,
                    "too few moving samples: " + std::to_string(samples.size()) + " of " +
-                       std::to_string(log.size()) + " have speed |v_B| >= " +
-                       Format("%.3g", options.min_speed_mps) +
+                       std::to_string(log.size()) +
+                       " have speed |v_B| >= " + Format("%.3g", options.min_speed_mps) +
                        " m/s and are not outliers; the estimator needs at least " +
                        std::to_string(options.min_samples),
                    summary);

@@ -105,7 +105,8 @@ TEST_F(VfeCommand, BadInputExitsWithStatus2AndNamesFileLineColumn) {
 // status, and vfe exits with status 3. Too few moving samples is such a result.
 TEST_F(VfeCommand, UnusableResultExitsWithStatus3AndWritesJson) {
   const std::string path = Temp("too_few_moving.csv"), json = Temp("too_few_moving.json");
-  std::ofstream(path) << "t,vx,vy,vz,wx,wy,wz\n0,0.1,0,0,0,0,0\n0.1,5,0,0,0,0,0\n0.2,0.1,0,0,0,0,0\n";
+  std::ofstream(path)
+      << "t,vx,vy,vz,wx,wy,wz\n0,0.1,0,0,0,0,0\n0.1,5,0,0,0,0,0\n0.2,0.1,0,0,0,0,0\n";
   const Result r = RunVfe("estimate '" + path + "' --json '" + json + "'");
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("not usable (not_enough_motion): too few moving samples: 1 of 3"),

@@ -125,7 +125,8 @@ std::string TimeRangesText(const OutlierReport& o) {
   const std::size_t shown = std::min<std::size_t>(o.time_ranges_s.size(), 8);
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& r = o.time_ranges_s[i];
-    out += (i ? ", " : "") + (r[0] == r[1] ? Format("%.2f", r[0]) : Format("%.2f-%.2f", r[0], r[1]));
+    out +=
+        (i ? ", " : "") + (r[0] == r[1] ? Format("%.2f", r[0]) : Format("%.2f-%.2f", r[0], r[1]));
   }
   if (o.time_ranges_s.size() > shown)
     out += Format(" and %zu more ranges", o.time_ranges_s.size() - shown);
@@ -262,7 +263,7 @@ std::string FormatEstimateText(const EstimateRun& run) {
     const VehicleTermSource src = s.vehicle.source[t];
     out += Format("  %s %9.5f s^2/m  %-22s  (%s)\n", kTerm[t], s.vehicle.K[t],
                   Sigma(s.vehicle.sigma[t], 1.0, "s^2/m").c_str(),
-                  !usable                                ? "not determined"
+                  !usable                               ? "not determined"
                   : src == VehicleTermSource::kFromData ? "from the data"
                   : src == VehicleTermSource::kHeld     ? "held at its prior"
                                                         : "rests on its prior");
@@ -273,7 +274,8 @@ std::string FormatEstimateText(const EstimateRun& run) {
   }
 
   out += "\nWhat this drive does not determine:\n";
-  if (!usable) out += Format("  - everything: the solve is not usable (%s)\n", StatusName(s.status));
+  if (!usable)
+    out += Format("  - everything: the solve is not usable (%s)\n", StatusName(s.status));
   for (const std::string& u : obs.unobservable) out += "  - " + u + "\n";
   if (!obs.weak.empty()) {
     out += "Weakly determined:\n";
@@ -310,7 +312,8 @@ std::string FormatEstimateText(const EstimateRun& run) {
       out += Format("Outliers: %d samples rejected (%d with implausible speed or rate", o.rejected,
                     o.implausible);
       if (o.robust_sigma > 0.0)
-        out += Format(", the others beyond %g robust sigmas", run.options.outliers.threshold_sigmas);
+        out +=
+            Format(", the others beyond %g robust sigmas", run.options.outliers.threshold_sigmas);
       out += ") at t = " + TimeRangesText(o) + " s\n";
     }
   } else {

@@ -82,9 +82,10 @@ void ParsePrior(const std::string& text, const char* option, double* mean, doubl
     }
   }
   if (!ok) {
-    throw UsageError(std::string(option) +
-                     " expects MEAN,SIGMA in s^2/m with SIGMA > 0 or 'inf', e.g. 0.005,0.005; got '" +
-                     text + "'");
+    throw UsageError(
+        std::string(option) +
+        " expects MEAN,SIGMA in s^2/m with SIGMA > 0 or 'inf', e.g. 0.005,0.005; got '" + text +
+        "'");
   }
 }
 
@@ -120,9 +121,11 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   }
   o.robust = a.robust;
   if (!a.ky_prior.empty())
-    ParsePrior(a.ky_prior, "--ky-prior-s2pm", &o.vehicle.K_y_prior_mean, &o.vehicle.K_y_prior_sigma);
+    ParsePrior(a.ky_prior, "--ky-prior-s2pm", &o.vehicle.K_y_prior_mean,
+               &o.vehicle.K_y_prior_sigma);
   if (!a.kz_prior.empty())
-    ParsePrior(a.kz_prior, "--kz-prior-s2pm", &o.vehicle.K_z_prior_mean, &o.vehicle.K_z_prior_sigma);
+    ParsePrior(a.kz_prior, "--kz-prior-s2pm", &o.vehicle.K_z_prior_mean,
+               &o.vehicle.K_z_prior_sigma);
   o.vehicle.estimate = !a.no_vehicle_terms;
   if (a.accel_half_window_s)
     o.vehicle.accel_half_window_s = Positive(*a.accel_half_window_s, "--accel-half-window-s");
