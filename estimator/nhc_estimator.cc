@@ -250,6 +250,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     const double cost0 = lin.fit.cost + lin.prior.cost;
     // The Gauss-Newton decrement: the cost the step is predicted to remove.
     const double decrement = -0.5 * g.dot(dx);
+    bool stalled = false;  // no step along dx lowers the cost: the minimum within round-off
     if (!options.robust) {
       // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
       const Matrix10d S_fit = S_raw - NoiseMoment(options.noise, sums, n_raw, 1.0, S_raw);
@@ -259,6 +260,9 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
         const double cost =
             BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k, lin.W, true).cost +
             BuildPrior(options, R0_VB, trial).cost;
+        // Ten halvings: the quadratic model no longer predicts the cost, which is flat at its
+        // minimum within round-off.
+        stalled = halving >= 10;
         if (cost <= cost0 + 1e-12 * std::abs(cost0) || dx.lpNorm<Eigen::Infinity>() < 1e-9) break;
         dx *= 0.5;
       }
@@ -274,7 +278,8 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     if ((dx.head<3>().lpNorm<Eigen::Infinity>() < options.angle_tolerance_rad &&
          dx.segment<3>(3).lpNorm<Eigen::Infinity>() < options.lever_arm_tolerance_m &&
          dx.tail<2>().lpNorm<Eigen::Infinity>() < options.vehicle_term_tolerance_s2pm) ||
-        decrement <= options.decrement_tolerance * (1.0 + std::abs(cost0))) {
+        decrement <= options.decrement_tolerance * (1.0 + std::abs(cost0)) ||
+        (stalled && decrement <= 1e3 * options.decrement_tolerance * (1.0 + std::abs(cost0)))) {
       result.status = Status::kConverged;
       return result;
     }

@@ -103,11 +103,13 @@ struct EstimatorOptions {
   // -g^T dx / 2 = dx^T H dx / 2 (the cost it is predicted to remove; H ~ the inverse covariance,
   // so the step is sqrt(2 decrement) sigmas long) is at most decrement_tolerance * (1 + |cost|).
   // Needed because the weights follow the lever arm (the iteration then converges linearly) and a
-  // direction held by a weak prior never gets an absolute step below 1e-12.
+  // direction held by a weak prior never gets an absolute step below 1e-12. A step that needs ten
+  // halvings to lower the cost (the model no longer predicts the cost, flat at its minimum within
+  // round-off) converges at 1000 times that.
   double angle_tolerance_rad = 1e-12;
   double lever_arm_tolerance_m = 1e-12;
   double vehicle_term_tolerance_s2pm = 1e-12;
-  double decrement_tolerance = 1e-10;
+  double decrement_tolerance = 1e-9;
   int min_samples = 20;  // fewer moving samples than this: Status::kNotEnoughMotion
   // A lever-arm direction is determined when its excitation (gyro second moment with the noise's
   // expected share removed) exceeds excitation_sigmas times the share's own statistical fluctuation

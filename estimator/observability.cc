@@ -100,8 +100,9 @@ VehicleTermSource ClassifyVehicleTerm(const Eigen::Matrix<double, 8, 8>& H_data,
   const double alone = H_data(k, k);
   const auto none = [](const auto&) { return false; };
   const double with_all = SchurInformation(H_data, k, OtherColumns(basis, k, none));
-  if (with_all > prior_information && with_all * max_variance_inflation > alone)
-    return VehicleTermSource::kFromData;
+  // From the data when they carry more information than the prior with everything else estimated
+  // alongside, however correlated (the covariance then says how much).
+  if (with_all > prior_information) return VehicleTermSource::kFromData;
   if (!(alone > prior_information)) return VehicleTermSource::kPriorNoExcitation;
   // Enough information alone: find what it is confounded with.
   const auto lever = [](const auto& col) { return col.segment(3, 3).norm() > 0.5; };

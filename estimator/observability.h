@@ -59,9 +59,11 @@ enum class VehicleTermSource {
 // k = 6 (K_y) or 7 (K_z) of the 8 parameters (e, l_B, K_y, K_z). H_data: the data's expected
 // information (8 x 8); basis: the estimated directions (8 x p, orthonormal, k among them);
 // prior_information: 1 / sigma_prior^2. The term is from the data when the Schur complement of its
-// information over the other estimated directions exceeds the prior's information and keeps more
-// than 1 / max_variance_inflation of its information alone; otherwise the cause is the first
-// confounding found (lever arm, then angles) or too little excitation.
+// information over the other estimated directions exceeds the prior's information; otherwise the
+// cause is too little excitation (its information alone is below the prior's), else the first
+// confounding found: with the lever arm (the Schur complement without the lever-arm directions
+// exceeds the prior's information and keeps more than 1 / max_variance_inflation of the
+// information alone), else with the angles.
 VehicleTermSource ClassifyVehicleTerm(const Eigen::Matrix<double, 8, 8>& H_data,
                                       const Eigen::MatrixXd& basis, int k, double prior_information,
                                       double max_variance_inflation);
