@@ -36,10 +36,11 @@ Moments Drive(const Eigen::Matrix3d& R_VB, double yaw_rate_amplitude_radps) {
   }
   SampleSet set;
   std::string error;
-  EXPECT_TRUE(set.Assign(log, 1.0, &error)) << error;
+  EXPECT_TRUE(set.Assign(log, 1.0, /*accel_half_window_s=*/0.25, &error)) << error;
   Moments m;
-  Eigen::Matrix<double, 6, 1> sum_z;
-  m.S = set.SecondMoment(&sum_z);
+  Vector10d sum_z;
+  // The rigid-body block (v_B, w_B) of the moment is what the initialisation reads.
+  m.S = set.SecondMoment(&sum_z).topLeftCorner<6, 6>();
   m.n = static_cast<double>(set.size());
   m.sum_v_B = sum_z.head<3>();
   return m;

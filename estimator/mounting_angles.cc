@@ -24,30 +24,46 @@ Eigen::Matrix3d MountingRpyJacobian(const Eigen::Matrix3d& R_VB) {
   return J;
 }
 
-Eigen::Vector3d MountingRpySigma(const Eigen::Matrix3d& R_VB, const Eigen::Matrix3d& covariance_e) {
-  const Eigen::Matrix3d J = MountingRpyJacobian(R_VB);
-  Eigen::Matrix3d finite = covariance_e;
-  std::array<bool, 3> infinite{};
-  for (int i = 0; i < 3; ++i) {
-    infinite[i] = !std::isfinite(covariance_e(i, i));
+namespace {
+
+// 1 sigma of y = J x by linear propagation of the covariance C of x; a y that depends (|J| > 1e-6)
+// on an undetermined x (infinite variance) gets +inf.
+template <int N>
+Eigen::Vector3d PropagateSigma(const Eigen::Matrix<double, 3, N>& J,
+                               const Eigen::Matrix<double, N, N>& C) {
+  Eigen::Matrix<double, N, N> finite = C;
+  std::array<bool, N> infinite{};
+  for (int i = 0; i < N; ++i) {
+    infinite[i] = !std::isfinite(C(i, i));
     if (infinite[i]) {
       finite.row(i).setZero();
       finite.col(i).setZero();
     }
   }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (!std::isfinite(finite(i, j))) finite(i, j) = 0.0;
-    }
-  }
+  finite = finite.unaryExpr([](double c) { return std::isfinite(c) ? c : 0.0; });
   Eigen::Vector3d sigma = (J * finite * J.transpose()).diagonal().cwiseMax(0.0).cwiseSqrt();
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < N; ++i) {
     if (!infinite[i]) continue;
     for (int k = 0; k < 3; ++k) {
       if (std::abs(J(k, i)) > 1e-6) sigma[k] = std::numeric_limits<double>::infinity();
     }
   }
   return sigma;
+}
+
+}  // namespace
+
+Eigen::Vector3d MountingRpySigma(const Eigen::Matrix3d& R_VB, const Eigen::Matrix3d& covariance_e) {
+  return PropagateSigma<3>(MountingRpyJacobian(R_VB), covariance_e);
+}
+
+LeverArmV LeverArmInVehicleAxes(const EstimatorSummary& s) {
+  LeverArmV out;
+  out.l_V = s.R_VB * s.l_B;
+  Eigen::Matrix<double, 3, 6> J;
+  J << Skew(out.l_V), s.R_VB;
+  out.sigma = PropagateSigma<6>(J, s.covariance);
+  return out;
 }
 
 }  // namespace vfe

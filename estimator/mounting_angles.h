@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "estimator/nhc_estimator.h"
+
 namespace vfe {
 
 // d rpy / d e at e = 0: how the mounting angles (roll, pitch, yaw), R_BV = euler312(rpy), move with
@@ -17,5 +19,13 @@ Eigen::Matrix3d MountingRpyJacobian(const Eigen::Matrix3d& R_VB);
 // depends on e through MountingRpyFromR_VB(euler312(e) R_VB_est), differentiated numerically at e =
 // 0. An angle that depends on an undetermined e (infinite variance) gets +inf. Radians.
 Eigen::Vector3d MountingRpySigma(const Eigen::Matrix3d& R_VB, const Eigen::Matrix3d& covariance_e);
+
+// The lever arm along the vehicle axes, l_V = R_VB l_B, and its 1 sigma from the covariance of (e,
+// l_B): dl_V = [l_V x] e + R_VB dl_B. +inf where it depends on an undetermined parameter.
+struct LeverArmV {
+  Eigen::Vector3d l_V = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();
+};
+LeverArmV LeverArmInVehicleAxes(const EstimatorSummary& summary);
 
 }  // namespace vfe

@@ -65,8 +65,9 @@ TEST(AnalyzeLeverArmExcitation, NamesTheVehicleAxisWithoutRollRateExcitation) {
   ASSERT_EQ(e.undetermined_B.cols(), 1);
   // The undetermined direction is V's y axis, seen in B.
   EXPECT_NEAR(std::abs((R_VB * e.undetermined_B.col(0)).y()), 1.0, 1e-9);
-  ASSERT_EQ(e.reasons.size(), 1u);
-  EXPECT_EQ(e.reasons[0], "lever arm y (vehicle axis): no roll-rate excitation");
+  ASSERT_EQ(e.undetermined_axes.size(), 1u);
+  EXPECT_EQ(e.undetermined_axes[0].first, 1);  // vehicle axis y
+  EXPECT_EQ(e.undetermined_axes[0].second, LeverArmCause::kNoRollRate);
   // The determined columns are orthonormal and orthogonal to the undetermined one.
   EXPECT_LT((e.determined_B.transpose() * e.determined_B - Eigen::Matrix2d::Identity()).norm(),
             1e-9);
@@ -83,16 +84,15 @@ TEST(AnalyzeLeverArmExcitation, LeverArmXConfoundedWithYawIsHeld) {
       AnalyzeLeverArmExcitation(H, 1e-3 * Matrix6d::Identity(), R_VB, 100.0);
   ASSERT_EQ(e.undetermined_B.cols(), 1);
   EXPECT_NEAR(std::abs(e.undetermined_B(0, 0)), 1.0, 1e-9);
-  ASSERT_EQ(e.reasons.size(), 1u);
-  EXPECT_EQ(e.reasons[0],
-            "lever arm x (vehicle axis): confounded with pitch/yaw (turns in one direction at "
-            "constant speed?)");
+  ASSERT_EQ(e.undetermined_axes.size(), 1u);
+  EXPECT_EQ(e.undetermined_axes[0].first, 0);  // vehicle axis x
+  EXPECT_EQ(e.undetermined_axes[0].second, LeverArmCause::kConfoundedWithAngles);
   // With less coupling the same information determines x.
   const LeverArmExcitation weakly_coupled =
       AnalyzeLeverArmExcitation(Information(Eigen::Vector3d(50.0, 40.0, 30.0), R_VB, 100.0),
                                 1e-3 * Matrix6d::Identity(), R_VB, 100.0);
   EXPECT_EQ(weakly_coupled.undetermined_B.cols(), 0);
-  EXPECT_TRUE(weakly_coupled.reasons.empty());
+  EXPECT_TRUE(weakly_coupled.undetermined_axes.empty());
 }
 
 }  // namespace

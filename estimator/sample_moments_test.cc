@@ -23,9 +23,13 @@ ImuLog RandomLog(int n, std::uint32_t seed) {
   return log;
 }
 
-Eigen::Matrix<double, 6, 1> Z(const ImuSample& s) {
-  Eigen::Matrix<double, 6, 1> z;
-  z << s.v_B, s.w_B;
+// Half window of the a_x difference: with the logs' 0.01 s spacing, samples i-2 and i+2.
+constexpr double kHalfWindowS = 0.02;
+
+// The augmented data vector z of kept sample i, read back from the set's columns.
+Vector10d Z(const SampleSet& set, std::size_t i) {
+  Vector10d z;
+  for (int k = 0; k < kDataDim; ++k) z[k] = set.column(k)[i];
   return z;
 }
 
@@ -35,7 +39,7 @@ TEST(SampleSet, KeepsOnlySamplesAtOrAboveTheMinimumSpeed) {
   log[7].v_B = Eigen::Vector3d(0.0, 1.0, 0.0);  // |v| = 1: kept (>=)
   SampleSet set;
   std::string error;
-  ASSERT_TRUE(set.Assign(log, 1.0, &error)) << error;
+  ASSERT_TRUE(set.Assign(log, 1.0, kHalfWindowS, &error)) << error;
   EXPECT_EQ(set.size(), 9u);
   // Column order vx, vy, vz, wx, wy, wz, in the log's order with sample 3 left out.
   EXPECT_EQ(set.column(0)[3], log[4].v_B.x());
@@ -48,23 +52,41 @@ TEST(SampleSet, NamesTheFirstNonFiniteSample) {
   log[8].v_B.x() = std::numeric_limits<double>::infinity();
   SampleSet set;
   std::string error;
-  EXPECT_FALSE(set.Assign(log, 1.0, &error));
+  EXPECT_FALSE(set.Assign(log, 1.0, kHalfWindowS, &error));
   EXPECT_NE(error.find("6"), std::string::npos) << error;
+}
+
+TEST(SampleSet, VehicleTermFeaturesAreSpeedSquaredRateAndSpeedTimesAcceleration) {
+  const ImuLog log = RandomLog(200, 5);
+  SampleSet set;
+  std::string error;
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, &error)) << error;
+  ASSERT_EQ(set.size(), log.size());
+  // lbar_B = 0: s = |v_B|. Interior samples: a_x = (s_{i+2} - s_{i-2}) / (t_{i+2} - t_{i-2}).
+  for (std::size_t i = 2; i + 2 < log.size(); ++i) {
+    const double s_i = log[i].v_B.norm();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(set.column(6 + k)[i], s_i * s_i * log[i].w_B[k], 1e-12) << i;
+    }
+    const double a_x =
+        (log[i + 2].v_B.norm() - log[i - 2].v_B.norm()) / (log[i + 2].t - log[i - 2].t);
+    EXPECT_NEAR(set.column(9)[i], s_i * a_x, 1e-9 * std::abs(s_i * a_x) + 1e-12) << i;
+  }
 }
 
 TEST(SampleSet, SecondMomentEqualsTheDirectSum) {
   const ImuLog log = RandomLog(1000, 3);
   SampleSet set;
   std::string error;
-  ASSERT_TRUE(set.Assign(log, 0.0, &error)) << error;
-  Matrix6d S = Matrix6d::Zero();
-  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
-  for (const ImuSample& s : log) {
-    S += Z(s) * Z(s).transpose();
-    sum += Z(s);
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, &error)) << error;
+  Matrix10d S = Matrix10d::Zero();
+  Vector10d sum = Vector10d::Zero();
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    S += Z(set, i) * Z(set, i).transpose();
+    sum += Z(set, i);
   }
-  Eigen::Matrix<double, 6, 1> sum_z;
-  const Matrix6d moment = set.SecondMoment(&sum_z);
+  Vector10d sum_z;
+  const Matrix10d moment = set.SecondMoment(&sum_z);
   EXPECT_LT((moment - S).norm(), 1e-12 * S.norm());
   EXPECT_LT((sum_z - sum).norm(), 1e-12 * sum.norm());
 }
@@ -74,9 +96,9 @@ TEST(SampleSet, HuberMomentsWeightEachSampleByMinOfOneAndKOverItsMahalanobisNorm
   log[100].v_B.y() = 30.0;         // an outlier in the lateral residual
   SampleSet set;
   std::string error;
-  ASSERT_TRUE(set.Assign(log, 0.0, &error)) << error;
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, &error)) << error;
   // Residual rows y, z of v_B (R_VB = I, l_B = 0): r = (vy, vz).
-  Eigen::Matrix<double, 2, 6> Tyz = Eigen::Matrix<double, 2, 6>::Zero();
+  ResidualMatrix Tyz = ResidualMatrix::Zero();
   Tyz(0, 1) = 1.0;
   Tyz(1, 2) = 1.0;
   const Eigen::Matrix2d W = Eigen::Vector2d(4.0, 25.0).asDiagonal();  // sigma 0.5 and 0.2 m/s
@@ -84,13 +106,14 @@ TEST(SampleSet, HuberMomentsWeightEachSampleByMinOfOneAndKOverItsMahalanobisNorm
   const WeightedMoments m = set.HuberMoments(Tyz, W, k, /*with_squared=*/true);
 
   WeightedMoments direct;
-  for (const ImuSample& s : log) {
-    const Eigen::Vector2d r = Tyz * Z(s);
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const Vector10d z = Z(set, i);
+    const Eigen::Vector2d r = Tyz * z;
     const double mahalanobis = std::sqrt(r.dot(W * r));
     const double rho = std::min(1.0, k / mahalanobis);
-    direct.S += rho * Z(s) * Z(s).transpose();
+    direct.S += rho * z * z.transpose();
     direct.n += rho;
-    direct.S_squared += rho * rho * Z(s) * Z(s).transpose();
+    direct.S_squared += rho * rho * z * z.transpose();
     direct.n_squared += rho * rho;
     direct.sum_rho_mahalanobis2 += rho * mahalanobis * mahalanobis;
   }
