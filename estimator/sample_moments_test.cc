@@ -23,8 +23,9 @@ ImuLog RandomLog(int n, std::uint32_t seed) {
   return log;
 }
 
-// Half window of the a_x difference: with the logs' 0.01 s spacing, samples i-2 and i+2.
-constexpr double kHalfWindowS = 0.02;
+// Half window of the a_x difference: with the logs' 0.01 s spacing, samples i-2 and i+2 (half-way
+// between samples, so rounding of the times cannot move the window's ends).
+constexpr double kHalfWindowS = 0.025;
 
 // The augmented data vector z of kept sample i, read back from the set's columns.
 Vector10d Z(const SampleSet& set, std::size_t i) {
