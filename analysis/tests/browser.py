@@ -26,16 +26,29 @@ _TAIL = ("<img id=\"probe-control\" src=\"" + MISSING_CONTROL + "\" alt=\"contro
          "if(!im.complete||im.naturalWidth===0)bad.push(im.getAttribute('src'));}"
          "var c=document.getElementById('probe-control');"
          "var d=document.createElement('pre');d.id='probe-result';"
+         "var conc=document.getElementById('conclusion');var r=conc?conc.getBoundingClientRect():null;"
+         "var wide=[];var t=document.querySelectorAll('table');for(var j=0;j<t.length;j++){"
+         "var box=t[j].parentElement;if(t[j].scrollWidth>box.clientWidth+1)wide.push(t[j].className);}"
+         "var layout={inner_width:window.innerWidth,inner_height:window.innerHeight,"
+         "scroll_width:document.documentElement.scrollWidth,client_width:document.documentElement.clientWidth,"
+         "conclusion_top:r?r.top+window.scrollY:null,conclusion_bottom:r?r.bottom+window.scrollY:null,"
+         "tables_wider_than_their_box:wide};"
          "d.textContent=JSON.stringify({images:n,failed:bad,control_failed:c.naturalWidth===0,"
-         "errors:window.__probeErrors});document.body.appendChild(d);});</script>")
+         "errors:window.__probeErrors,layout:layout});document.body.appendChild(d);});</script>")
 
 
 def available():
     return CHROMIUM.is_file() and os.access(CHROMIUM, os.X_OK)
 
 
+# The screen a navigation engineer opens the report on (issue 13): 1400 x 900 CSS pixels.
+WINDOW = (1400, 900)
+
+
 def render(index_html, timeout_s=120):
-    """Returns (probe dict, console lines) for the report page index_html."""
+    """Returns (probe dict, console lines) for the report page index_html, laid out in a WINDOW-sized viewport.
+    The probe's `layout` holds the viewport, the document's scroll width, the conclusion block's page offsets and
+    the tables wider than their container."""
     index_html = pathlib.Path(index_html)
     page = index_html.read_text(encoding="utf-8")
     assert "<head>" in page and "</body>" in page
@@ -48,7 +61,8 @@ def render(index_html, timeout_s=120):
                 [str(CHROMIUM), "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
                  f"--user-data-dir={profile}", "--enable-logging=stderr", "--v=0", "--virtual-time-budget=5000",
-                 "--dump-dom", probe.resolve().as_uri()],
+                 f"--window-size={WINDOW[0]},{WINDOW[1]}", "--hide-scrollbars", "--dump-dom",
+                 probe.resolve().as_uri()],
                 capture_output=True, text=True, timeout=timeout_s)
     finally:
         probe.unlink()

@@ -31,13 +31,16 @@ def _points_from_spec(spec):
 def write_results(path, spec=None, trials_per_point=40, complete=True, stale_points=False, seed=1,
                   sigma_fn=None, bias=(0.0, 0.0, 0.002, 0.0, 0.0, 0.0), undetermined_fn=None, n_written=None,
                   with_drive=True, repeat_rows=0, nan_point=None,
-                  reported_scale=(1.0,) * 6, prior_sigma=(np.inf,) * 6):
+                  reported_scale=(1.0,) * 6, prior_sigma=(np.inf,) * 6, random_yaw=False, bias_V=None):
     """Writes a results file and returns the dict of `/trials` arrays written.
 
     sigma_fn(p, values) -> 6 true 1-sigma errors (rad, m) of point p; undetermined_fn(p, values) -> 6 bools.
     prior_sigma: 1-sigma of a prior (rad, m); a parameter the data leave undetermined is then determined by it
     (`determined` 1, `from_data` 0, error drawn from the prior).
     reported_scale: factor on the reported sigmas (1: honest; 0.5: over-confident by 2).
+    random_yaw: each trial's IMU gets a random yaw about V's z axis (R_VB_true); the lever-arm error is then drawn
+    along V (bias_V: its bias in m, fixed in the vehicle as an NHC violation's would be; the sigmas of sigma_fn[3:6]
+    along V, reported_scale[3:6] on their reported values) and rotated into B.
     n_written: trials written per point (default trials_per_point); stale_points writes `/points` for fewer trials
     than `/trials` holds (as a partial file between two flushes would).
     """
@@ -64,13 +67,25 @@ def write_results(path, spec=None, trials_per_point=40, complete=True, stale_poi
             reported = np.where(by_prior, prior, reported)
             sigma = np.where(undet & ~by_prior, np.inf, reported)
             cov = np.diag(sigma ** 2)
+            R_VB = np.eye(3)
+            error_V = error[3:]
+            if random_yaw:
+                yaw = rng.uniform(-np.pi, np.pi)
+                c, s_ = np.cos(yaw), np.sin(yaw)
+                R_VB = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+                error_V = np.asarray(bias_V if bias_V is not None else (0.0,) * 3) + sig[3:] * rng.standard_normal(3)
+                error[3:] = R_VB.T @ error_V
+                P_V = np.diag(reported[3:] ** 2)
+                cov[3:, 3:] = R_VB.T @ P_V @ R_VB
+                sigma[3:] = np.sqrt(np.diag(cov[3:, 3:]))
+                reported[3:] = sigma[3:]
             det = ~undet | by_prior
             nees = float(np.sum((error[det] / reported[det]) ** 2))
             eig = np.sort(1.0 / np.where(det, reported, 10.0) ** 2)
             rows.append(dict(point_index=p, trial_index=t, drive_index=p * n_written + t, status=status,
                              converged=int(status == 0), iterations=5, samples_used=1000,
                              error=error, sigma=sigma, covariance=cov, determined=det.astype(np.int8),
-                             from_data=(~undet).astype(np.int8), lever_arm_error_V=error[3:],
+                             from_data=(~undet).astype(np.int8), lever_arm_error_V=error_V,
                              nees=nees, nees_dof=float(det.sum()), condition_number=eig[-1] / eig[0],
                              info_eigenvalues=eig, residual_rms_mps=0.05, initial_error=initial,
                              speed_mean_mps=10.0 + p, yaw_rate_rms_radps=0.2, pitch_rate_rms_radps=0.01,
@@ -78,7 +93,7 @@ def write_results(path, spec=None, trials_per_point=40, complete=True, stale_poi
                              rpy_true=np.zeros(3), rpy_nominal=initial[:3], rpy_est=error[:3],
                              l_B_true=np.array([1.0, 0.2, -0.5]), l_B_nominal=np.array([1.0, 0.2, -0.5]) + initial[3:],
                              l_B_est=np.array([1.0, 0.2, -0.5]) + error[3:],
-                             R_VB_true=np.eye(3), R_VB_nominal=np.eye(3), R_VB_est=np.eye(3)))
+                             R_VB_true=R_VB, R_VB_nominal=np.eye(3), R_VB_est=np.eye(3)))
     rows += [dict(rows[i]) for i in range(repeat_rows)]
     if nan_point is not None:  # every trial of that point failed: no usable solve
         for r in rows:

@@ -13,14 +13,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from vfe_report import statistics  # noqa: E402
+from vfe_report import conclusion, statistics  # noqa: E402
 from vfe_report.display import PARAMETER_DISPLAY, RAD_TO_DEG, SCALE  # noqa: E402
 
 DPI = 90
 MAX_HISTOGRAM_POINTS = 24  # one histogram figure per sweep point, up to this many
 MAX_LEGEND_SERIES = 10
 # every file name the figures below write (build_report removes them from the output directory first)
-FILE_PATTERNS = ("histograms_point*.png", "bias_vs_*.png", "sigma_vs_*.png", "nees.png", "information.png",
+FILE_PATTERNS = ("histograms_point*.png", "accuracy_vs_*.png", "bias_vs_*.png", "sigma_vs_*.png", "nees.png", "information.png",
                  "convergence_basin.png", "drive_example.png")
 
 
@@ -52,10 +52,44 @@ def _safe_name(key):
     return "".join(c if c.isalnum() else "_" for c in key)
 
 
-def _grid_margins(fig, categorical=False):
-    """Margins of the 2 x 3 parameter grids (room for rotated category labels when categorical)."""
-    fig.subplots_adjust(left=0.07, right=0.985, top=0.91, bottom=0.17 if categorical else 0.09,
+def _grid_margins(fig, categorical=False, legend_rows=0):
+    """Margins of the 2 x 3 parameter grids (room for rotated category labels when categorical, and for a figure
+    legend of legend_rows rows below the panels)."""
+    bottom = (0.17 if categorical else 0.09) + (0.035 * legend_rows + 0.03 if legend_rows else 0.0)
+    fig.subplots_adjust(left=0.07, right=0.985, top=0.91, bottom=bottom,
                         hspace=0.55 if categorical else 0.38, wspace=0.3)
+
+
+def series_colours(n):
+    """n distinct colours, one per plotted series (tab10 up to 10, tab20 up to 20, else sampled from viridis)."""
+    if n <= 10:
+        return [plt.get_cmap("tab10")(i) for i in range(n)]
+    if n <= 20:
+        return [plt.get_cmap("tab20")(i) for i in range(n)]
+    return [plt.get_cmap("viridis")(i / (n - 1)) for i in range(n)]
+
+
+LEGEND_COLUMNS = 4
+
+
+def _figure_legend(fig, axes):
+    """One legend for the whole grid, below the panels, so no legend covers data; returns its number of rows."""
+    handles, labels = {}, []
+    for ax in np.ravel(axes):
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            if label not in handles:
+                handles[label] = handle
+                labels.append(label)
+    if not labels:
+        return 0
+    # as many columns as fit the figure's width (about 5.5 px per character at fontsize 7 and DPI 90, plus the
+    # marker and the spacing)
+    width_px = fig.get_size_inches()[0] * DPI
+    fit = int(width_px // (5.5 * max(len(label) for label in labels) + 70))
+    ncol = max(1, min(LEGEND_COLUMNS, len(labels), fit))
+    fig.legend([handles[label] for label in labels], labels, loc="lower center", ncol=ncol, fontsize=7,
+               frameon=False, bbox_to_anchor=(0.5, 0.0))
+    return math.ceil(len(labels) / ncol)
 
 
 def spans_decades(values):
@@ -160,6 +194,7 @@ def bias_vs_key(results, key, out_dir):
     pts = results.points
     fig, axes = plt.subplots(2, 3, figsize=(12, 6.5))
     groups = _series_for(results, key)
+    colours = series_colours(len(groups))
     for k, ax in enumerate(axes.flat):
         _mark_if_empty(ax, [pts["bias"][:, k]])
         for i, (name, points) in enumerate(groups.items()):
@@ -171,14 +206,12 @@ def bias_vs_key(results, key, out_dir):
             low = bias - pts["bias_ci95_low"][points, k] * SCALE[k]
             high = pts["bias_ci95_high"][points, k] * SCALE[k] - bias
             ax.errorbar(x + shift, bias, yerr=[low, high], fmt="o-" if categories is None else "o", capsize=3,
-                        ms=4, label=name if name and i < MAX_LEGEND_SERIES else None)
+                        ms=4, color=colours[i], label=name if name and i < MAX_LEGEND_SERIES else None)
         ax.axhline(0, color="k", lw=0.7)
         _setup_x(ax, results, key, categories)
         ax.set_ylabel(f"{PARAMETER_DISPLAY[k][1]} bias [{PARAMETER_DISPLAY[k][2]}]")
-        if k == 0 and len(groups) > 1:
-            _legend(ax, fontsize=6)
     fig.suptitle(f"Bias (mean error) with 95% CI against {key}", fontsize=10)
-    _grid_margins(fig, categorical=not results.is_numeric(key))
+    _grid_margins(fig, categorical=not results.is_numeric(key), legend_rows=_figure_legend(fig, axes))
     file = _save(fig, out_dir, f"bias_vs_{_safe_name(key)}.png")
     return Figure(file, f"Bias of each parameter against {key}, error bars: 95% CI of the mean (Student t).",
                   f"bias against {key}")
@@ -189,6 +222,7 @@ def sigma_vs_key(results, key, out_dir):
     pts = results.points
     fig, axes = plt.subplots(2, 3, figsize=(12, 6.5))
     groups = _series_for(results, key)
+    colours = series_colours(len(groups))
     for k, ax in enumerate(axes.flat):
         positive = []
         _mark_if_empty(ax, [pts["std_empirical"][:, k], pts["sigma_reported_mean"][:, k]])
@@ -203,22 +237,59 @@ def sigma_vs_key(results, key, out_dir):
             suffix = f" ({name})" if name else ""
             style = "-" if categories is None else ""
             ax.errorbar(x + shift, std, yerr=[std - ci[:, 0], ci[:, 1] - std], fmt="o" + style, capsize=3, ms=4,
-                        label=("empirical" + suffix) if i < MAX_LEGEND_SERIES else None)
+                        color=colours[i], label=("empirical" + suffix) if i < MAX_LEGEND_SERIES else None)
             ax.plot(x + shift, reported, "s" + ("--" if categories is None else ""), mfc="none", ms=6,
-                    label=("reported" + suffix) if i < MAX_LEGEND_SERIES else None)
+                    color=colours[i], label=("reported" + suffix) if i < MAX_LEGEND_SERIES else None)
             positive.extend(v for v in np.concatenate([std, reported]) if np.isfinite(v) and v > 0)
         _setup_x(ax, results, key, categories)
         if len(positive) > 1 and max(positive) / min(positive) > 10.0:
             ax.set_yscale("log")
         ax.set_ylabel(f"{PARAMETER_DISPLAY[k][1]} sigma [{PARAMETER_DISPLAY[k][2]}]")
-        if k == 0:
-            _legend(ax, fontsize=6)
     fig.suptitle(f"Empirical sigma (95% CI) and mean reported sigma against {key}", fontsize=10)
-    _grid_margins(fig, categorical=not results.is_numeric(key))
+    _grid_margins(fig, categorical=not results.is_numeric(key), legend_rows=_figure_legend(fig, axes))
     file = _save(fig, out_dir, f"sigma_vs_{_safe_name(key)}.png")
     return Figure(file, f"Sigma of each parameter against {key}: circles the empirical standard deviation of the "
                   "error with its chi-square 95% CI, squares the RMS of the sigma the estimator reported.",
                   f"sigma against {key}")
+
+
+def accuracy_vs_key(results, key, out_dir):
+    """The sweep's first figure: RMSE of each parameter (lever arm along the vehicle axes V when the file has the
+    data) against one swept key, with the RMS reported sigma beside it; one colour per combination of the other
+    keys."""
+    rows = conclusion.sweep_rows(results)  # [parameter][point]
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5))
+    groups = _series_for(results, key)
+    colours = series_colours(len(groups))
+    for k, ax in enumerate(axes.flat):
+        rmse_all = [r.rmse for r in rows[k]]
+        _mark_if_empty(ax, [rmse_all])
+        categories = None
+        positive = []
+        for i, (name, points) in enumerate(groups.items()):
+            x, categories = _x_positions(results, key, points)
+            rmse = np.array([rows[k][p].rmse for p in points])
+            reported = np.array([rows[k][p].reported for p in points])
+            if not np.isfinite(rmse).any():
+                continue
+            suffix = f" ({name})" if name else ""
+            line = "-" if categories is None else ""
+            ax.plot(x, rmse, "o" + line, color=colours[i], ms=4,
+                    label=("RMSE" + suffix) if i < MAX_LEGEND_SERIES else None)
+            ax.plot(x, reported, "s" + (":" if categories is None else ""), mfc="none", ms=6, color=colours[i],
+                    label=("reported sigma" + suffix) if i < MAX_LEGEND_SERIES else None)
+            positive.extend(v for v in np.concatenate([rmse, reported]) if np.isfinite(v) and v > 0)
+        _setup_x(ax, results, key, categories)
+        if len(positive) > 1 and max(positive) / min(positive) > 10.0:
+            ax.set_yscale("log")
+        ax.set_ylabel(f"{rows[k][0].name} RMSE [{rows[k][0].unit}]", fontsize=9)
+    fig.suptitle(f"Accuracy (RMSE) and RMS reported sigma against {key}", fontsize=10)
+    _grid_margins(fig, categorical=not results.is_numeric(key), legend_rows=_figure_legend(fig, axes))
+    file = _save(fig, out_dir, f"accuracy_vs_{_safe_name(key)}.png")
+    return Figure(file, f"RMSE of each parameter against {key} (filled circles) and the RMS of the sigma the estimator "
+                  "reported (open squares, same colour): where the squares lie below the circles the reported sigma "
+                  "is too small. Lever arm along the vehicle axes V when the file holds the data.",
+                  f"accuracy against {key}")
 
 
 def _point_axis(ax, results):
@@ -246,7 +317,10 @@ def nees(results, out_dir):
         ax.set_yscale("log")
     _legend(ax, fontsize=8)
     ax.set_title("Normalized estimation error squared over the determined parameters", fontsize=10)
-    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.14, top=0.9)
+    width_in = fig.get_size_inches()[0]
+    # margins in inches (the figure's width varies with the number of points): room for the log tick labels and
+    # the y label at any width
+    fig.subplots_adjust(left=0.95 / width_in, right=1 - 0.15 / width_in, bottom=0.14, top=0.9)
     return Figure(_save(fig, out_dir, "nees.png"), "Mean NEES per sweep point; a consistent estimator's mean NEES "
                   "falls inside the green band (chi-square 95% bounds for n trials of dof parameters).", "NEES")
 

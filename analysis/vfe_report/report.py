@@ -12,7 +12,7 @@ from datetime import datetime, timezone
 
 import numpy as np
 
-from vfe_report import display, figures, narrative, summary
+from vfe_report import conclusion, display, figures, narrative, summary
 from vfe_report.display import PARAMETER_DISPLAY, SCALE, fmt
 from vfe_report.results import load
 from vfe_report.statistics import STATUS_NAMES
@@ -36,6 +36,11 @@ dl.header { display: grid; grid-template-columns: max-content auto; gap: 2px 14p
 dl.header dt { font-weight: bold; } dl.header dd { margin: 0; }
 pre { background: #f6f6f6; padding: 0.6em; overflow-x: auto; }
 div.scroll { overflow-x: auto; }
+section.conclusion { background: #f7f9fc; border: 1px solid #c9d6e8; padding: 0.2em 0.9em 0.4em; }
+section.conclusion h2 { margin-top: 0.3em; border: none; }
+table.conclusion td { vertical-align: top; } table.conclusion td.words { max-width: 30em; }
+p.verdict { margin: 0.3em 0; }
+table.overview th { font-size: 0.92em; }
 """
 
 PARAMETER_COLUMNS = (  # (stat, column head without unit, has unit)
@@ -143,19 +148,27 @@ def _value_text(results, key, p):
     return fmt(results.values[key][p]) if results.is_numeric(key) else results.values[key][p]
 
 
+OVERVIEW_POINT_COLUMNS = 4  # trials, converged, convergence rate, mean NEES (the NEES bounds are in each point's table)
+
+
 def _overview_table(results):
-    value_heads = "".join(f"<th>{_esc(figures.key_label(results, key))}</th>" for key in results.swept_keys)
+    """One row per point: its swept values (its label when nothing is swept), counts, mean NEES and the RMSE of each
+    parameter; narrow enough for a 1400 px window at 12 points and two swept keys."""
+    value_heads = "".join(f"<th>{_esc(figures.key_label(results, key))}</th>" for key in results.swept_keys) \
+        or "<th>label</th>"
     rmse_heads = "".join(f"<th>{_esc(d[1])} RMSE [{d[2]}]</th>" for d in PARAMETER_DISPLAY)
     rows = []
     for p in range(results.n_points):
-        values = "".join(f"<td>{_esc(_value_text(results, key, p))}</td>" for key in results.swept_keys)
+        values = "".join(f"<td>{_esc(_value_text(results, key, p))}</td>" for key in results.swept_keys) \
+            or f"<td>{_esc(results.labels[p])}</td>"
         rmse = "".join(_cell(results.points["rmse"][p, k] * SCALE[k], "rmse", p, k,
                              ("undetermined",) if results.points["n_used"][p, k] == 0 else ())
                        for k in range(6))
-        rows.append(f'<tr><td><a href="#point{p}">{p}</a></td><td>{_esc(results.labels[p])}</td>{values}'
-                    + "".join(_point_cells(results, p)) + rmse + "</tr>")
-    return ('<table class="overview"><tr><th>point [index]</th><th>label</th>' + value_heads
-            + "".join(f"<th>{h}</th>" for h in POINT_HEADS) + rmse_heads + "</tr>" + "".join(rows) + "</table>")
+        rows.append(f'<tr><td><a href="#point{p}">{p}</a></td>{values}'
+                    + "".join(_point_cells(results, p)[:OVERVIEW_POINT_COLUMNS]) + rmse + "</tr>")
+    return ('<table class="overview"><tr><th>point [index]</th>' + value_heads
+            + "".join(f"<th>{h}</th>" for h in POINT_HEADS[:OVERVIEW_POINT_COLUMNS]) + rmse_heads + "</tr>"
+            + "".join(rows) + "</table>")
 
 
 def _meaning(sentences):
@@ -173,7 +186,6 @@ def _header(results):
     a = results.attrs
     trials = results.trials
     n_rows = results.n_rows
-    pairs = set(zip(trials["point_index"].tolist(), trials["trial_index"].tolist()))
     swept = ", ".join(
         f"{key} = " + ", ".join(fmt(v) if results.is_numeric(key) else str(v) for v in dict.fromkeys(
             results.values[key].tolist() if results.is_numeric(key) else results.values[key]))
@@ -200,6 +212,21 @@ def _header(results):
         ("report written (UTC)", datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")),
     ]
     out = '<dl class="header">' + "".join(f"<dt>{_esc(k)}</dt><dd>{_esc(v)}</dd>" for k, v in items) + "</dl>"
+    if "experiment_toml" in a:
+        out += ("<details><summary>Experiment file (TOML)</summary><pre>" + _esc(a["experiment_toml"])
+                + "</pre></details>")
+    if results.resolved_config:
+        out += ("<details><summary>Resolved configuration of every point (JSON)</summary><pre>"
+                + _esc(json.dumps(results.resolved_config, indent=1)) + "</pre></details>")
+    return out
+
+
+def _warnings(results):
+    """The file's problems, shown above the conclusion (they qualify it)."""
+    trials = results.trials
+    n_rows = results.n_rows
+    pairs = set(zip(trials["point_index"].tolist(), trials["trial_index"].tolist()))
+    out = ""
     if not results.complete:
         out += ('<p class="warning">Partial results (attribute complete = 0): the run was interrupted or is still '
                 "going. Statistics cover the trials written so far"
@@ -210,13 +237,83 @@ def _header(results):
     if len(pairs) != n_rows:
         out += (f'<p class="warning">{n_rows - len(pairs)} trial rows repeat a (point, trial) pair already in the '
                 "file (a resumed run that re-ran trials); all rows are counted.</p>")
-    if "experiment_toml" in a:
-        out += ("<details><summary>Experiment file (TOML)</summary><pre>" + _esc(a["experiment_toml"])
-                + "</pre></details>")
-    if results.resolved_config:
-        out += ("<details><summary>Resolved configuration of every point (JSON)</summary><pre>"
-                + _esc(json.dumps(results.resolved_config, indent=1)) + "</pre></details>")
     return out
+
+
+CONCLUSION_HEADS = ("parameter", "RMSE", "bias [95% CI]", "spread (1 sigma)", "reported sigma (RMS)",
+                    "is the reported sigma honest?", "not determined by the data")
+
+
+def _range_text(values, unit):
+    values = [v for v in values if math.isfinite(v)]
+    if not values:
+        return "-"
+    low, high = min(values), max(values)
+    return f"{fmt(low, 3)} {unit}" if low == high else f"{fmt(low, 3)} to {fmt(high, 3)} {unit}"
+
+
+def _conclusion_cells(rows):
+    """The cells of one parameter over the points (one point: its values; a sweep: the range and the worst point)."""
+    unit = rows[0].unit
+    if len(rows) == 1:
+        r = rows[0]
+        bias = (f"{fmt(r.bias, 3)} [{fmt(r.ci_low, 3)}, {fmt(r.ci_high, 3)}] {unit}" if r.n_used else "-")
+        undetermined = f"{100 * r.undetermined_fraction:.0f}% of trials" if r.undetermined_fraction > 0 else "-"
+        return (_range_text([r.rmse], unit), bias, _range_text([r.spread], unit), _range_text([r.reported], unit),
+                r.honesty(), undetermined)
+    worst_bias = max(range(len(rows)), key=lambda p: abs(rows[p].bias) if math.isfinite(rows[p].bias) else -1)
+    wb = rows[worst_bias]
+    bias = (f"largest at point {worst_bias}: {fmt(wb.bias, 3)} [{fmt(wb.ci_low, 3)}, {fmt(wb.ci_high, 3)}] {unit}"
+            if math.isfinite(wb.bias) else "-")
+    dishonest = [p for p, r in enumerate(rows) if r.n_used and not r.is_honest()]
+    if not dishonest:
+        honesty = f"honest at all {len(rows)} points" if any(r.n_used for r in rows) else "nothing to judge"
+    else:
+        worst = max(dishonest, key=lambda p: abs(math.log(rows[p].ratio)) if rows[p].ratio > 0 else 0)
+        honesty = f"not at {len(dishonest)} of {len(rows)} points; worst, point {worst}: {rows[worst].honesty()}"
+    partly = [p for p, r in enumerate(rows) if r.undetermined_fraction > 0]
+    undetermined = ("at points " + ", ".join(str(p) for p in partly[:8]) + (" ..." if len(partly) > 8 else "")
+                    if partly else "-")
+    return (_range_text([r.rmse for r in rows], unit), bias, _range_text([r.spread for r in rows], unit),
+            _range_text([r.reported for r in rows], unit), honesty, undetermined)
+
+
+def _conclusion(results):
+    """The first screen: accuracy, honesty of the reported sigma, what the drive could not determine."""
+    per_param = conclusion.sweep_rows(results)
+    rows = []
+    for k, over_points in enumerate(per_param):
+        cells = _conclusion_cells(over_points)
+        name = f"{over_points[0].name} [{over_points[0].unit}]"
+        rows.append(f'<tr data-param="{PARAMETER_DISPLAY[k][0]}"><th>{_esc(name)}</th>'
+                    + "".join(f'<td class="{"words" if i == 4 else "num"}">{_esc(c)}</td>' for i, c in enumerate(cells))
+                    + "</tr>")
+    n_rows = results.n_rows
+    scope = (f"{n_rows} trials at one point" if results.n_points == 1 else
+             f"{n_rows} trials over {results.n_points} sweep points of {', '.join(results.swept_keys)} "
+             "(ranges over the points)")
+    nees = [conclusion.nees_verdict(results, p) for p in range(results.n_points)]
+    if results.n_points == 1:
+        nees_text = nees[0]
+    else:
+        bad = [p for p, text in enumerate(nees) if "inside" not in text]
+        nees_text = ("mean NEES inside its 95% bounds at every point" if not bad else
+                     f"mean NEES outside its 95% bounds at {len(bad)} of {results.n_points} points (point {bad[0]}: "
+                     f"{nees[bad[0]]})")
+    missing = conclusion.undetermined_sentences([max(over, key=lambda r: r.undetermined_fraction)
+                                                 for over in per_param])
+    lever_axes = ("along the vehicle axes V (R_VB_true applied to the lever-arm error)"
+                  if conclusion.has_vehicle_axes(results.trials) else
+                  "along the IMU axes B (this file has no /trials/lever_arm_error_V)")
+    return ('<section id="conclusion" class="conclusion"><h2>Conclusion</h2>'
+            f'<p class="verdict">{_esc(scope)}. Angles: rotation errors about the vehicle axes, deg; lever arm '
+            f"{_esc(lever_axes)}, mm. Honest: RMSE / reported sigma within {conclusion.HONEST_LOW}-"
+            f"{conclusion.HONEST_HIGH}. Consistency: {_esc(nees_text)}.</p>"
+            '<table class="conclusion"><tr>' + "".join(f"<th>{_esc(h)}</th>" for h in CONCLUSION_HEADS) + "</tr>"
+            + "".join(rows) + "</table>"
+            + ('<p class="verdict"><b>The drive could not determine:</b> ' + _esc("; ".join(missing)) + ".</p>"
+               if missing else '<p class="verdict">The drive determined every parameter in every trial.</p>')
+            + "</section>")
 
 
 LEGEND = (
@@ -231,11 +328,20 @@ LEGEND = (
 
 def render(results, out_dir, max_histogram_points=figures.MAX_HISTOGRAM_POINTS):
     out_dir = pathlib.Path(out_dir)
-    body = [f"<h1>vfe accuracy report: {_esc(results.attrs.get('experiment_name', '?'))}</h1>", _header(results)]
+    body = [f"<h1>vfe accuracy report: {_esc(results.attrs.get('experiment_name', '?'))}</h1>", _warnings(results),
+            _conclusion(results)]
+
+    if results.swept_keys and results.n_points > 1:
+        body.append("<h2>Accuracy against the swept parameters</h2>")
+        for key in results.swept_keys:
+            body.append(_figure_html(figures.accuracy_vs_key(results, key, out_dir)))
 
     body.append("<h2>Summary over the sweep points</h2>")
     body.append('<div class="scroll">' + _overview_table(results) + "</div>")
     body.append(LEGEND)
+
+    body.append('<h2 id="provenance">Provenance</h2>')
+    body.append(_header(results))
 
     body.append("<h2>Accuracy per sweep point</h2>")
     for p in range(results.n_points):

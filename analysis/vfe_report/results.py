@@ -19,7 +19,7 @@ TRIAL_REQUIRED = ("point_index", "trial_index", "status", "converged", "error", 
 TRIAL_OPTIONAL = ("from_data", "lever_arm_error_V", "drive_index", "iterations", "samples_used",
                   "condition_number", "info_eigenvalues", "residual_rms_mps", "initial_error", "speed_mean_mps",
                   "yaw_rate_rms_radps", "pitch_rate_rms_radps", "roll_rate_rms_radps", "nhc_violation_rms_mps",
-                  "rpy_true", "l_B_true")
+                  "rpy_true", "l_B_true", "covariance", "R_VB_true")
 
 
 class ResultsError(Exception):
@@ -106,6 +106,9 @@ def _read_trials(path, f):
             raise ResultsError(f"{path}: /trials/{name} has shape {array.shape}, expected (T, 6)")
         if name == "lever_arm_error_V" and array.shape[1:] != (3,):
             raise ResultsError(f"{path}: /trials/{name} has shape {array.shape}, expected (T, 3)")
+        if name in ("covariance", "R_VB_true") and array.shape[1:] != ((6, 6) if name == "covariance" else (3, 3)):
+            raise ResultsError(f"{path}: /trials/{name} has shape {array.shape}, expected "
+                               f"{'(T, 6, 6)' if name == 'covariance' else '(T, 3, 3)'}")
     return trials
 
 

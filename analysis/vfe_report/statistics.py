@@ -32,7 +32,7 @@ def used_mask(trials):
     return (trials["determined"] != 0) & usable[:, None] & finite
 
 
-def _one_parameter(errors, sigmas):
+def one_parameter(errors, sigmas):
     n = errors.size
     out = {"n_used": n}
     if n == 0:
@@ -72,7 +72,7 @@ def point_statistics(trials, n_points):
         out["convergence_rate"][p] = out["n_converged"][p] / n_trials if n_trials else math.nan
         for k in range(6):
             pick = rows & used[:, k]
-            one = _one_parameter(trials["error"][pick, k], trials["sigma"][pick, k])
+            one = one_parameter(trials["error"][pick, k], trials["sigma"][pick, k])
             for name, value in one.items():
                 out[name][p, k] = value
             out["unobservable_fraction"][p, k] = (
