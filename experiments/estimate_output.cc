@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "estimator/rotation.h"
+#include "experiments/output_file.h"
 
 namespace vfe {
 namespace {
@@ -270,10 +271,7 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
 }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& json) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << json.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": write error");
+  WriteTextFileAtomically(path, json.dump(2) + "\n");  // complete or absent (output_file.h)
 }
 
 }  // namespace vfe

@@ -18,6 +18,8 @@
 #include <string_view>
 #include <utility>
 
+#include "experiments/output_file.h"
+
 namespace vfe {
 namespace {
 
@@ -499,35 +501,33 @@ ImuLog ReadImuLogHdf5(const std::string& path, const ImuLogReadOptions& options,
 }
 
 void WriteImuLogCsv(const std::string& path, const ImuLog& log, int significant_digits) {
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file, std::fclose);
-  std::string out = "t,vx,vy,vz,wx,wy,wz\n";
-  char buf[64];
-  auto append = [&](double x, char separator) {
-    std::to_chars_result r = significant_digits > 0
-                                 ? std::to_chars(buf, buf + sizeof buf, x,
-                                                 std::chars_format::general, significant_digits)
-                                 : std::to_chars(buf, buf + sizeof buf, x);
-    out.append(buf, r.ptr);
-    out.push_back(separator);
-  };
-  for (const ImuSample& s : log) {
-    append(s.t, ',');
-    append(s.v_B.x(), ',');
-    append(s.v_B.y(), ',');
-    append(s.v_B.z(), ',');
-    append(s.w_B.x(), ',');
-    append(s.w_B.y(), ',');
-    append(s.w_B.z(), '\n');
-    if (out.size() > (1 << 20)) {
-      std::fwrite(out.data(), 1, out.size(), file);
-      out.clear();
+  // Atomically (experiments/output_file.h): a full disk leaves no truncated log behind.
+  WriteFileAtomically(path, [&](std::FILE* file) {
+    std::string out = "t,vx,vy,vz,wx,wy,wz\n";
+    char buf[64];
+    auto append = [&](double x, char separator) {
+      std::to_chars_result r = significant_digits > 0
+                                   ? std::to_chars(buf, buf + sizeof buf, x,
+                                                   std::chars_format::general, significant_digits)
+                                   : std::to_chars(buf, buf + sizeof buf, x);
+      out.append(buf, r.ptr);
+      out.push_back(separator);
+    };
+    for (const ImuSample& s : log) {
+      append(s.t, ',');
+      append(s.v_B.x(), ',');
+      append(s.v_B.y(), ',');
+      append(s.v_B.z(), ',');
+      append(s.w_B.x(), ',');
+      append(s.w_B.y(), ',');
+      append(s.w_B.z(), '\n');
+      if (out.size() > (1 << 20)) {
+        std::fwrite(out.data(), 1, out.size(), file);
+        out.clear();
+      }
     }
-  }
-  if (std::fwrite(out.data(), 1, out.size(), file) != out.size() || std::fflush(file) != 0) {
-    throw std::runtime_error(path + ": write error");
-  }
+    std::fwrite(out.data(), 1, out.size(), file);
+  });
 }
 
 void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::string& source) {

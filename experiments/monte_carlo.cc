@@ -13,15 +13,9 @@
 #include <stdexcept>
 
 #include "estimator/rotation.h"
+#include "experiments/build_info.h"
 #include "sim/drive_simulator.h"
 #include "sim/random_stream.h"
-
-#ifndef VFE_VERSION
-#define VFE_VERSION "unknown"
-#endif
-#ifndef VFE_SOURCE_DIR
-#define VFE_SOURCE_DIR "."
-#endif
 
 namespace vfe::experiments {
 namespace {
@@ -36,17 +30,6 @@ double ProcessCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-std::string GitRevision() {
-  std::string out;
-  if (FILE* pipe = popen("git -C '" VFE_SOURCE_DIR "' rev-parse HEAD 2>/dev/null", "r")) {
-    char buffer[128];
-    while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
-    pclose(pipe);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out.size() == 40 ? out : "unknown";
 }
 
 std::string UtcNow() {
@@ -194,7 +177,7 @@ std::optional<sim::Mounting> DrawNominal(const PointConfig& c, const sim::Mounti
 
 ResultsHeader MakeResultsHeader(const Experiment& e, int shard_index, int shard_count) {
   ResultsHeader h;
-  h.vfe_version = VFE_VERSION;
+  h.vfe_version = VfeVersion();
   h.git_revision = GitRevision();
   h.created_utc = UtcNow();
   h.experiment_name = e.name;

@@ -5,5 +5,5 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 mkdir -p out
-./build/bin/vfe sweep experiments/configs/default.toml -o out/default.h5 "$@"
+./build/bin/vfe sweep experiments/configs/default.toml -o out/default.h5 --force "$@"
 ./build/bin/vfe report out/default.h5 -o out/default_report

@@ -5,12 +5,17 @@
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
+#include <string>
 
 namespace vfe::cli {
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Before any work: a UsageError (exit status 2) with the OS reason unless a file can be written at
+// path (vfe::CheckOutputWritable, experiments/output_file.h); `option` names the flag.
+void CheckOutput(const std::string& path, const std::string& option);
 
 void AddEstimateCommand(CLI::App& app);
 void AddImportCommand(CLI::App& app);

@@ -15,6 +15,7 @@
 #include "experiments/estimate_output.h"
 #include "experiments/estimate_run.h"
 #include "experiments/log_import_text.h"
+#include "experiments/output_file.h"
 
 namespace vfe::cli {
 namespace {
@@ -100,6 +101,7 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
 }
 
 void Run(const EstimateArgs& args) {
+  if (!args.json_path.empty()) CheckOutput(args.json_path, "--json");
   const EstimatorOptions options = MakeOptions(args);
   ImuLogReadOptions read_options;
   read_options.skip_bad_rows = args.skip_bad_rows;

@@ -44,6 +44,7 @@ void WriteAndReport(const ImuLog& log, const ImportReport& report, const ImportA
 
 // Runs an importer, turning its errors (malformed source files) into UsageError (exit status 2).
 void Run(const std::function<ImuLog(ImportReport*)>& import, const ImportArgs& args) {
+  CheckOutput(args.output, "-o");
   ImportReport report;
   ImuLog log;
   try {

@@ -118,6 +118,12 @@ void AddReportCommand(CLI::App& app) {
                   "draw error histograms for the first N sweep points (default 24)")
       ->check(CLI::Range(0, 1000000));
   cmd->callback([args]() {
+    std::error_code ec;
+    if (fs::exists(args->output_dir, ec) && !fs::is_directory(args->output_dir, ec)) {
+      throw UsageError("-o " + args->output_dir +
+                       ": exists and is not a directory (the report is a directory: index.html, "
+                       "summary.csv, summary.json and the figures); choose a directory");
+    }
     const fs::path analysis_dir = FindAnalysisDir();
     const char* python_env = std::getenv("VFE_PYTHON");
     const std::string python =

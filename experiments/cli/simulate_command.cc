@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -25,6 +24,7 @@
 #include "estimator/rotation.h"
 #include "experiments/cli/commands.h"
 #include "experiments/imu_log_io.h"
+#include "experiments/output_file.h"
 #include "sim/drive.h"
 #include "sim/drive_config.h"
 #include "sim/drive_simulator.h"
@@ -37,7 +37,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 struct SimulateOptions {
   sim::DriveConfig drive;
-  std::string direction = "left";
+  std::string direction = "1";  // the TOML key drive.manoeuvre.direction: +1 left, -1 right
   std::string mounting_rpy_deg = "0,0,0";
   std::string lever_arm_m = "0,0,0";
   sim::ImuErrorModel errors;
@@ -224,42 +224,36 @@ nlohmann::ordered_json GivenOptions(const CLI::App& command) {
   return given;
 }
 
-void WriteTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.flush();
-  if (!out) throw std::runtime_error(path + ": cannot write");
-}
-
 // One row per output time stamp t of PREFIX.csv: the true motion at t, and the noise-free IMU
 // values at t (the measured gyro at stamp t is the true rate at t - time_offset_s).
 void WriteTruthCsv(const std::string& path, const sim::Drive& drive, const sim::Mounting& mounting,
                    const ImuLog& log) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
-  if (!file) throw std::runtime_error(path + ": cannot open for writing");
-  std::fputs("t,vVx,vVy,vVz,wVx,wVy,wVz,vBx,vBy,vBz,wBx,wBy,wBz\n", file.get());
-  for (const ImuSample& sample : log) {
-    const sim::VehicleState state = sim::InterpolateDriveState(drive, sample.t);
-    const ImuSample ideal = sim::IdealImuSample(state, mounting);
-    std::fprintf(file.get(),
-                 "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                 sample.t, state.v_V.x(), state.v_V.y(), state.v_V.z(), state.w_V.x(),
-                 state.w_V.y(), state.w_V.z(), ideal.v_B.x(), ideal.v_B.y(), ideal.v_B.z(),
-                 ideal.w_B.x(), ideal.w_B.y(), ideal.w_B.z());
-  }
-  if (std::fflush(file.get()) != 0) throw std::runtime_error(path + ": write error");
+  WriteFileAtomically(path, [&](std::FILE* file) {
+    std::fputs("t,vVx,vVy,vVz,wVx,wVy,wVz,vBx,vBy,vBz,wBx,wBy,wBz\n", file);
+    for (const ImuSample& sample : log) {
+      const sim::VehicleState state = sim::InterpolateDriveState(drive, sample.t);
+      const ImuSample ideal = sim::IdealImuSample(state, mounting);
+      std::fprintf(
+          file, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+          sample.t, state.v_V.x(), state.v_V.y(), state.v_V.z(), state.w_V.x(), state.w_V.y(),
+          state.w_V.z(), ideal.v_B.x(), ideal.v_B.y(), ideal.v_B.z(), ideal.w_B.x(), ideal.w_B.y(),
+          ideal.w_B.z());
+    }
+  });
 }
 
 void RunSimulate(const SimulateOptions& options, const CLI::App& command) {
   namespace fs = std::filesystem;
   // Check every user value before the (possibly long) simulation.
   sim::DriveConfig drive_config = options.drive;
-  if (options.direction == "left") {
+  if (options.direction == "1" || options.direction == "+1" || options.direction == "left") {
     drive_config.manoeuvre.direction = 1;
-  } else if (options.direction == "right") {
+  } else if (options.direction == "-1" || options.direction == "right") {
     drive_config.manoeuvre.direction = -1;
   } else {
-    throw UsageError("--direction '" + options.direction + "': expected left or right");
+    throw UsageError("--direction '" + options.direction +
+                     "': expected +1 (left, counter-clockwise) or -1 (right), the values of the "
+                     "experiment key drive.manoeuvre.direction (left and right are accepted too)");
   }
   if (drive_config.backend != "mujoco" && drive_config.backend != "kinematic") {
     throw UsageError("--backend '" + drive_config.backend + "': expected mujoco or kinematic");
@@ -301,6 +295,8 @@ void RunSimulate(const SimulateOptions& options, const CLI::App& command) {
   if (prefix.empty() || fs::path(prefix).filename().empty()) {
     throw UsageError("-o '" + prefix + "': expected a file prefix such as runs/drive1");
   }
+  for (const char* suffix : {".csv", "_truth.csv", "_truth.json"})
+    CheckOutput(prefix + suffix, "-o");
 
   // The drive.
   if (drive_config.backend == "kinematic") {
@@ -377,7 +373,7 @@ void RunSimulate(const SimulateOptions& options, const CLI::App& command) {
 
   WriteImuLogCsv(prefix + ".csv", log);
   WriteTruthCsv(prefix + "_truth.csv", drive, mounting, log);
-  WriteTextFile(prefix + "_truth.json", truth.dump(2) + "\n");
+  WriteTextFileAtomically(prefix + "_truth.json", truth.dump(2) + "\n");
   std::fprintf(stderr,
                "vfe simulate: wrote %s.csv (%zu samples at %g Hz), %s_truth.json, %s_truth.csv\n",
                prefix.c_str(), log.size(), errors.rate_hz, prefix.c_str(), prefix.c_str());
@@ -417,7 +413,9 @@ void AddSimulateCommand(CLI::App& app) {
   command->add_option("--amplitude-m", m.amplitude_m, "Slalom amplitude / lane-change offset, m");
   command->add_option("--wavelength-m", m.wavelength_m,
                       "Slalom wavelength / lane-change length, m");
-  command->add_option("--direction", options->direction, "Turn direction: left or right");
+  command->add_option("--direction", options->direction,
+                      "Turn direction as the TOML key drive.manoeuvre.direction: +1 left "
+                      "(counter-clockwise), -1 right (left/right accepted)");
   command->add_option("--accel-mps2", m.accel_mps2, "Straight: acceleration and braking, m/s^2");
   command->add_option("--line-length-m", m.line_length_m, "Multi-line: length of each pass, m");
   command->add_option("--yaw-rate-amplitude-radps", k.yaw_rate_amplitude_radps,

@@ -108,8 +108,21 @@ struct SweepArgs {
   std::vector<std::string> sets;
   long long trials = 0, seed = -1;
   int threads = 0;
-  bool resume = false, list_keys = false;
+  bool resume = false, list_keys = false, force = false;
 };
+
+// --trials and --threads: an integer >= 1, said so (CLI::PositiveNumber prints the range up to
+// DBL_MAX).
+const CLI::Validator kAtLeastOne(
+    [](std::string& text) {
+      long long value = 0;
+      char rest = 0;
+      if (std::sscanf(text.c_str(), "%lld%c", &value, &rest) != 1 || value < 1) {
+        return "'" + text + "': expected an integer >= 1";
+      }
+      return std::string();
+    },
+    "INT>=1");
 
 void RunSweep(const SweepArgs& a) {
   if (a.list_keys) {
@@ -119,6 +132,11 @@ void RunSweep(const SweepArgs& a) {
   if (a.experiment.empty())
     throw UsageError(
         "sweep: the experiment file is required (e.g. experiments/configs/default.toml)");
+  struct stat experiment_stat {};
+  if (stat(a.experiment.c_str(), &experiment_stat) == 0 && S_ISDIR(experiment_stat.st_mode)) {
+    throw UsageError("sweep: " + a.experiment + " is a directory; give one experiment file, e.g. " +
+                     a.experiment + "/default.toml");
+  }
   std::vector<std::string> overrides = a.sets;
   if (a.trials > 0) overrides.push_back("trials=" + std::to_string(a.trials));
   if (a.seed >= 0) overrides.push_back("seed=" + std::to_string(a.seed));
@@ -140,6 +158,13 @@ void RunSweep(const SweepArgs& a) {
                                  : "") +
         ".h5";
   }
+  struct stat output_stat {};
+  if (!a.resume && !a.force && stat(options.output_path.c_str(), &output_stat) == 0) {
+    throw UsageError("sweep: " + options.output_path +
+                     " exists; pass --resume to finish the run it holds, --force to overwrite it, "
+                     "or choose another -o");
+  }
+  if (!a.resume) CheckOutput(options.output_path, "-o");
   options.threads = a.threads;
   options.resume = a.resume;
   options.cancel = &g_cancel;
@@ -202,9 +227,9 @@ void AddSweepCommand(CLI::App& app) {
                     "experiment file, e.g. experiments/configs/default.toml");
   sweep->add_option("-o,--output", args->output, "results file (default out/<experiment name>.h5)");
   sweep->add_option("--trials", args->trials, "trials per sweep point (overrides `trials`)")
-      ->check(CLI::PositiveNumber);
+      ->check(kAtLeastOne);
   sweep->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(kAtLeastOne);
   sweep->add_option("--seed", args->seed, "master seed (overrides `seed`)")
       ->check(CLI::NonNegativeNumber);
   sweep
@@ -214,6 +239,7 @@ void AddSweepCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sweep->add_flag("--resume", args->resume,
                   "finish an interrupted run in the existing output file");
+  sweep->add_flag("--force", args->force, "overwrite an existing output file");
   sweep->add_option("--shard", args->shard,
                     "run only shard K of N (K/N) of the drive groups; merge with vfe merge");
   sweep->add_flag("--list-keys", args->list_keys,
