@@ -59,8 +59,9 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
   auto abandon = [&](int error) {
     std::fclose(file);
     unlink(temp.data());
-    Fail(path + ": cannot write (nothing was written to it)", error);
+    Fail(path + ": cannot write (the file was not created or changed)", error);
   };
+  errno = 0;  // a failed write inside write(file) leaves its reason here (ENOSPC)
   try {
     write(file);
   } catch (...) {
@@ -68,13 +69,13 @@ void WriteFileAtomically(const std::string& path, const std::function<void(std::
     unlink(temp.data());
     throw;
   }
-  errno = 0;
-  if (std::ferror(file) || std::fflush(file) != 0) abandon(errno != 0 ? errno : EIO);
+  if (std::ferror(file)) abandon(errno != 0 ? errno : EIO);
+  if (std::fflush(file) != 0) abandon(errno);
   if (fsync(fileno(file)) != 0) abandon(errno);
   if (std::fclose(file) != 0) {
     const int error = errno;
     unlink(temp.data());
-    Fail(path + ": cannot write (nothing was written to it)", error);
+    Fail(path + ": cannot write (the file was not created or changed)", error);
   }
   if (std::rename(temp.data(), path.c_str()) != 0) {
     const int error = errno;

@@ -1,0 +1,190 @@
+// Guards, faults and messages of the `vfe` command line (issue 13), through the built executable:
+// unknown subcommands and formats named, --version, plain range messages, outputs that refuse to
+// overwrite, unwritable paths found before any work (exit 2 with the OS reason), and a full disk
+// (a 200 kB tmpfs): no crash, the OS reason in the message, no truncated or temporary file left.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "experiments/testing/run_vfe.h"
+#include "experiments/testing/source_tree.h"
+
+namespace {
+
+using vfe::testing::RunVfe;
+using vfe::testing::SmallTmpfs;
+using vfe::testing::VfeResult;
+namespace fs = std::filesystem;
+
+class VfeGuards : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_EQ(::access(vfe::testing::VfeBinary().c_str(), X_OK), 0)
+        << vfe::testing::VfeBinary() << " not built: build the vfe target first";
+    dir_ = ::testing::TempDir() + "cli_guards_test_" + std::to_string(::getpid()) + "_" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    tmpfs_.reset();
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  VfeResult Vfe(const std::string& args) { return RunVfe(args, dir_); }
+  std::string Q(const std::string& path) { return "'" + path + "'"; }
+  std::string Data(const std::string& name) { return vfe::testing::SourceDir() + "/data/" + name; }
+  std::string Config(const std::string& name) {
+    return vfe::testing::SourceDir() + "/experiments/configs/" + name;
+  }
+  // A 200 kB tmpfs (skips the test where this process may not mount one).
+  bool MountSmallDisk() {
+    tmpfs_ = std::make_unique<SmallTmpfs>(dir_, "200k");
+    return tmpfs_->ok();
+  }
+  std::vector<std::string> FilesIn(const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+    return names;
+  }
+
+  std::string dir_;
+  std::unique_ptr<SmallTmpfs> tmpfs_;
+};
+
+TEST_F(VfeGuards, UnknownSubcommandsAndFormatsAreNamed) {
+  VfeResult r = Vfe("foo");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'foo' is not a vfe subcommand (expected one of estimate, import"),
+            std::string::npos)
+      << r.err;
+  r = Vfe("import bogus x -o y.csv");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("'bogus' is not a vfe import format (expected one of kitti-oxts, "
+                       "comma2k19, novatel-enu"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("A subcommand is required"), std::string::npos) << r.err;
+}
+
+TEST_F(VfeGuards, VersionPrintsVersionAndGitRevision) {
+  const VfeResult r = Vfe("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(R"(^vfe \d+\.\d+\.\d+ \(git revision ([0-9a-f]{40}|unknown)\)\n$)")))
+      << r.out;
+}
+
+TEST_F(VfeGuards, TrialsZeroSaysWhatIsExpected) {
+  const VfeResult r = Vfe("sweep " + Q(Config("kinematic_control.toml")) + " --trials 0");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--trials: '0': expected an integer >= 1"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;  // no 300-digit range
+}
+
+TEST_F(VfeGuards, SweepRefusesADirectory) {
+  const VfeResult r = Vfe("sweep " + Q(vfe::testing::SourceDir() + "/experiments/configs") +
+                          " -o " + Q(dir_ + "/r.h5"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("is a directory; give one experiment file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/r.h5"));
+}
+
+TEST_F(VfeGuards, SweepRefusesToOverwriteUnlessForced) {
+  const std::string out = dir_ + "/r.h5";
+  std::ofstream(out) << "precious, not HDF5\n";
+  VfeResult r = Vfe("sweep " + Q(Config("kinematic_control.toml")) + " --trials 1 -o " + Q(out));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(out + " exists; pass --resume to finish the run it holds, --force to "
+                             "overwrite it"),
+            std::string::npos)
+      << r.err;
+  std::ifstream in(out);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "precious, not HDF5");
+  r = Vfe("sweep " + Q(Config("kinematic_control.toml")) + " --trials 1 --force -o " + Q(out));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Results: " + out), std::string::npos) << r.out;
+}
+
+TEST_F(VfeGuards, ReportOntoAnExistingFileIsAClearError) {
+  const std::string file = dir_ + "/taken";
+  std::ofstream(file) << "x";
+  const VfeResult r = Vfe("report " + Q(file) + " -o " + Q(file));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("-o " + file + ": exists and is not a directory"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("Traceback"), std::string::npos) << r.err;
+}
+
+TEST_F(VfeGuards, UnwritableOutputIsFoundBeforeTheWork) {
+  const std::string log = Q(Data("kitti_raw_oxts/2011_09_30_drive_0018.csv"));
+  // a missing directory: the OS reason, exit 2, and nothing printed (the estimate did not run)
+  VfeResult r = Vfe("estimate " + log + " --json " + Q(dir_ + "/missing/x.json"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--json " + dir_ +
+                       "/missing/x.json: cannot write: No such file or "
+                       "directory"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = Vfe("estimate " + log + " --json " + Q(dir_));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("cannot write: is a directory"), std::string::npos) << r.err;
+  // a read-only file system (root ignores permission bits, not a read-only mount)
+  if (!MountSmallDisk()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  ASSERT_EQ(std::system(("mount -o remount,ro '" + tmpfs_->dir() + "'").c_str()), 0);
+  r = Vfe("import kitti-oxts " + Q(Data("kitti_raw_oxts/2011_09_30_drive_0018")) + " -o " +
+          Q(tmpfs_->dir() + "/out.csv"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("-o " + tmpfs_->dir() + "/out.csv: cannot write: Read-only file system"),
+            std::string::npos)
+      << r.err;
+  r = Vfe("sweep " + Q(Config("kinematic_control.toml")) + " -o " + Q(tmpfs_->dir() + "/r.h5"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("Read-only file system"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("vfe sweep: kinematic_control"), std::string::npos)
+      << "the sweep started: " << r.err;
+}
+
+TEST_F(VfeGuards, SimulateDirectionTakesTheTomlValues) {
+  const std::string base = "simulate --backend kinematic --duration-s 5 -o " + Q(dir_ + "/d");
+  EXPECT_EQ(Vfe(base + " --direction -1").status, 0);
+  EXPECT_EQ(Vfe(base + " --direction +1").status, 0);
+  const VfeResult r = Vfe(base + " --direction sideways");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("expected +1 (left, counter-clockwise) or -1 (right), the values of the "
+                       "experiment key drive.manoeuvre.direction"),
+            std::string::npos)
+      << r.err;
+}
+
+// A full disk while writing the single-file outputs: exit 1 (not a crash), the OS reason, and no
+// truncated or temporary file left behind; the message says how to continue.
+TEST_F(VfeGuards, FullDiskLeavesNoTruncatedSingleFileOutput) {
+  if (!MountSmallDisk()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  // 60 s at 100 Hz: a CSV of about 0.6 MB, three times the disk
+  VfeResult r =
+      Vfe("simulate --backend kinematic --duration-s 60 -o " + Q(tmpfs_->dir() + "/drive"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("run the same command again"), std::string::npos) << r.err;
+  EXPECT_TRUE(FilesIn(tmpfs_->dir()).empty())
+      << "left behind: " << ::testing::PrintToString(FilesIn(tmpfs_->dir()));
+
+  // the importer's 300 kB CSV
+  r = Vfe("import kitti-oxts " + Q(Data("kitti_raw_oxts/2011_09_30_drive_0018")) + " -o " +
+          Q(tmpfs_->dir() + "/kitti.csv"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find(tmpfs_->dir() + "/kitti.csv: cannot write"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_TRUE(FilesIn(tmpfs_->dir()).empty())
+      << "left behind: " << ::testing::PrintToString(FilesIn(tmpfs_->dir()));
+}
+
+}  // namespace
