@@ -187,4 +187,58 @@ TEST_F(VfeGuards, FullDiskLeavesNoTruncatedSingleFileOutput) {
       << "left behind: " << ::testing::PrintToString(FilesIn(tmpfs_->dir()));
 }
 
+// The HDF5 importer output on a full disk: the same, written through a temporary file.
+TEST_F(VfeGuards, FullDiskLeavesNoTruncatedHdf5Log) {
+  if (!MountSmallDisk()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const VfeResult r = Vfe("import kitti-oxts " + Q(Data("kitti_raw_oxts/2011_10_03_drive_0027")) +
+                          " -o " + Q(tmpfs_->dir() + "/kitti.h5"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("No space left on device (" + tmpfs_->dir() + "/kitti.h5 was not written)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("HDF5-DIAG"), std::string::npos) << r.err;
+  EXPECT_TRUE(FilesIn(tmpfs_->dir()).empty())
+      << "left behind: " << ::testing::PrintToString(FilesIn(tmpfs_->dir()));
+}
+
+// `vfe sweep` onto a full disk: never a crash (issue 13 saw rc 139 inside HDF5's shutdown), the OS
+// reason and the --resume command in the message, no .tmp file; the results file stays valid, and
+// the printed command finishes the run once there is space.
+TEST_F(VfeGuards, SweepOnAFullDiskStopsResumably) {
+  if (!MountSmallDisk()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const std::string out = tmpfs_->dir() + "/r.h5";
+  const std::string sweep = "sweep " + Q(Config("kinematic_control.toml")) + " --trials 400";
+  // 200 kB: not even the representative drive fits; three runs, as the crash came 1 in 3 times
+  for (int run = 0; run < 3; ++run) {
+    const VfeResult r = Vfe(sweep + " --force -o " + Q(out));
+    ASSERT_EQ(r.status, 1) << "run " << run << ": " << r.err;
+    EXPECT_NE(r.err.find(out + ": No space left on device"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("free space, then finish with: vfe sweep "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(" --resume"), std::string::npos) << r.err;
+    EXPECT_EQ(FilesIn(tmpfs_->dir()), std::vector<std::string>{"r.h5"});
+  }
+  // 1 MB: the disk fills in the middle of the run
+  ASSERT_EQ(std::system(("mount -o remount,size=1m '" + tmpfs_->dir() + "'").c_str()), 0);
+  VfeResult r = Vfe(sweep + " --force -o " + Q(out));
+  ASSERT_EQ(r.status, 1) << r.err;
+  const std::smatch m = [&] {
+    std::smatch match;
+    std::regex_search(r.err, match, std::regex(R"(vfe sweep: (\d+) of 400 trials are in )"));
+    return match;
+  }();
+  ASSERT_FALSE(m.empty()) << r.err;
+  const int written = std::stoi(m[1]);
+  EXPECT_GT(written, 0) << r.err;
+  EXPECT_LT(written, 400) << r.err;
+  EXPECT_EQ(FilesIn(tmpfs_->dir()), std::vector<std::string>{"r.h5"});
+  // with space, --resume keeps the written trials and runs the rest
+  ASSERT_EQ(std::system(("mount -o remount,size=50m '" + tmpfs_->dir() + "'").c_str()), 0);
+  r = Vfe(sweep + " --resume -o " + Q(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("Results: " + out + " (400 trials)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("vfe sweep: " + std::to_string(400 - written) + " trials run"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <utility>
 
+#include "experiments/hdf5_system_error.h"
 #include "experiments/output_file.h"
 
 namespace vfe {
@@ -185,7 +186,8 @@ void WriteStringAttribute(hid_t object, const char* name, const std::string& val
   H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
   H5Id attr(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attr.ok() || H5Awrite(attr.get(), type.get(), value.c_str()) < 0) {
-    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name);
+    throw std::runtime_error(std::string("HDF5: cannot write attribute ") + name +
+                             experiments::Hdf5SystemErrorSuffix());
   }
 }
 
@@ -236,7 +238,8 @@ void WriteDataset(hid_t group, const char* name, const double* data, hsize_t row
       H5Dclose);
   if (!dataset.ok() || (rows > 0 && H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
                                              H5P_DEFAULT, data) < 0)) {
-    throw std::runtime_error(std::string("HDF5: cannot write dataset /imu/") + name);
+    throw std::runtime_error(std::string("HDF5: cannot write dataset /imu/") + name +
+                             experiments::Hdf5SystemErrorSuffix());
   }
   WriteStringAttribute(dataset.get(), "units", units);
 }
@@ -530,7 +533,10 @@ void WriteImuLogCsv(const std::string& path, const ImuLog& log, int significant_
   });
 }
 
-void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::string& source) {
+namespace {
+
+void WriteImuLogHdf5File(const std::string& path, const ImuLog& log, const std::string& source) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // failures are thrown, with the OS reason
   H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw std::runtime_error(path + ": cannot create HDF5 file");
   WriteStringAttribute(file.get(), "format", "vfe-imu-log");
@@ -559,6 +565,27 @@ void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::stri
   WriteDataset(group.get(), "t", t.data(), n, 0, "s");
   WriteDataset(group.get(), "v_B", v.data(), n, 3, "m/s");
   WriteDataset(group.get(), "w_B", w.data(), n, 3, "rad/s");
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) {
+    throw std::runtime_error(path + ": cannot write" + experiments::Hdf5SystemErrorSuffix());
+  }
+}
+
+}  // namespace
+
+// Atomically, as the CSV: into a temporary file beside path, renamed onto it once complete.
+void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::string& source) {
+  const std::string temp = path + ".tmp";
+  try {
+    WriteImuLogHdf5File(temp, log, source);
+  } catch (const std::exception& e) {
+    std::remove(temp.c_str());
+    throw OutputFileError(std::string(e.what()) + " (" + path + " was not written)");
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temp.c_str());
+    throw OutputFileError(path + ": cannot replace it: " + std::strerror(error));
+  }
 }
 
 }  // namespace vfe

@@ -14,6 +14,7 @@
 
 #include "estimator/rotation.h"
 #include "experiments/build_info.h"
+#include "experiments/disk_space.h"
 #include "sim/drive_simulator.h"
 #include "sim/random_stream.h"
 
@@ -92,7 +93,9 @@ class RowSink {
   }
   void Example(const DriveExample& example) {
     std::lock_guard<std::mutex> lock(mutex_);
-    writer_->WriteDriveExample(example);
+    // t, speed, w_V (3), NHC violation (2): 7 doubles per sample
+    if (RoomFor(static_cast<std::int64_t>(example.t.size()) * 7 * 8))
+      writer_->WriteDriveExample(example);
   }
   void Flush() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -104,9 +107,27 @@ class RowSink {
     return reserved_.fetch_add(1) < options_.max_new_trials;
   }
   std::int64_t added() const { return added_; }
+  // The disk filled up: nothing more is written, the run stops as if interrupted.
+  bool disk_full() const { return disk_full_; }
+  std::int64_t free_bytes_at_stop() const { return free_bytes_at_stop_; }
+  // Whether `bytes` more (plus the close reserve) fit beside the file; false stops the run.
+  bool RoomFor(std::int64_t bytes) {
+    if (disk_full_) return false;
+    const std::int64_t free = FreeBytesBeside(options_.output_path);
+    if (free < 0 || free >= bytes + kCloseReserveBytes) return true;
+    free_bytes_at_stop_ = free;
+    disk_full_ = true;
+    return false;
+  }
 
  private:
   void WriteLocked() {
+    // Room for the batch and for one freshly compressed chunk of every column (HDF5 rewrites a
+    // growing chunk elsewhere in the file); sizeof(TrialRow) bounds a row's bytes in the file.
+    // Rows that do not fit are dropped: their trials run again on --resume.
+    if (!pending_.empty() &&
+        !RoomFor(static_cast<std::int64_t>(pending_.size() + kChunkRowsBound) * sizeof(TrialRow)))
+      pending_.clear();
     if (!pending_.empty()) writer_->Append(pending_);
     written_ += static_cast<std::int64_t>(pending_.size());
     pending_.clear();
@@ -129,6 +150,9 @@ class RowSink {
   std::vector<TrialRow> pending_;
   std::int64_t added_ = 0, written_ = 0;
   std::atomic<std::int64_t> reserved_{0};
+  std::atomic<bool> disk_full_{false};
+  std::int64_t free_bytes_at_stop_ = -1;
+  static constexpr std::size_t kChunkRowsBound = 256;  // rows per HDF5 chunk (results_file.cc)
 };
 
 }  // namespace
@@ -241,7 +265,12 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
       for (const TrialRow& r : existing.rows) done.insert({r.point_index, r.trial_index});
       return ResultsWriter::OpenForAppend(options.output_path);
     }
-    return ResultsWriter::Create(options.output_path, fresh);
+    try {
+      return ResultsWriter::Create(options.output_path, fresh);
+    } catch (const std::runtime_error&) {
+      std::remove(options.output_path.c_str());  // a new file that failed to take its header
+      throw;
+    }
   }();
 
   // The drive groups of this shard and their trials still to run.
@@ -288,7 +317,8 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
     for (std::int64_t gi = 0; gi < n_groups; ++gi) {
       const Group& group = groups[gi];
       auto cancelled = [&] {
-        return stop.load() || (options.cancel != nullptr && options.cancel->load());
+        return stop.load() || sink.disk_full() ||
+               (options.cancel != nullptr && options.cancel->load());
       };
       if (cancelled()) continue;
       const std::uint64_t p = static_cast<std::uint64_t>(group.point);
@@ -355,6 +385,20 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
   summary.solve_s = solve_s;
   summary.shard_complete = done_in_shard + summary.trials_run == shard_total;
   summary.interrupted = !summary.shard_complete;
+  // The sorted rewrite below needs a second copy of the file: on a full disk the file stays as
+  // appended (closed, valid, resumable; its /points lag behind /trials).
+  summary.disk_full = sink.disk_full() || !sink.RoomFor(FileBytesOnDisk(options.output_path));
+  summary.free_bytes = sink.free_bytes_at_stop();
+  if (summary.disk_full) {
+    summary.shard_complete = false;
+    summary.interrupted = true;
+    summary.trials_in_file =
+        static_cast<std::int64_t>(ReadResults(options.output_path).rows.size());
+    summary.trials_run = summary.trials_in_file - done_in_shard;
+    summary.wall_s = Seconds(start, Clock::now());
+    summary.cpu_s = ProcessCpuSeconds() - cpu_start;
+    return summary;
+  }
 
   // Rewrite the file sorted by (point, trial) with the statistics of what it holds (also after an
   // interruption).

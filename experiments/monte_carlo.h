@@ -59,6 +59,10 @@ struct RunSummary {
   bool complete = false;            // every trial of the experiment is in the file
   bool shard_complete = false;      // every trial of this shard is in the file
   bool interrupted = false;
+  // The disk holding the file filled up: the run stopped before a write could fail, the file is
+  // closed, valid and resumable (--resume), its rows in the order written.
+  bool disk_full = false;
+  std::int64_t free_bytes = -1;  // free bytes when it stopped
   int threads = 1;
   std::int64_t drives_simulated = 0;
   double wall_s = 0.0, cpu_s = 0.0;  // of this run (process CPU time)

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "experiments/hdf5_system_error.h"
+
 namespace vfe::experiments {
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "ResultsWriter stores hid_t as int64");
@@ -23,7 +25,10 @@ constexpr const char* kParameterUnits = "rad,rad,rad,m,m,m";
 constexpr const char* kStatusNames =
     "converged,max_iterations,not_enough_motion,diverged,bad_input";
 
-[[noreturn]] void Fail(const std::string& what) { throw std::runtime_error("HDF5: " + what); }
+// The OS reason of a failed HDF5 call (e.g. "No space left on device") follows the operation.
+[[noreturn]] void Fail(const std::string& what) {
+  throw std::runtime_error("HDF5: " + what + Hdf5SystemErrorSuffix());
+}
 
 hid_t Check(hid_t id, const std::string& what) {
   if (id < 0) Fail(what);
@@ -673,7 +678,7 @@ void WriteResultsFile(const std::string& path, const ResultsHeader& header,
                                           : a.trial_index < b.trial_index;
   });
   const std::string tmp = path + ".tmp";
-  {
+  try {
     ResultsWriter w = ResultsWriter::Create(tmp, header);
     for (std::size_t start = 0; start < rows.size(); start += 4096) {
       const std::size_t end = std::min(rows.size(), start + 4096);
@@ -683,6 +688,9 @@ void WriteResultsFile(const std::string& path, const ResultsHeader& header,
     w.WritePoints(ComputePointStatistics(rows, header.n_points));
     w.SetComplete(complete);
     w.Close();
+  } catch (const std::exception&) {
+    std::remove(tmp.c_str());  // the file at path is untouched
+    throw;
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -124,6 +126,16 @@ const CLI::Validator kAtLeastOne(
     },
     "INT>=1");
 
+// The command that runs the same experiment into the same file again (add --resume to finish it).
+std::string SameCommand(const SweepArgs& a, const std::string& output_path) {
+  std::string again = "vfe sweep " + a.experiment + " -o " + output_path;
+  if (a.trials > 0) again += " --trials " + std::to_string(a.trials);
+  if (a.seed >= 0) again += " --seed " + std::to_string(a.seed);
+  for (const std::string& set : a.sets) again += " --set '" + set + "'";
+  if (!a.shard.empty()) again += " --shard " + a.shard;
+  return again;
+}
+
 void RunSweep(const SweepArgs& a) {
   if (a.list_keys) {
     std::fputs(experiments::DescribeExperimentKeys().c_str(), stdout);
@@ -187,6 +199,20 @@ void RunSweep(const SweepArgs& a) {
     throw UsageError(e.what());
   } catch (const experiments::ResumeError& e) {
     throw UsageError(e.what());
+  } catch (const std::runtime_error& e) {
+    // A write that failed (the disk filled up faster than the free-space check saw, an I/O
+    // error): say what the file holds now and how to go on.
+    printer.Finish();
+    struct stat st {};
+    const bool exists = stat(options.output_path.c_str(), &st) == 0;
+    throw std::runtime_error(
+        std::string(e.what()) + "\nvfe sweep: " +
+        (exists ? options.output_path +
+                      " holds the trials of the last successful write if it still opens (vfe "
+                      "report shows them); free space, then finish with: " +
+                      SameCommand(a, options.output_path) +
+                      " --resume (if it does not open, add --force instead of --resume)"
+                : "nothing was written; free space, then run the same command again"));
   }
   printer.Finish();
   const double rate = s.wall_s > 0 ? s.trials_run / s.wall_s : 0.0;
@@ -200,12 +226,21 @@ void RunSweep(const SweepArgs& a) {
                100 * s.imu_s / std::max(1e-9, s.drive_s + s.imu_s + s.solve_s),
                100 * s.solve_s / std::max(1e-9, s.drive_s + s.imu_s + s.solve_s),
                static_cast<long long>(s.drives_simulated));
+  const std::string again = SameCommand(a, options.output_path);
+  if (s.disk_full) {
+    std::fprintf(stderr,
+                 "vfe: failed: %s: %s: the disk is full (%.0f kB free, less than the next write "
+                 "needs); the sweep stopped before a write could fail\n"
+                 "vfe sweep: %lld of %lld trials are in %s (closed, valid: vfe report reads it); "
+                 "free space, then finish with: %s --resume\n",
+                 options.output_path.c_str(), std::strerror(ENOSPC),
+                 s.free_bytes >= 0 ? s.free_bytes / 1024.0 : 0.0,
+                 static_cast<long long>(s.trials_in_file), static_cast<long long>(s.trials_total),
+                 options.output_path.c_str(), again.c_str());
+    std::fflush(stderr);
+    std::exit(1);
+  }
   if (s.interrupted) {
-    std::string again = "vfe sweep " + a.experiment + " -o " + options.output_path;
-    if (a.trials > 0) again += " --trials " + std::to_string(a.trials);
-    if (a.seed >= 0) again += " --seed " + std::to_string(a.seed);
-    for (const std::string& set : a.sets) again += " --set '" + set + "'";
-    if (!a.shard.empty()) again += " --shard " + a.shard;
     std::printf("Partial results (%lld of %lld trials) in %s; finish with: %s --resume\n",
                 static_cast<long long>(s.trials_in_file), static_cast<long long>(s.trials_total),
                 options.output_path.c_str(), again.c_str());

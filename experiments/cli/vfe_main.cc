@@ -1,5 +1,6 @@
 // `vfe`: the command line of the vehicle-frame extrinsics test bench.
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 
@@ -64,7 +65,11 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vfe: failed: %s\n", e.what());
-    return 1;
+    // Leave without the exit handlers: after a failed write HDF5's own (H5_term_library) crashes
+    // closing the file whose flush failed (H5F__close_cb, HDF5 1.10.8; issue 13). What is on disk
+    // is what the last successful write left there.
+    std::fflush(nullptr);
+    std::_Exit(1);
   }
   return 0;
 }
