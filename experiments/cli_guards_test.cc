@@ -241,4 +241,61 @@ TEST_F(VfeGuards, SweepOnAFullDiskStopsResumably) {
       << r.err;
 }
 
+// --skip-bad-rows on a log with a clock reset: the rows after the reset run behind the last good
+// time stamp and are all dropped (35%). The read stops (exit 2) naming the line range unless
+// --max-skip-fraction lets it through; then the output names the range.
+TEST_F(VfeGuards, SkipBadRowsNamesTheDroppedRangeAndRefusesTooMany) {
+  std::ifstream in(Data("kitti_raw_oxts/2011_09_30_drive_0018.csv"));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 2763u);  // header + 2762 rows at 10 Hz
+  const std::string log = dir_ + "/reset.csv";
+  std::ofstream out(log);
+  // data row k is on line k + 2; from row 1795 (line 1797) on, the time stamps restart 966 rows
+  // back, so rows 1795..2760 (lines 1797-2762: 966 rows, 35.0%) stay behind the last good time
+  // stamp (row 1794's); the last row, stamped as row 1795, passes it
+  const std::size_t reset_row = 1795, back_rows = 1795 - 829;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (i < reset_row + 1) {
+      out << lines[i] << "\n";
+      continue;
+    }
+    const std::string& moved = lines[i - back_rows];  // its time stamp, this row's values
+    out << moved.substr(0, moved.find(',')) << lines[i].substr(lines[i].find(',')) << "\n";
+  }
+  out.close();
+  VfeResult r = Vfe("estimate " + Q(log) + " --skip-bad-rows");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--skip-bad-rows would drop 966 rows (35.0% of 2762 data rows, more than "
+                       "--max-skip-fraction 0.1): lines 1797-2762"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = Vfe("estimate " + Q(log) + " --skip-bad-rows --max-skip-fraction 1 --json " +
+          Q(dir_ + "/r.json"));
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("skipped lines 1797-2762 (35.0% of the data rows)"), std::string::npos)
+      << r.out;
+  std::ifstream json(dir_ + "/r.json");
+  std::stringstream text;
+  text << json.rdbuf();
+  EXPECT_NE(text.str().find("\"skipped_ranges\": [\n      [\n        1797,\n        2762"),
+            std::string::npos)
+      << text.str().substr(0, 600);
+}
+
+// A binary file given as a log: the message quotes its first bytes escaped, never raw.
+TEST_F(VfeGuards, MessagesQuotingABinaryFileEscapeItsBytes) {
+  const std::string png = dir_ + "/image.csv";
+  std::ofstream(png, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16);
+  const VfeResult r = Vfe("estimate " + Q(png));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("found '\\x89PNG'"), std::string::npos) << r.err;
+  for (const char c : r.err) {
+    const unsigned char byte = static_cast<unsigned char>(c);
+    EXPECT_TRUE(c == '\n' || (byte >= 0x20 && byte < 0x7f))
+        << "raw byte " << int(byte) << " in " << r.err;
+  }
+}
+
 }  // namespace

@@ -157,6 +157,10 @@ std::string FormatEstimateText(const EstimateRun& run) {
                 run.read.rows_total);
   if (run.read.rows_skipped > 0) out += Format(", %zu bad rows skipped", run.read.rows_skipped);
   out += ")\n";
+  if (run.read.rows_skipped > 0) {
+    out += Format("  skipped %s (%.1f%% of the data rows)\n", SkippedRangesText(run.read).c_str(),
+                  100.0 * run.read.rows_skipped / run.read.rows_total);
+  }
   for (const std::string& m : run.read.skip_messages) out += "  skipped: " + m + "\n";
   if (run.read.rows_skipped > run.read.skip_messages.size()) {
     out += Format("  ... and %zu more skipped rows\n",
@@ -233,7 +237,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
                 {"format", run.read.format},
                 {"rows_total", run.read.rows_total},
                 {"rows_skipped", run.read.rows_skipped},
-                {"skip_messages", run.read.skip_messages}};
+                {"skip_messages", run.read.skip_messages},
+                {"skipped_ranges", run.read.skipped_ranges}};
   j["parameters"] = {kParameterNames[0], kParameterNames[1], kParameterNames[2],
                      kParameterNames[3], kParameterNames[4], kParameterNames[5]};
   j["R_VB"] = MatrixJson(s.R_VB);

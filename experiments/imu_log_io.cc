@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "experiments/hdf5_system_error.h"
+#include "experiments/message_quote.h"
 #include "experiments/output_file.h"
 
 namespace vfe {
@@ -47,13 +48,7 @@ std::string FormatLocation(const std::string& file, long line, int column,
   return out;
 }
 
-std::string Quoted(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  out.append(s.substr(0, kMax));
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
+std::string Quoted(std::string_view s) { return QuoteForMessage(s); }  // binary bytes escaped
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -76,6 +71,12 @@ class RowErrorSink {
   void Add(const ImuLogError& error) {
     if (!options_.skip_bad_rows) throw error;
     ++report_->rows_skipped;
+    std::vector<std::pair<long, long>>& ranges = report_->skipped_ranges;
+    if (!ranges.empty() && error.line() == ranges.back().second + 1) {
+      ranges.back().second = error.line();
+    } else {
+      ranges.emplace_back(error.line(), error.line());
+    }
     if (report_->skip_messages.size() < options_.max_skip_messages) {
       report_->skip_messages.emplace_back(error.what());
     }
@@ -85,6 +86,28 @@ class RowErrorSink {
   const ImuLogReadOptions& options_;
   ImuLogReadReport* report_;
 };
+
+// Skipping more than options.max_skip_fraction of the rows stops the read (imu_log_io.h).
+void CheckSkippedFraction(const std::string& path, const ImuLogReadOptions& options,
+                          const ImuLogReadReport& report) {
+  if (report.rows_total == 0 ||
+      static_cast<double>(report.rows_skipped) <=
+          options.max_skip_fraction * static_cast<double>(report.rows_total)) {
+    return;
+  }
+  char fraction[64];
+  std::snprintf(fraction, sizeof fraction, "%.1f%% of %zu",
+                100.0 * report.rows_skipped / static_cast<double>(report.rows_total),
+                report.rows_total);
+  throw ImuLogError(
+      path, -1, 0, "",
+      "--skip-bad-rows would drop " + std::to_string(report.rows_skipped) + " rows (" + fraction +
+          " data rows, more than --max-skip-fraction " + ShortNumber(options.max_skip_fraction) +
+          "): " + SkippedRangesText(report) +
+          " (first: " + (report.skip_messages.empty() ? "?" : report.skip_messages.front()) +
+          "); repair the log, or pass --max-skip-fraction 1 to estimate from the "
+          "rest anyway");
+}
 
 // Splits off the next line from [p, end): returns it without '\n' or a trailing '\r'.
 std::string_view NextLine(const char*& p, const char* end) {
@@ -246,6 +269,16 @@ void WriteDataset(hid_t group, const char* name, const double* data, hsize_t row
 
 }  // namespace
 
+std::string SkippedRangesText(const ImuLogReadReport& report) {
+  std::string out = report.format == "hdf5" ? "samples " : "lines ";
+  for (std::size_t i = 0; i < report.skipped_ranges.size(); ++i) {
+    const auto& [first, last] = report.skipped_ranges[i];
+    if (i > 0) out += ", ";
+    out += std::to_string(first) + (last > first ? "-" + std::to_string(last) : "");
+  }
+  return out;
+}
+
 ImuLogError::ImuLogError(std::string file, long line, int column, std::string column_name,
                          const std::string& problem)
     : std::runtime_error(FormatLocation(file, line, column, column_name) + problem),
@@ -362,8 +395,8 @@ ImuLog ParseImuLogCsv(const char* data, std::size_t size, const std::string& pat
   if (!missing.empty()) {
     throw ImuLogError(path, header_line, 0, "",
                       "missing column(s) " + missing +
-                          " in the header (need t,vx,vy,vz,wx,wy,wz; found '" +
-                          std::string(header) + "')");
+                          " in the header (need t,vx,vy,vz,wx,wy,wz; found " +
+                          QuoteForMessage(header, 80) + ")");
   }
   const std::size_t n_columns = column_names.size();
 
@@ -426,6 +459,7 @@ ImuLog ParseImuLogCsv(const char* data, std::size_t size, const std::string& pat
         "every one of the " + std::to_string(report->rows_total) + " data rows is bad (first: " +
             (report->skip_messages.empty() ? "?" : report->skip_messages.front()) + ")");
   }
+  CheckSkippedFraction(path, options, *report);
   return log;
 }
 
@@ -500,6 +534,7 @@ ImuLog ReadImuLogHdf5(const std::string& path, const ImuLogReadOptions& options,
     throw ImuLogError(path, -1, 0, "",
                       "every one of the " + std::to_string(n_t) + " samples is bad");
   }
+  CheckSkippedFraction(path, options, *report);
   return log;
 }
 

@@ -25,6 +25,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "estimator/imu_sample.h"
@@ -58,6 +59,10 @@ struct ImuLogReadOptions {
   bool skip_bad_rows =
       false;  // drop rows with bad values instead of failing; they are counted in the report
   std::size_t max_skip_messages = 10;  // how many skipped-row messages the report keeps
+  // With skip_bad_rows: skipping more than this fraction of the data rows stops the read with an
+  // ImuLogError naming the skipped line ranges (a log that broken, e.g. by a clock reset, needs a
+  // look, not an estimate); 1 (the library's default) accepts any number, `vfe estimate` uses 0.1.
+  double max_skip_fraction = 1.0;
 };
 
 struct ImuLogReadReport {
@@ -67,7 +72,13 @@ struct ImuLogReadReport {
   std::size_t rows_skipped = 0;  // rows dropped under skip_bad_rows
   std::vector<std::string>
       skip_messages;  // the first max_skip_messages reasons, "FILE:LINE: column ...: ..."
+  // Every run of consecutive skipped rows: first and last CSV line (1-based) or HDF5 sample index
+  // (0-based), in file order.
+  std::vector<std::pair<long, long>> skipped_ranges;
 };
+
+// "lines 1200-2399, 3001" (CSV) or "samples 5-9" (HDF5): the skipped ranges of a report.
+std::string SkippedRangesText(const ImuLogReadReport& report);
 
 // Reads a CSV or HDF5 log, told apart by the HDF5 file signature. Throws ImuLogError on bad input.
 ImuLog ReadImuLog(const std::string& path, const ImuLogReadOptions& options = {},

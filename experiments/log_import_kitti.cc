@@ -6,6 +6,7 @@
 
 #include "experiments/log_import_frames.h"
 #include "experiments/log_import_text.h"
+#include "experiments/message_quote.h"
 
 namespace vfe {
 
@@ -32,12 +33,14 @@ std::int64_t ParseKittiTimestampNs(const std::string& stamp, const std::string& 
   if (stamp.size() > 19) {
     const std::size_t digits = stamp.size() - 20;
     if (stamp[19] != '.' || digits < 1 || digits > 9) {
-      throw std::runtime_error(where + ": malformed timestamp fraction in '" + stamp + "'");
+      throw std::runtime_error(where + ": malformed timestamp fraction in " +
+                               QuoteForMessage(stamp));
     }
     std::int64_t scale = 1000000000;
     for (std::size_t i = 20; i < stamp.size(); ++i) {
       if (stamp[i] < '0' || stamp[i] > '9') {
-        throw std::runtime_error(where + ": malformed timestamp fraction in '" + stamp + "'");
+        throw std::runtime_error(where + ": malformed timestamp fraction in " +
+                                 QuoteForMessage(stamp));
       }
       scale /= 10;
       fraction_ns += (stamp[i] - '0') * scale;
@@ -83,7 +86,7 @@ ImuLog ImportKittiOxts(const std::string& dir, const KittiImportOptions& options
     for (int c = 0; c < C::kCount; ++c) {
       if (!ParseFiniteDouble(fields[c], &x[c])) {
         throw std::runtime_error(where + ": column " + std::to_string(c) +
-                                 ": not a finite number '" + std::string(fields[c]) + "'");
+                                 ": not a finite number " + QuoteForMessage(fields[c]));
       }
     }
     const std::int64_t t_ns =

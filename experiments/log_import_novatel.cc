@@ -7,6 +7,7 @@
 
 #include "experiments/log_import_frames.h"
 #include "experiments/log_import_text.h"
+#include "experiments/message_quote.h"
 
 namespace vfe {
 namespace {
@@ -79,8 +80,8 @@ ImuLog ImportNovatelEnu(const std::string& path, ImportReport* report) {
       double x;
       if (!ParseFiniteDouble(fields[c], &x)) {
         throw std::runtime_error(where + ": column " + std::to_string(c + 1) + " (" +
-                                 std::string(header[c]) + "): not a finite number '" +
-                                 std::string(fields[c]) + "'");
+                                 std::string(header[c]) + "): not a finite number " +
+                                 QuoteForMessage(fields[c]));
       }
       return x;
     };

@@ -33,6 +33,7 @@ struct EstimateArgs {
   std::optional<double> min_speed_mps;
   bool robust = false;
   bool skip_bad_rows = false;
+  double max_skip_fraction = 0.1;  // --skip-bad-rows refuses a log with more bad rows
   std::string json_path;
   bool quiet = false;
 };
@@ -105,6 +106,7 @@ void Run(const EstimateArgs& args) {
   const EstimatorOptions options = MakeOptions(args);
   ImuLogReadOptions read_options;
   read_options.skip_bad_rows = args.skip_bad_rows;
+  read_options.max_skip_fraction = args.max_skip_fraction;
   EstimateRun run;
   try {
     run = EstimateFromFile(args.log_path, options, read_options);
@@ -160,6 +162,11 @@ void AddEstimateCommand(CLI::App& app) {
                 "skip rows with bad values (non-numeric, NaN/Inf, time not increasing) and count "
                 "them in the output, "
                 "instead of stopping at the first");
+  cmd->add_option("--max-skip-fraction", args->max_skip_fraction,
+                  "with --skip-bad-rows: stop (exit 2) when more than this fraction of the data "
+                  "rows is bad; 1 accepts any")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--json", args->json_path,
                   "also write the result as JSON to this file (keys: README.md)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on stdout");
