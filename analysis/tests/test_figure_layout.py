@@ -39,9 +39,13 @@ def _inside_figure(fig, artist):
 
 
 @pytest.mark.parametrize("n_values", [1, 4, 12, 30])
-def test_nees_y_label_is_not_clipped(tmp_path, kept_figures, n_values):
+@pytest.mark.parametrize("lever_arm_sigma_scale", [1.0, 0.2])
+def test_nees_y_label_is_not_clipped(tmp_path, kept_figures, n_values, lever_arm_sigma_scale):
+    # scale 0.2: lever-arm sigmas reported 5x too small put the mean NEES far above its bounds, on a log axis
+    # whose tick labels pushed the y label out of the figure
     spec = {"imu.velocity_white_sigma_mps": list(np.geomspace(0.01, 1.0, n_values))} if n_values > 1 else {}
-    write_results(tmp_path / "r.h5", spec=spec, trials_per_point=8)
+    s = lever_arm_sigma_scale
+    write_results(tmp_path / "r.h5", spec=spec, trials_per_point=8, reported_scale=(1, 1, 1, s, s, s))
     figures.nees(load(tmp_path / "r.h5"), tmp_path)
     (fig,) = kept_figures
     ax = fig.axes[0]
