@@ -3,13 +3,17 @@
 // overwrite, unwritable paths found before any work (exit 2 with the OS reason), and a full disk
 // (a 200 kB tmpfs): no crash, the OS reason in the message, no truncated or temporary file left.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "experiments/testing/run_vfe.h"
 #include "experiments/testing/source_tree.h"
@@ -296,6 +300,70 @@ TEST_F(VfeGuards, MessagesQuotingABinaryFileEscapeItsBytes) {
     EXPECT_TRUE(c == '\n' || (byte >= 0x20 && byte < 0x7f))
         << "raw byte " << int(byte) << " in " << r.err;
   }
+}
+
+// Peak resident memory (kB) of `vfe ARGS`, interrupted with SIGINT after `seconds` (the sweep then
+// finishes its trials in flight and closes the file).
+long PeakMemoryKbOfInterruptedRun(const std::vector<std::string>& args, double seconds) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = vfe::testing::VfeBinary();
+    argv.push_back(binary.data());
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  usleep(static_cast<useconds_t>(seconds * 1e6));
+  kill(pid, SIGINT);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  return usage.ru_maxrss;
+}
+
+// Memory is bounded by the batch, not by the trial count: 10^8 trials (the per-run limit; main took
+// 136 MB for 10^7 and 4.9 GB for 10^14 before the first trial) peak at about the memory of 1000.
+// Above the limit the run is refused before any work.
+TEST_F(VfeGuards, TrialCountDoesNotDecideMemoryAndAbsurdCountsAreRefused) {
+  const std::string out = dir_ + "/r.h5";
+  auto args = [&](const std::string& trials) {
+    return std::vector<std::string>{
+        "sweep", Config("kinematic_control.toml"), "--trials", trials, "--force", "-o", out};
+  };
+  const long small_kb = PeakMemoryKbOfInterruptedRun(args("1000"), 4.0);
+  const long huge_kb = PeakMemoryKbOfInterruptedRun(args("100000000"), 4.0);
+  // 20 MB: far below the 8 bytes per trial (800 MB) that storing the trial list would take
+  EXPECT_LT(huge_kb, small_kb + 20 * 1024)
+      << "1000 trials: " << small_kb << " kB, 10^8: " << huge_kb;
+  const VfeResult r = Vfe("sweep " + Q(Config("kinematic_control.toml")) +
+                          " --set trials=99999999999999 --force -o " + Q(out));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("trials = 99999999999999 x 1 sweep point(s) is more than 100000000 trials "
+                       "per run"),
+            std::string::npos)
+      << r.err;
+}
+
+// Every --help shows defaults one way, CLI11's own ("--option TYPE=VALUE"), never in the text.
+TEST_F(VfeGuards, EveryHelpShowsDefaultsTheCli11Way) {
+  for (const char* command : {"estimate", "import kitti-oxts", "import comma2k19",
+                              "import novatel-enu", "simulate", "sweep", "merge", "report"}) {
+    const VfeResult r = Vfe(std::string(command) + " --help");
+    EXPECT_EQ(r.status, 0) << command;
+    EXPECT_EQ(r.out.find("(default"), std::string::npos) << command << ":\n" << r.out;
+    EXPECT_EQ(r.out.find("default:"), std::string::npos) << command << ":\n" << r.out;
+  }
+  const VfeResult r = Vfe("estimate --help");
+  for (const char* shown : {"--velocity-noise-mps FLOAT=0.05", "--gyro-noise-radps FLOAT=0.00073",
+                            "--nhc-sigma-mps FLOAT=0.05", "--roll-prior-deg TEXT=1",
+                            "--min-speed-mps FLOAT=1", "--nominal-rpy-deg TEXT=none"}) {
+    EXPECT_NE(r.out.find(shown), std::string::npos) << shown << " in\n" << r.out;
+  }
+  EXPECT_NE(Vfe("simulate --help").out.find("--direction TEXT=1 "), std::string::npos);
 }
 
 }  // namespace

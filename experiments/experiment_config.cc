@@ -793,6 +793,14 @@ Experiment ParseExperiment(const std::string& text, const std::string& source,
     point.resolved = writer.Take();
     experiment.points.push_back(std::move(point));
   }
+  const std::int64_t point_count = static_cast<std::int64_t>(experiment.points.size());
+  if (experiment.trials > kMaxTrialsPerRun / std::max<std::int64_t>(1, point_count)) {
+    throw ConfigError(source + ": trials = " + std::to_string(experiment.trials) + " x " +
+                      std::to_string(point_count) + " sweep point(s) is more than " +
+                      std::to_string(kMaxTrialsPerRun) +
+                      " trials per run (kMaxTrialsPerRun: at about 10 trials/s per core that is "
+                      "months of CPU time and about 100 GB of results); run fewer trials");
+  }
   return experiment;
 }
 

@@ -87,6 +87,10 @@ struct SweepPoint {
   nlohmann::json resolved;  // the point's full config, keys and units as in the file (inf as "inf")
 };
 
+// The most trials one run (all sweep points) may hold: the sweep enumerates its trials without
+// storing them, but each costs CPU time and about 1 kB of results file.
+constexpr std::int64_t kMaxTrialsPerRun = 100000000;
+
 struct Experiment {
   std::string source;                  // file path (or a name for text parsed in memory)
   std::string name;                    // `name` key, default the file stem

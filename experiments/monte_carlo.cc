@@ -63,12 +63,54 @@ DriveExample MakeDriveExample(const sim::Drive& drive) {
 
 struct Group {
   std::int64_t point = 0, drive = 0;
-  std::vector<std::int64_t> trials;  // still to run
+  std::int64_t begin = 0, end = 0;  // its trials [begin, end) (some may be done already)
 };
 
-std::int64_t NumGroups(const PointConfig& c, std::int64_t trials) {
-  return (trials + c.trials_per_drive - 1) / c.trials_per_drive;
-}
+// The drive groups of one shard, enumerated by index without storing them, so that memory does not
+// grow with the trial count: shard K of N takes the global group indices K-1, K-1+N, ... of the
+// points' groups laid end to end.
+class ShardGroups {
+ public:
+  ShardGroups(const Experiment& e, int shard_index, int shard_count)
+      : e_(e), k_(shard_index - 1), n_(shard_count) {
+    first_.push_back(0);
+    for (const SweepPoint& p : e.points)
+      first_.push_back(first_.back() + NumGroups(p.config, e.trials));
+  }
+  std::int64_t size() const { return first_.back() > k_ ? (first_.back() - k_ + n_ - 1) / n_ : 0; }
+  Group operator[](std::int64_t j) const {
+    const std::int64_t global = k_ + j * n_;
+    const std::int64_t p =
+        std::upper_bound(first_.begin(), first_.end(), global) - first_.begin() - 1;
+    const std::int64_t g = global - first_[p], per = e_.points[p].config.trials_per_drive;
+    return {p, g, g * per, std::min<std::int64_t>(e_.trials, (g + 1) * per)};
+  }
+  // Whether trial t of point p falls in this shard.
+  bool Holds(std::int64_t p, std::int64_t t) const {
+    const std::int64_t global = first_[p] + t / e_.points[p].config.trials_per_drive;
+    return t < e_.trials && global % n_ == k_;
+  }
+  // The trials of this shard: every group is full but the last of each point.
+  std::int64_t Trials() const {
+    auto before = [&](std::int64_t x) { return x > k_ ? (x - k_ + n_ - 1) / n_ : 0; };
+    std::int64_t total = 0;
+    for (std::size_t p = 0; p + 1 < first_.size(); ++p) {
+      const std::int64_t per = e_.points[p].config.trials_per_drive;
+      total += (before(first_[p + 1]) - before(first_[p])) * per;
+      const std::int64_t last = first_[p + 1] - 1;
+      if (last >= first_[p] && last % n_ == k_) total -= (last - first_[p] + 1) * per - e_.trials;
+    }
+    return total;
+  }
+
+ private:
+  static std::int64_t NumGroups(const PointConfig& c, std::int64_t trials) {
+    return (trials + c.trials_per_drive - 1) / c.trials_per_drive;
+  }
+  const Experiment& e_;
+  std::int64_t k_, n_;
+  std::vector<std::int64_t> first_;  // global index of each point's first group; last: the total
+};
 
 // Collects rows from the worker threads and writes them in batches; one thread writes at a time.
 class RowSink {
@@ -273,28 +315,11 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
     }
   }();
 
-  // The drive groups of this shard and their trials still to run.
-  std::vector<Group> groups;
-  std::int64_t shard_total = 0, done_in_shard = 0;
-  std::int64_t global_group = 0;
-  for (std::size_t p = 0; p < experiment.points.size(); ++p) {
-    const PointConfig& c = experiment.points[p].config;
-    for (std::int64_t g = 0; g < NumGroups(c, experiment.trials); ++g, ++global_group) {
-      if (global_group % options.shard_count != options.shard_index - 1) continue;
-      Group group{static_cast<std::int64_t>(p), g, {}};
-      const std::int64_t end =
-          std::min<std::int64_t>(experiment.trials, (g + 1) * c.trials_per_drive);
-      for (std::int64_t t = g * c.trials_per_drive; t < end; ++t) {
-        ++shard_total;
-        if (done.count({group.point, t})) {
-          ++done_in_shard;
-        } else {
-          group.trials.push_back(t);
-        }
-      }
-      if (!group.trials.empty()) groups.push_back(std::move(group));
-    }
-  }
+  // The drive groups of this shard (enumerated, not stored) and the trials already done.
+  const ShardGroups groups(experiment, options.shard_index, options.shard_count);
+  const std::int64_t shard_total = groups.Trials();
+  std::int64_t done_in_shard = 0;
+  for (const auto& [point, trial] : done) done_in_shard += groups.Holds(point, trial) ? 1 : 0;
 
   RunSummary summary;
   summary.trials_total = shard_total;
@@ -306,7 +331,7 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
   bool config_error = false;
   double drive_s = 0.0, imu_s = 0.0, solve_s = 0.0;
   std::int64_t drives = 0;
-  const std::int64_t n_groups = static_cast<std::int64_t>(groups.size());
+  const std::int64_t n_groups = groups.size();
   const std::uint64_t seed = experiment.seed;
 
 #pragma omp parallel reduction(+ : drive_s, imu_s, solve_s, drives)
@@ -315,12 +340,16 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
     summary.threads = omp_get_num_threads();
 #pragma omp for schedule(dynamic, 1)
     for (std::int64_t gi = 0; gi < n_groups; ++gi) {
-      const Group& group = groups[gi];
+      const Group group = groups[gi];
       auto cancelled = [&] {
         return stop.load() || sink.disk_full() ||
                (options.cancel != nullptr && options.cancel->load());
       };
       if (cancelled()) continue;
+      bool all_done = true;  // a resumed run simulates only the drives it still needs
+      for (std::int64_t t = group.begin; t < group.end && all_done; ++t)
+        all_done = done.count({group.point, t}) > 0;
+      if (all_done) continue;
       const std::uint64_t p = static_cast<std::uint64_t>(group.point);
       const PointConfig& config = experiment.points[p].config;
       try {
@@ -334,7 +363,8 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
         const sim::DriveExcitation excitation =
             sim::ComputeExcitation(drive, base_options.min_speed_mps);
         if (group.point == 0 && group.drive == 0) sink.Example(MakeDriveExample(drive));
-        for (const std::int64_t trial : group.trials) {
+        for (std::int64_t trial = group.begin; trial < group.end; ++trial) {
+          if (done.count({group.point, trial})) continue;
           if (cancelled()) break;
           if (!sink.Reserve()) {
             stop = true;

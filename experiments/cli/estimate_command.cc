@@ -132,30 +132,30 @@ void AddEstimateCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--nominal-rpy-deg", args->nominal_rpy_deg,
                   "R,P,Y: nominal mounting angles in degrees, R_BV = euler312(roll, pitch, yaw); "
-                  "also the centre of "
-                  "the roll prior (default: none, the estimator initialises itself from the data)");
-  cmd->add_option(
-      "--nominal-lever-arm-m", args->nominal_lever_arm_m,
-      "X,Y,Z: nominal lever arm l_B from the IMU to the vehicle reference point, in IMU axes, m "
-      "(default 0,0,0); held there along directions the drive does not excite");
+                  "also the centre of the roll prior (none: the estimator initialises itself from "
+                  "the data)")
+      ->default_str("none");
+  cmd->add_option("--nominal-lever-arm-m", args->nominal_lever_arm_m,
+                  "X,Y,Z: nominal lever arm l_B from the IMU to the vehicle reference point, in "
+                  "IMU axes, m; "
+                  "held there along directions the drive does not excite")
+      ->default_str("0,0,0");
   cmd->add_option("--velocity-noise-mps", args->velocity_noise_mps,
-                  "white noise sigma of each axis of v_B, m/s (default " +
-                      Num(defaults.noise.velocity_sigma_mps) + ")");
+                  "white noise sigma of each axis of v_B, m/s")
+      ->default_str(Num(defaults.noise.velocity_sigma_mps));
   cmd->add_option("--gyro-noise-radps", args->gyro_noise_radps,
-                  "white noise sigma of each axis of w_B, rad/s (default " +
-                      Num(defaults.noise.gyro_sigma_radps) + ")");
-  cmd->add_option(
-      "--nhc-sigma-mps", args->nhc_sigma_mps,
-      "sigma of the NHC violations (sideslip, vertical) at the reference point, m/s (default " +
-          Num(defaults.noise.nhc_sigma_mps) + ")");
-  cmd->add_option(
-      "--roll-prior-deg", args->roll_prior_deg,
-      "sigma of the roll prior in degrees, or 'inf' for none (roll is unobservable from the NHC; "
-      "default " +
-          Num(defaults.prior.roll_sigma_rad / kRadPerDeg) + ")");
-  cmd->add_option(
-      "--min-speed-mps", args->min_speed_mps,
-      "samples slower than this are not used, m/s (default " + Num(defaults.min_speed_mps) + ")");
+                  "white noise sigma of each axis of w_B, rad/s")
+      ->default_str(Num(defaults.noise.gyro_sigma_radps));
+  cmd->add_option("--nhc-sigma-mps", args->nhc_sigma_mps,
+                  "sigma of the NHC violations (sideslip, vertical) at the reference point, m/s")
+      ->default_str(Num(defaults.noise.nhc_sigma_mps));
+  cmd->add_option("--roll-prior-deg", args->roll_prior_deg,
+                  "sigma of the roll prior in degrees, or 'inf' for none (roll is unobservable "
+                  "from the NHC)")
+      ->default_str(Num(defaults.prior.roll_sigma_rad / kRadPerDeg));
+  cmd->add_option("--min-speed-mps", args->min_speed_mps,
+                  "samples slower than this are not used, m/s")
+      ->default_str(Num(defaults.min_speed_mps));
   cmd->add_flag("--robust", args->robust,
                 "Huber loss (iteratively reweighted least squares) against outliers");
   cmd->add_flag("--skip-bad-rows", args->skip_bad_rows,

@@ -115,7 +115,8 @@ void AddReportCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->output_dir, "output directory (created if missing)")
       ->required();
   cmd->add_option("--max-histograms", args->max_histograms,
-                  "draw error histograms for the first N sweep points (default 24)")
+                  "draw error histograms for the first N sweep points")
+      ->default_str("24")
       ->check(CLI::Range(0, 1000000));
   cmd->callback([args]() {
     std::error_code ec;

@@ -260,12 +260,16 @@ void AddSweepCommand(CLI::App& app) {
       "sweep", "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: README.md)");
   sweep->add_option("experiment", args->experiment,
                     "experiment file, e.g. experiments/configs/default.toml");
-  sweep->add_option("-o,--output", args->output, "results file (default out/<experiment name>.h5)");
+  sweep->add_option("-o,--output", args->output, "results file")
+      ->default_str("out/<experiment name>.h5");
   sweep->add_option("--trials", args->trials, "trials per sweep point (overrides `trials`)")
-      ->check(kAtLeastOne);
-  sweep->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
-      ->check(kAtLeastOne);
+      ->check(kAtLeastOne)
+      ->default_str("the file's trials");
+  sweep->add_option("--threads", args->threads, "OpenMP threads")
+      ->check(kAtLeastOne)
+      ->default_str("all cores");
   sweep->add_option("--seed", args->seed, "master seed (overrides `seed`)")
+      ->default_str("the file's seed")
       ->check(CLI::NonNegativeNumber);
   sweep
       ->add_option("--set", args->sets,
