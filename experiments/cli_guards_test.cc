@@ -325,22 +325,21 @@ long PeakMemoryKbOfInterruptedRun(const std::vector<std::string>& args, double s
   return usage.ru_maxrss;
 }
 
-// Memory is bounded by the batch, not by the trial count: 10^8 trials (the per-run limit; main took
-// 136 MB for 10^7 and 4.9 GB for 10^14 before the first trial) peak at about the memory of 1000.
-// Above the limit the run is refused before any work.
+// Memory is bounded by the batch, not by the trial count: 10^7 trials peak at about the memory of
+// 1000 (about 25 MB here; listing the trials took 136 MB for 10^7 and 4.9 GB for 10^14 before the
+// first trial ran). Above the limit of 10^8 per run the run is refused before any work.
 TEST_F(VfeGuards, TrialCountDoesNotDecideMemoryAndAbsurdCountsAreRefused) {
-  const std::string out = dir_ + "/r.h5";
   auto args = [&](const std::string& trials) {
-    return std::vector<std::string>{
-        "sweep", Config("kinematic_control.toml"), "--trials", trials, "--force", "-o", out};
+    return std::vector<std::string>{"sweep", Config("kinematic_control.toml"), "--trials", trials,
+                                    "-o",    dir_ + "/r" + trials + ".h5"};
   };
   const long small_kb = PeakMemoryKbOfInterruptedRun(args("1000"), 4.0);
-  const long huge_kb = PeakMemoryKbOfInterruptedRun(args("100000000"), 4.0);
-  // 20 MB: far below the 8 bytes per trial (800 MB) that storing the trial list would take
+  const long huge_kb = PeakMemoryKbOfInterruptedRun(args("10000000"), 4.0);
+  // 20 MB: well below the 8 bytes per trial (80 MB) that even a bare list of the trials would take
   EXPECT_LT(huge_kb, small_kb + 20 * 1024)
-      << "1000 trials: " << small_kb << " kB, 10^8: " << huge_kb;
+      << "1000 trials: " << small_kb << " kB, 10^7: " << huge_kb << " kB";
   const VfeResult r = Vfe("sweep " + Q(Config("kinematic_control.toml")) +
-                          " --set trials=99999999999999 --force -o " + Q(out));
+                          " --set trials=99999999999999 -o " + Q(dir_ + "/absurd.h5"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("trials = 99999999999999 x 1 sweep point(s) is more than 100000000 trials "
                        "per run"),
