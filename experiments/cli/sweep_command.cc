@@ -176,7 +176,8 @@ void RunSweep(const SweepArgs& a) {
                      " exists; pass --resume to finish the run it holds, --force to overwrite it, "
                      "or choose another -o");
   }
-  if (!a.resume) CheckOutput(options.output_path, "-o");
+  if (!a.resume || stat(options.output_path.c_str(), &output_stat) != 0)
+    CheckOutput(options.output_path, "-o");  // a new file: its directory must take it
   options.threads = a.threads;
   options.resume = a.resume;
   options.cancel = &g_cancel;
