@@ -1,6 +1,7 @@
 """`vfe report` (experiments/cli/report_command.cc): finds analysis/, runs the package, passes its exit status on."""
 
 import os
+import pathlib
 import subprocess
 
 import pytest
@@ -48,3 +49,22 @@ def test_vfe_report_names_a_wrong_analysis_dir(tmp_path):
     run = subprocess.run([str(VFE), "report", str(tmp_path / "r.h5"), "-o", str(tmp_path / "out")],
                          capture_output=True, text=True, timeout=60, env=env)
     assert run.returncode == 2 and f"VFE_ANALYSIS_DIR={tmp_path}" in run.stderr
+
+
+def _python_report(results, out):
+    return subprocess.run(["/usr/bin/python3", "-m", "vfe_report", str(results), "-o", str(out)], capture_output=True,
+                          text=True, timeout=300, env=dict(_env_without_pythonpath(),
+                                                           PYTHONPATH=str(pathlib.Path(__file__).parents[1])))
+
+
+def test_report_onto_an_existing_file_or_an_unwritable_place_is_a_clear_error(tmp_path):
+    write_results(tmp_path / "r.h5", spec={}, trials_per_point=3)
+    (tmp_path / "taken").write_text("x")
+    run = _python_report(tmp_path / "r.h5", tmp_path / "taken")
+    assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr
+    assert f"-o {tmp_path / 'taken'}: exists and is not a directory" in run.stderr
+    assert (tmp_path / "taken").read_text() == "x"
+    # /proc takes no new directory, not even from root: the OS reason, no traceback
+    run = _python_report(tmp_path / "r.h5", "/proc/vfe_report_test")
+    assert run.returncode == 2 and "Traceback" not in run.stderr, run.stderr
+    assert "cannot write /proc/vfe_report_test: No such file or directory" in run.stderr

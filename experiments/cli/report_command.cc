@@ -136,7 +136,7 @@ void AddReportCommand(CLI::App& app) {
     }
     const int status = Run(argv, analysis_dir.string());
     if (status == 2) {
-      throw UsageError("the report generator rejected " + args->results +
+      throw UsageError("the report generator stopped on " + args->results +
                        " (its message is above)");
     }
     if (status == 127) {
