@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -338,6 +339,19 @@ TEST_F(VfeGuards, TrialCountDoesNotDecideMemoryAndAbsurdCountsAreRefused) {
   // 20 MB: well below the 8 bytes per trial (80 MB) that even a bare list of the trials would take
   EXPECT_LT(huge_kb, small_kb + 20 * 1024)
       << "1000 trials: " << small_kb << " kB, 10^7: " << huge_kb << " kB";
+  // a long run that is allowed gets a warning with its projected run time (10^8 trials at the
+  // ~500 trials/s of this control experiment here: more than two days); SIGINT after 4 s stops it
+  const std::string err = dir_ + "/long.err";
+  std::system(("timeout -s INT 4 '" + vfe::testing::VfeBinary() + "' sweep " +
+               Q(Config("kinematic_control.toml")) + " --trials 100000000 -o " +
+               Q(dir_ + "/long.h5") + " >/dev/null 2>" + Q(err))
+                  .c_str());
+  std::stringstream warning;
+  warning << std::ifstream(err).rdbuf();
+  EXPECT_TRUE(std::regex_search(
+      warning.str(), std::regex(R"(vfe sweep: warning: at [0-9.]+ trials/s the remaining )"
+                                R"(\d+ trials take about [0-9.]+ (h|days); Ctrl-C stops cleanly)")))
+      << warning.str();
   const VfeResult r = Vfe("sweep " + Q(Config("kinematic_control.toml")) +
                           " --set trials=99999999999999 -o " + Q(dir_ + "/absurd.h5"));
   EXPECT_EQ(r.status, 2);

@@ -54,8 +54,10 @@ std::string Duration(double s) {
   } else if (s < 5400) {
     std::snprintf(text, sizeof text, "%d min %02d s", static_cast<int>(s) / 60,
                   static_cast<int>(s) % 60);
-  } else {
+  } else if (s < 3 * 86400) {
     std::snprintf(text, sizeof text, "%.1f h", s / 3600);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f days", s / 86400);
   }
   return text;
 }
@@ -68,6 +70,15 @@ class ProgressPrinter {
     const double rate = p.elapsed_s > 0 ? p.done_this_run / p.elapsed_s : 0.0;
     const double eta = rate > 0 ? (p.total - p.done) / rate : INFINITY;
     const double fraction = p.total > 0 ? static_cast<double>(p.done) / p.total : 1.0;
+    if (!warned_ && std::isfinite(eta) && eta > kLongRunS && p.elapsed_s >= 1.0) {
+      // Once, from the first rate measured over a second: a run that long was probably not meant.
+      std::fprintf(stderr,
+                   "%svfe sweep: warning: at %.1f trials/s the remaining %lld trials take about "
+                   "%s; Ctrl-C stops cleanly (finish later with --resume)\n",
+                   tty_ ? "\n" : "", rate, static_cast<long long>(p.total - p.done),
+                   Duration(eta).c_str());
+      warned_ = true;
+    }
     if (tty_) {
       constexpr int kWidth = 30;
       const int filled = static_cast<int>(fraction * kWidth);
@@ -90,7 +101,9 @@ class ProgressPrinter {
   }
 
  private:
+  static constexpr double kLongRunS = 12 * 3600.0;  // projected run time that earns a warning
   bool tty_;
+  bool warned_ = false;
   bool drew_ = false;
   double last_line_s_ = -1e9;
 };
