@@ -342,10 +342,10 @@ TEST_F(VfeGuards, TrialCountDoesNotDecideMemoryAndAbsurdCountsAreRefused) {
   // a long run that is allowed gets a warning with its projected run time (10^8 trials at the
   // ~500 trials/s of this control experiment here: more than two days); SIGINT after 4 s stops it
   const std::string err = dir_ + "/long.err";
-  std::system(("timeout -s INT 4 '" + vfe::testing::VfeBinary() + "' sweep " +
-               Q(Config("kinematic_control.toml")) + " --trials 100000000 -o " +
-               Q(dir_ + "/long.h5") + " >/dev/null 2>" + Q(err))
-                  .c_str());
+  (void)std::system(("timeout -s INT 4 '" + vfe::testing::VfeBinary() + "' sweep " +
+                     Q(Config("kinematic_control.toml")) + " --trials 100000000 -o " +
+                     Q(dir_ + "/long.h5") + " >/dev/null 2>" + Q(err))
+                        .c_str());
   std::stringstream warning;
   warning << std::ifstream(err).rdbuf();
   EXPECT_TRUE(std::regex_search(
