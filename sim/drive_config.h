@@ -2,9 +2,15 @@
 // writes it.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 
 namespace vfe::sim {
+
+// Thrown for a config that names an unknown vehicle/terrain/manoeuvre or has out-of-range values.
+struct DriveConfigError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 struct ManoeuvreConfig {
   // "straight", "circle", "figure-eight", "slalom", "lane-change", "multi-line", "random"
@@ -33,7 +39,7 @@ struct KinematicConfig {
 struct DriveConfig {
   std::string backend = "mujoco";  // "mujoco" or "kinematic"
   std::string vehicle = "car";     // "car", "suv"
-  std::string terrain = "flat";    // "flat", "banked", "grade", "bumpy"
+  std::string terrain = "flat";    // "flat", "banked", "grade", "bumpy", "iso-a" .. "iso-d"
   double duration_s = 120.0;
   double timestep_s = 0.005;      // physics step
   double sample_period_s = 0.01;  // recorded drive sample period (100 Hz)

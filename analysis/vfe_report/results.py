@@ -1,4 +1,4 @@
-"""Reads a `vfe sweep` HDF5 results file (the README's HDF5 results layout) into plain numpy arrays.
+"""Reads a `vfe sweep` HDF5 results file (docs/results.md) into plain numpy arrays.
 
 Every check of the layout raises ResultsError naming the file and the dataset or attribute at fault.
 """
@@ -23,7 +23,7 @@ TRIAL_OPTIONAL = ("from_data", "lever_arm_error_V", "drive_index", "iterations",
 
 
 class ResultsError(Exception):
-    """The results file is missing, unreadable or does not follow the README's HDF5 results layout."""
+    """The results file is missing, unreadable or does not follow docs/results.md."""
 
 
 def as_str(value):
@@ -53,6 +53,7 @@ class Results:
     drive: dict = field(default_factory=dict)  # `/drives/example`, empty when absent
     resolved_config: list = field(default_factory=list)
     warnings: list = field(default_factory=list)  # inconsistencies of the file the report shows in its header
+    status_names: list = field(default_factory=list)  # /trials/status code -> name, read from the file
 
     @property
     def n_points(self):
@@ -110,6 +111,17 @@ def _read_trials(path, f):
             raise ResultsError(f"{path}: /trials/{name} has shape {array.shape}, expected "
                                f"{'(T, 6, 6)' if name == 'covariance' else '(T, 3, 3)'}")
     return trials
+
+
+def _status_names(path, f):
+    """The names of the /trials/status codes, as the writer exports them in the attribute `names` (one
+    comma-separated string, or an array of strings); code i is names[i]."""
+    if "names" not in f["trials"]["status"].attrs:
+        raise ResultsError(f"{path}: /trials/status lacks the attribute 'names'")
+    value = f["trials"]["status"].attrs["names"]
+    if isinstance(value, np.ndarray) and value.shape != ():
+        return [as_str(v) for v in value.reshape(-1)]
+    return as_str(value).split(",")
 
 
 def _read_points(path, f):
@@ -171,6 +183,7 @@ def load(path):
         attrs = _root_attrs(f)
         labels, keys, values, stored = _read_points(path, f)
         trials = _read_trials(path, f)
+        status_names = _status_names(path, f)
         drive = _read_drive(f)
     if trials["point_index"].size and (trials["point_index"].min() < 0
                                        or trials["point_index"].max() >= len(labels)):
@@ -195,7 +208,8 @@ def load(path):
     return Results(path=str(path), attrs=attrs, complete=complete, swept_keys=keys, values=values, labels=labels,
                    points={k: np.asarray(v) for k, v in (stored if use_file else recomputed).items()},
                    points_source="file" if use_file else "recomputed", file_points=stored, trials=trials,
-                   drive=drive, resolved_config=resolved if isinstance(resolved, list) else [], warnings=warnings)
+                   drive=drive, resolved_config=resolved if isinstance(resolved, list) else [], warnings=warnings,
+                   status_names=status_names)
 
 
 def finite_or_none(value):

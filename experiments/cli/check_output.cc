@@ -1,6 +1,6 @@
 // CheckOutput (commands.h): an unwritable output path is the user's error, found before any work.
 #include "experiments/cli/commands.h"
-#include "experiments/output_file.h"
+#include "experiments/io/output_file.h"
 
 namespace vfe::cli {
 

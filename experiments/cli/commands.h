@@ -22,5 +22,7 @@ void AddImportCommand(CLI::App& app);
 void AddSimulateCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);  // sweep and merge
 void AddReportCommand(CLI::App& app);
+void AddSlurmCommand(CLI::App& app);  // experiments/sweep/slurm_script.h
+void AddDynamicsCoefficientsCommand(CLI::App& app);
 
 }  // namespace vfe::cli

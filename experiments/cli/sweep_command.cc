@@ -1,6 +1,5 @@
-// `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/monte_carlo.h) and
-// `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
-#include <sys/stat.h>
+// `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h)
+// and `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
 #include <unistd.h>
 
 #include <atomic>
@@ -10,13 +9,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "experiments/cli/commands.h"
-#include "experiments/experiment_config.h"
-#include "experiments/monte_carlo.h"
+#include "experiments/sweep/experiment_config.h"
+#include "experiments/sweep/monte_carlo.h"
 
 namespace vfe::cli {
 namespace {
@@ -118,6 +118,17 @@ void ParseShard(const std::string& text, int* k, int* n) {
   }
 }
 
+// Creates the directory a results file goes to (e.g. out/), so `-o out/x.h5` works in a fresh
+// clone.
+void CreateParentDirectory(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!parent.empty()) std::filesystem::create_directories(parent, error);
+  if (error)
+    throw UsageError(path + ": cannot create directory " + parent.string() + ": " +
+                     error.message());
+}
+
 struct SweepArgs {
   std::string experiment, output, shard;
   std::vector<std::string> sets;
@@ -175,7 +186,6 @@ void RunSweep(const SweepArgs& a) {
   ParseShard(a.shard, &options.shard_index, &options.shard_count);
   options.output_path = a.output;
   if (options.output_path.empty()) {
-    mkdir("out", 0755);
     options.output_path =
         "out/" + experiment.name +
         (options.shard_count > 1 ? "_shard" + std::to_string(options.shard_index) + "of" +
@@ -183,6 +193,7 @@ void RunSweep(const SweepArgs& a) {
                                  : "") +
         ".h5";
   }
+  CreateParentDirectory(options.output_path);
   struct stat output_stat {};
   if (!a.resume && !a.force && stat(options.output_path.c_str(), &output_stat) == 0) {
     throw UsageError("sweep: " + options.output_path +
@@ -271,7 +282,8 @@ void RunSweep(const SweepArgs& a) {
 void AddSweepCommand(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sweep = app.add_subcommand(
-      "sweep", "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: README.md)");
+      "sweep",
+      "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: docs/results.md)");
   sweep->add_option("experiment", args->experiment,
                     "experiment file, e.g. experiments/configs/default.toml");
   sweep->add_option("-o,--output", args->output, "results file")
@@ -301,20 +313,31 @@ void AddSweepCommand(CLI::App& app) {
 
   auto merge_out = std::make_shared<std::string>();
   auto merge_in = std::make_shared<std::vector<std::string>>();
+  auto merge_options = std::make_shared<experiments::MergeOptions>();
   CLI::App* merge =
       app.add_subcommand("merge", "Merge the shard files of one experiment into one results file");
   merge->add_option("output", *merge_out, "merged results file")->required();
   merge->add_option("shards", *merge_in, "shard files (vfe sweep --shard K/N)")->required();
-  merge->callback([merge_out, merge_in] {
+  merge->add_flag("--allow-incomplete", merge_options->allow_incomplete,
+                  "write a partial file when trials are missing (default: refuse, naming the "
+                  "missing shards)");
+  merge->add_flag("--virtual", merge_options->virtual_index,
+                  "write /trials as HDF5 virtual datasets over the shard files (no copy; the "
+                  "shards must stay in place; docs/cluster.md)");
+  merge->callback([merge_out, merge_in, merge_options] {
     experiments::MergeSummary s;
+    CreateParentDirectory(*merge_out);
     try {
-      s = experiments::MergeResults(*merge_out, *merge_in);
+      s = experiments::MergeResults(*merge_out, *merge_in, *merge_options);
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
+    } catch (const experiments::IncompleteMergeError& e) {
+      throw UsageError(e.what());
     }
-    std::printf("Results: %s (%lld of %lld trials%s)\n", merge_out->c_str(),
+    std::printf("Results: %s (%lld of %lld trials%s%s)\n", merge_out->c_str(),
                 static_cast<long long>(s.trials), static_cast<long long>(s.trials_total),
-                s.complete ? "" : "; incomplete: shards missing");
+                s.complete ? "" : "; incomplete: shards missing",
+                merge_options->virtual_index ? "; virtual /trials over the shard files" : "");
   });
 }
 

@@ -4,9 +4,9 @@
 #include <exception>
 #include <string>
 
-#include "experiments/build_info.h"
 #include "experiments/cli/commands.h"
-#include "experiments/output_file.h"
+#include "experiments/io/build_info.h"
+#include "experiments/io/output_file.h"
 
 namespace {
 
@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
   vfe::cli::AddSimulateCommand(app);
   vfe::cli::AddSweepCommand(app);
   vfe::cli::AddReportCommand(app);
+  vfe::cli::AddSlurmCommand(app);
+  vfe::cli::AddDynamicsCoefficientsCommand(app);
   try {
     CheckSubcommandNames(app, argc, argv);
     app.parse(argc, argv);

@@ -1,0 +1,532 @@
+#include "experiments/sweep/monte_carlo.h"
+
+#include <omp.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+#include "estimator/rotation.h"
+#include "experiments/io/build_info.h"
+#include "experiments/io/disk_space.h"
+#include "experiments/results/virtual_index.h"
+#include "experiments/sweep/shard_coverage.h"
+#include "sim/drive_simulator.h"
+#include "sim/random_stream.h"
+
+namespace vfe::experiments {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+bool FileExists(const std::string& path) {
+  struct stat st {};
+  return stat(path.c_str(), &st) == 0;
+}
+
+DriveExample MakeDriveExample(const sim::Drive& drive) {
+  DriveExample ex;
+  ex.description = drive.description;
+  const std::size_t stride = std::max<std::size_t>(1, drive.states.size() / 20000 + 1);
+  for (std::size_t i = 0; i < drive.states.size(); i += stride) {
+    const sim::VehicleState& s = drive.states[i];
+    ex.t.push_back(s.t);
+    ex.speed_mps.push_back(s.v_V.norm());
+    ex.w_V.push_back(s.w_V);
+    ex.nhc_violation_mps.emplace_back(s.v_V.y(), s.v_V.z());
+  }
+  return ex;
+}
+
+struct Group {
+  std::int64_t point = 0, drive = 0;
+  std::int64_t begin = 0, end = 0;  // its trials [begin, end) (some may be done already)
+};
+
+// The drive groups of one shard, enumerated by index without storing them, so that memory does not
+// grow with the trial count: shard K of N takes the global group indices K-1, K-1+N, ... of the
+// points' groups laid end to end.
+class ShardGroups {
+ public:
+  ShardGroups(const Experiment& e, int shard_index, int shard_count)
+      : e_(e), k_(shard_index - 1), n_(shard_count) {
+    first_.push_back(0);
+    for (const SweepPoint& p : e.points)
+      first_.push_back(first_.back() + NumGroups(p.config, e.trials));
+  }
+  std::int64_t size() const { return first_.back() > k_ ? (first_.back() - k_ + n_ - 1) / n_ : 0; }
+  Group operator[](std::int64_t j) const {
+    const std::int64_t global = k_ + j * n_;
+    const std::int64_t p =
+        std::upper_bound(first_.begin(), first_.end(), global) - first_.begin() - 1;
+    const std::int64_t g = global - first_[p], per = e_.points[p].config.trials_per_drive;
+    return {p, g, g * per, std::min<std::int64_t>(e_.trials, (g + 1) * per)};
+  }
+  // Whether trial t of point p falls in this shard.
+  bool Holds(std::int64_t p, std::int64_t t) const {
+    const std::int64_t global = first_[p] + t / e_.points[p].config.trials_per_drive;
+    return t < e_.trials && global % n_ == k_;
+  }
+  // The trials of this shard: every group is full but the last of each point.
+  std::int64_t Trials() const {
+    auto before = [&](std::int64_t x) { return x > k_ ? (x - k_ + n_ - 1) / n_ : 0; };
+    std::int64_t total = 0;
+    for (std::size_t p = 0; p + 1 < first_.size(); ++p) {
+      const std::int64_t per = e_.points[p].config.trials_per_drive;
+      total += (before(first_[p + 1]) - before(first_[p])) * per;
+      const std::int64_t last = first_[p + 1] - 1;
+      if (last >= first_[p] && last % n_ == k_) total -= (last - first_[p] + 1) * per - e_.trials;
+    }
+    return total;
+  }
+
+ private:
+  static std::int64_t NumGroups(const PointConfig& c, std::int64_t trials) {
+    return (trials + c.trials_per_drive - 1) / c.trials_per_drive;
+  }
+  const Experiment& e_;
+  std::int64_t k_, n_;
+  std::vector<std::int64_t> first_;  // global index of each point's first group; last: the total
+};
+
+// Collects rows from the worker threads and writes them in batches; one thread writes at a time.
+class RowSink {
+ public:
+  RowSink(ResultsWriter* writer, const RunOptions& options, std::int64_t done_before,
+          std::int64_t total)
+      : writer_(writer),
+        options_(options),
+        done_before_(done_before),
+        total_(total),
+        start_(Clock::now()),
+        last_write_(start_) {}
+
+  void Add(TrialRow row) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_.push_back(std::move(row));
+    ++added_;
+    if (static_cast<int>(pending_.size()) >= options_.batch_rows ||
+        Seconds(last_write_, Clock::now()) >= options_.flush_interval_s) {
+      WriteLocked();
+    }
+  }
+  void Example(const DriveExample& example) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // t, speed, w_V (3), NHC violation (2): 7 doubles per sample
+    if (RoomFor(static_cast<std::int64_t>(example.t.size()) * 7 * 8))
+      writer_->WriteDriveExample(example);
+  }
+  void Flush() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    WriteLocked();
+  }
+  // Reserves one new trial against max_new_trials; false when the limit is reached.
+  bool Reserve() {
+    if (options_.max_new_trials < 0) return true;
+    return reserved_.fetch_add(1) < options_.max_new_trials;
+  }
+  std::int64_t added() const { return added_; }
+  // The disk filled up: nothing more is written, the run stops as if interrupted.
+  bool disk_full() const { return disk_full_; }
+  std::int64_t free_bytes_at_stop() const { return free_bytes_at_stop_; }
+  // Whether `bytes` more (plus the close reserve) fit beside the file; false stops the run.
+  bool RoomFor(std::int64_t bytes) {
+    if (disk_full_) return false;
+    const std::int64_t free = FreeBytesBeside(options_.output_path);
+    if (free < 0 || free >= bytes + kCloseReserveBytes) return true;
+    free_bytes_at_stop_ = free;
+    disk_full_ = true;
+    return false;
+  }
+
+ private:
+  void WriteLocked() {
+    // Room for the batch and for one freshly compressed chunk of every column (HDF5 rewrites a
+    // growing chunk elsewhere in the file); sizeof(TrialRow) bounds a row's bytes in the file.
+    // Rows that do not fit are dropped: their trials run again on --resume.
+    if (!pending_.empty() &&
+        !RoomFor(static_cast<std::int64_t>(pending_.size() + kChunkRowsBound) * sizeof(TrialRow)))
+      pending_.clear();
+    if (!pending_.empty()) writer_->Append(pending_);
+    written_ += static_cast<std::int64_t>(pending_.size());
+    pending_.clear();
+    last_write_ = Clock::now();
+    if (options_.progress) {
+      RunProgress p;
+      p.done = done_before_ + written_;
+      p.total = total_;
+      p.done_this_run = written_;
+      p.elapsed_s = Seconds(start_, last_write_);
+      options_.progress(p);
+    }
+  }
+
+  std::mutex mutex_;
+  ResultsWriter* writer_;
+  const RunOptions& options_;
+  std::int64_t done_before_, total_;
+  Clock::time_point start_, last_write_;
+  std::vector<TrialRow> pending_;
+  std::int64_t added_ = 0, written_ = 0;
+  std::atomic<std::int64_t> reserved_{0};
+  std::atomic<bool> disk_full_{false};
+  std::int64_t free_bytes_at_stop_ = -1;
+  static constexpr std::size_t kChunkRowsBound = 256;  // rows per HDF5 chunk (results_file.cc)
+};
+
+}  // namespace
+
+sim::Mounting DrawTrueMounting(const MountingConfig& c, std::uint64_t master_seed,
+                               std::uint64_t point, std::uint64_t trial) {
+  sim::RandomEngine rng = sim::MakeStream(master_seed, point, trial, sim::RandomPurpose::kMounting);
+  Eigen::Vector3d rpy;
+  rpy.x() = c.roll.Sample(rng);
+  rpy.y() = c.pitch.Sample(rng);
+  rpy.z() = c.yaw.Sample(rng);
+  sim::Mounting m;
+  m.R_VB = R_VB_FromMountingRpy(rpy);
+  m.l_B.x() = c.lever_arm_x.Sample(rng);
+  m.l_B.y() = c.lever_arm_y.Sample(rng);
+  m.l_B.z() = c.lever_arm_z.Sample(rng);
+  return m;
+}
+
+std::optional<sim::Mounting> DrawNominal(const PointConfig& c, const sim::Mounting& truth,
+                                         std::uint64_t master_seed, std::uint64_t point,
+                                         std::uint64_t trial) {
+  const NominalConfig& n = c.nominal;
+  if (n.mode == NominalMode::kNone) return std::nullopt;
+  sim::Mounting nominal;
+  if (n.mode == NominalMode::kTruthMean) {
+    const MountingConfig& m = c.mounting;
+    nominal.R_VB =
+        R_VB_FromMountingRpy(Eigen::Vector3d(m.roll.Mean(), m.pitch.Mean(), m.yaw.Mean()));
+    nominal.l_B = Eigen::Vector3d(m.lever_arm_x.Mean(), m.lever_arm_y.Mean(), m.lever_arm_z.Mean());
+    return nominal;
+  }
+  // truth_plus_error: R_VB_nominal = euler312(e) R_VB_true (e about the V axes, the seed's
+  // correction).
+  sim::RandomEngine rng = sim::MakeStream(master_seed, point, trial, sim::RandomPurpose::kNominal);
+  Eigen::Vector3d e;
+  e.x() = n.roll_error.Sample(rng);
+  e.y() = n.pitch_error.Sample(rng);
+  e.z() = n.yaw_error.Sample(rng);
+  nominal.R_VB = Euler312(e) * truth.R_VB;
+  nominal.l_B.x() = truth.l_B.x() + n.lever_arm_x_error.Sample(rng);
+  nominal.l_B.y() = truth.l_B.y() + n.lever_arm_y_error.Sample(rng);
+  nominal.l_B.z() = truth.l_B.z() + n.lever_arm_z_error.Sample(rng);
+  return nominal;
+}
+
+ResultsHeader MakeResultsHeader(const Experiment& e, int shard_index, int shard_count) {
+  ResultsHeader h;
+  h.vfe_version = VfeVersion();
+  h.git_revision = GitRevision();
+  h.created_utc = UtcNow();
+  h.experiment_name = e.name;
+  h.experiment_toml = e.text;
+  h.resolved_config = e.ResolvedConfigJson();
+  for (const std::string& o : e.overrides) h.overrides += (h.overrides.empty() ? "" : "\n") + o;
+  h.shard = std::to_string(shard_index) + "/" + std::to_string(shard_count);
+  h.master_seed = e.seed;
+  h.trials_per_point = e.trials;
+  h.n_points = static_cast<std::int64_t>(e.points.size());
+  // Per point values of each axis, from the points' axis indices (ParseExperiment's grid).
+  for (std::size_t k = 0; k < e.axes.size(); ++k) {
+    const SweepAxis& a = e.axes[k];
+    h.swept_keys.push_back(a.key);
+    h.swept_units.push_back(ExperimentKeyUnit(a.key));
+    std::vector<double> numbers;
+    std::vector<std::string> texts;
+    for (const SweepPoint& p : e.points) {
+      if (a.numeric) numbers.push_back(a.numbers[p.axis_index[k]]);
+      texts.push_back(a.texts[p.axis_index[k]]);
+    }
+    h.swept_numbers.push_back(a.numeric ? numbers : std::vector<double>{});
+    h.swept_texts.push_back(a.numeric ? std::vector<std::string>{} : texts);
+  }
+  for (const SweepPoint& p : e.points) h.labels.push_back(p.label);
+  return h;
+}
+
+RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options) {
+  const Clock::time_point start = Clock::now();
+  const double cpu_start = ProcessCpuSeconds();
+  if (options.shard_count < 1 || options.shard_index < 1 ||
+      options.shard_index > options.shard_count) {
+    throw std::invalid_argument("shard must be K/N with 1 <= K <= N");
+  }
+  const ResultsHeader fresh =
+      MakeResultsHeader(experiment, options.shard_index, options.shard_count);
+
+  // Trials already on disk (--resume).
+  std::set<std::pair<std::int64_t, std::int64_t>> done;
+  ResultsWriter writer = [&] {
+    if (options.resume && FileExists(options.output_path)) {
+      const ResultsContents existing = ReadResults(options.output_path);
+      std::string why;
+      if (!fresh.SameExperimentAs(existing.header, &why)) {
+        throw ResumeError(options.output_path + ": cannot resume: " + why +
+                          " (the file was made by a different experiment or options)");
+      }
+      if (existing.header.shard != fresh.shard) {
+        throw ResumeError(options.output_path + ": cannot resume: the file is shard " +
+                          existing.header.shard + ", this run is shard " + fresh.shard);
+      }
+      for (const TrialRow& r : existing.rows) done.insert({r.point_index, r.trial_index});
+      return ResultsWriter::OpenForAppend(options.output_path);
+    }
+    try {
+      return ResultsWriter::Create(options.output_path, fresh);
+    } catch (const std::runtime_error&) {
+      std::remove(options.output_path.c_str());  // a new file that failed to take its header
+      throw;
+    }
+  }();
+
+  // The drive groups of this shard (enumerated, not stored) and the trials already done.
+  const ShardGroups groups(experiment, options.shard_index, options.shard_count);
+  const std::int64_t shard_total = groups.Trials();
+  std::int64_t done_in_shard = 0;
+  for (const auto& [point, trial] : done) done_in_shard += groups.Holds(point, trial) ? 1 : 0;
+
+  RunSummary summary;
+  summary.trials_total = shard_total;
+  if (options.threads > 0) omp_set_num_threads(options.threads);
+  RowSink sink(&writer, options, done_in_shard, shard_total);
+  std::atomic<bool> stop{false};
+  std::mutex error_mutex;
+  std::string error;
+  bool config_error = false;
+  double drive_s = 0.0, imu_s = 0.0, solve_s = 0.0;
+  std::int64_t drives = 0;
+  const std::int64_t n_groups = groups.size();
+  const std::uint64_t seed = experiment.seed;
+
+#pragma omp parallel reduction(+ : drive_s, imu_s, solve_s, drives)
+  {
+#pragma omp single
+    summary.threads = omp_get_num_threads();
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t gi = 0; gi < n_groups; ++gi) {
+      const Group group = groups[gi];
+      auto cancelled = [&] {
+        return stop.load() || sink.disk_full() ||
+               (options.cancel != nullptr && options.cancel->load());
+      };
+      if (cancelled()) continue;
+      bool all_done = true;  // a resumed run simulates only the drives it still needs
+      for (std::int64_t t = group.begin; t < group.end && all_done; ++t)
+        all_done = done.count({group.point, t}) > 0;
+      if (all_done) continue;
+      const std::uint64_t p = static_cast<std::uint64_t>(group.point);
+      const PointConfig& config = experiment.points[p].config;
+      try {
+        const Clock::time_point t0 = Clock::now();
+        const sim::Drive drive = sim::SimulateDrive(
+            config.drive, sim::StreamSeed(seed, p, static_cast<std::uint64_t>(group.drive),
+                                          sim::RandomPurpose::kDrive));
+        drive_s += Seconds(t0, Clock::now());
+        ++drives;
+        const EstimatorOptions base_options = ResolvedEstimatorOptions(config);
+        const sim::DriveExcitation excitation =
+            sim::ComputeExcitation(drive, base_options.min_speed_mps);
+        if (group.point == 0 && group.drive == 0) sink.Example(MakeDriveExample(drive));
+        for (std::int64_t trial = group.begin; trial < group.end; ++trial) {
+          if (done.count({group.point, trial})) continue;
+          if (cancelled()) break;
+          if (!sink.Reserve()) {
+            stop = true;
+            break;
+          }
+          const std::uint64_t t = static_cast<std::uint64_t>(trial);
+          const sim::Mounting truth = DrawTrueMounting(config.mounting, seed, p, t);
+          const std::optional<sim::Mounting> nominal = DrawNominal(config, truth, seed, p, t);
+          EstimatorOptions estimator_options = base_options;
+          if (nominal) {
+            estimator_options.nominal_R_VB = nominal->R_VB;
+            estimator_options.nominal_l_B = nominal->l_B;
+          }
+          const Clock::time_point t1 = Clock::now();
+          const ImuLog log = sim::MakeImuLog(drive, truth, config.imu, seed, p, t);
+          const Clock::time_point t2 = Clock::now();
+          const EstimatorSummary result = Solve(estimator_options, log);
+          imu_s += Seconds(t1, t2);
+          solve_s += Seconds(t2, Clock::now());
+          sink.Add(
+              MakeTrialRow(group.point, trial, group.drive, truth, nominal, result, excitation));
+        }
+      } catch (const std::exception& e) {
+        // A config the simulator or the IMU model rejects (std::invalid_argument) is the user's
+        // error; anything else (a file write) is a failure.
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error.empty()) {
+          error = experiment.source + ": sweep point " + std::to_string(p) + " (" +
+                  experiment.points[p].label + "): " + e.what();
+          config_error = dynamic_cast<const std::invalid_argument*>(&e) != nullptr;
+        }
+        stop = true;
+      }
+    }
+  }
+  sink.Flush();
+  const std::int64_t in_file = writer.rows_written();
+  writer.Close();
+  if (!error.empty()) {
+    if (config_error) throw ConfigError(error);
+    throw std::runtime_error(error);
+  }
+
+  summary.trials_run = sink.added();
+  summary.drives_simulated = drives;
+  summary.drive_s = drive_s;
+  summary.imu_s = imu_s;
+  summary.solve_s = solve_s;
+  summary.shard_complete = done_in_shard + summary.trials_run == shard_total;
+  summary.interrupted = !summary.shard_complete;
+  // The sorted rewrite below needs a second copy of the file: on a full disk the file stays as
+  // appended (closed, valid, resumable; its /points lag behind /trials).
+  summary.disk_full = sink.disk_full() || !sink.RoomFor(FileBytesOnDisk(options.output_path));
+  summary.free_bytes = sink.free_bytes_at_stop();
+  if (summary.disk_full) {
+    summary.shard_complete = false;
+    summary.interrupted = true;
+    summary.trials_in_file =
+        static_cast<std::int64_t>(ReadResults(options.output_path).rows.size());
+    summary.trials_run = summary.trials_in_file - done_in_shard;
+    summary.wall_s = Seconds(start, Clock::now());
+    summary.cpu_s = ProcessCpuSeconds() - cpu_start;
+    return summary;
+  }
+
+  // Rewrite the file sorted by (point, trial) with the statistics of what it holds (also after an
+  // interruption).
+  ResultsContents contents = ReadResults(options.output_path);
+  summary.trials_in_file = static_cast<std::int64_t>(contents.rows.size());
+  summary.complete = summary.trials_in_file == experiment.TotalTrials();
+  (void)in_file;
+  contents.header.run_time_s += Seconds(start, Clock::now());
+  WriteResultsFile(options.output_path, contents.header, std::move(contents.rows), contents.example,
+                   summary.complete);
+  summary.wall_s = Seconds(start, Clock::now());
+  summary.cpu_s = ProcessCpuSeconds() - cpu_start;
+  return summary;
+}
+
+MergeSummary MergeResults(const std::string& output_path,
+                          const std::vector<std::string>& shard_paths,
+                          const MergeOptions& options) {
+  if (shard_paths.empty()) throw std::invalid_argument("merge: no shard files");
+  std::optional<ResultsHeader> header;
+  std::optional<DriveExample> example;
+  std::map<std::pair<std::int64_t, std::int64_t>, TrialRow> rows;
+  // K -> file and the N of every input's shard attribute "K/N", to name what is missing.
+  std::map<int, std::string> shard_files;
+  std::set<int> shard_counts;
+  std::vector<VirtualSource> sources;
+  bool duplicates = false;
+  for (const std::string& path : shard_paths) {
+    if (path == output_path)
+      throw std::invalid_argument("merge: the output " + path + " is also an input");
+    ResultsContents c = ReadResults(path);
+    int k = 1, n = 1;
+    if (std::sscanf(c.header.shard.c_str(), "%d/%d", &k, &n) == 2) {
+      shard_counts.insert(n);
+      shard_files.emplace(k, path);
+    }
+    sources.push_back({path, static_cast<std::int64_t>(c.rows.size())});
+    if (!header) {
+      header = c.header;
+    } else {
+      std::string why;
+      if (!header->SameExperimentAs(c.header, &why)) {
+        throw std::runtime_error(path + ": not a shard of the same experiment as " +
+                                 shard_paths[0] + ": " + why);
+      }
+      header->run_time_s += c.header.run_time_s;  // compute time of all shards
+    }
+    if (!example && c.example) example = std::move(c.example);
+    for (TrialRow& r : c.rows) {
+      if (r.point_index < 0) {  // the fill value of a virtual index's row (virtual_index.h)
+        throw std::runtime_error(path +
+                                 ": a row with point_index -1: a virtual index one of whose shard "
+                                 "files is missing (h5dump -p -H -d /trials/error lists them)");
+      }
+      const auto key = std::make_pair(r.point_index, r.trial_index);
+      if (rows.count(key)) {
+        // A trial present twice must be the same result (same key, same streams): error otherwise.
+        const TrialRow& other = rows.at(key);
+        if (other.error != r.error || other.status != r.status) {
+          throw std::runtime_error(path + ": trial (point " + std::to_string(key.first) +
+                                   ", trial " + std::to_string(key.second) +
+                                   ") differs from another shard's");
+        }
+        duplicates = true;
+        continue;
+      }
+      rows.emplace(key, std::move(r));
+    }
+  }
+  MergeSummary summary;
+  summary.trials = static_cast<std::int64_t>(rows.size());
+  summary.trials_total = header->trials_per_point * header->n_points;
+  summary.complete = summary.trials == summary.trials_total;
+  if (!summary.complete && !options.allow_incomplete) {
+    std::string missing;
+    if (shard_counts.size() == 1 && *shard_counts.begin() > 1) {
+      const int n = *shard_counts.begin();
+      std::set<std::pair<std::int64_t, std::int64_t>> present;
+      for (const auto& entry : rows) present.insert(entry.first);
+      missing = DescribeShardGaps(FindShardGaps(*header, n, present, shard_files), n);
+    } else {
+      missing = "  (the inputs are not the shards of one K/N split: no shard to name)\n";
+    }
+    throw IncompleteMergeError(
+        "merge: the inputs hold " + std::to_string(summary.trials) + " of " +
+        std::to_string(summary.trials_total) + " trials; missing:\n" + missing +
+        "rerun each (vfe sweep ... --shard K/N --resume into its file) and merge again, or "
+        "pass --allow-incomplete to write a partial file");
+  }
+  header->shard = "1/1";
+  header->created_utc = UtcNow();
+  std::vector<TrialRow> all;
+  all.reserve(rows.size());
+  for (auto& [key, r] : rows) all.push_back(std::move(r));
+  if (options.virtual_index) {
+    if (duplicates)
+      throw std::invalid_argument(
+          "merge --virtual: the inputs hold some trials twice; a virtual index maps every row of "
+          "every input, so give each shard once");
+    WriteVirtualResultsFile(output_path, *header, sources, all, example, summary.complete);
+  } else {
+    WriteResultsFile(output_path, *header, std::move(all), example, summary.complete);
+  }
+  return summary;
+}
+
+}  // namespace vfe::experiments
