@@ -1,5 +1,6 @@
 // `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h)
 // and `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
