@@ -363,8 +363,9 @@ TEST_F(VfeGuards, TrialCountDoesNotDecideMemoryAndAbsurdCountsAreRefused) {
 
 // Every --help shows defaults one way, CLI11's own ("--option TYPE=VALUE"), never in the text.
 TEST_F(VfeGuards, EveryHelpShowsDefaultsTheCli11Way) {
-  for (const char* command : {"estimate", "import kitti-oxts", "import comma2k19",
-                              "import novatel-enu", "simulate", "sweep", "merge", "report"}) {
+  for (const char* command :
+       {"estimate", "import kitti-oxts", "import comma2k19", "import novatel-enu", "simulate",
+        "sweep", "merge", "report", "slurm", "dynamics-coefficients"}) {
     const VfeResult r = Vfe(std::string(command) + " --help");
     EXPECT_EQ(r.status, 0) << command;
     EXPECT_EQ(r.out.find("(default"), std::string::npos) << command << ":\n" << r.out;

@@ -138,16 +138,20 @@ void AddSlurmCommand(CLI::App& app) {
   slurm->add_option("--shards", args->shards, "number of shards = array tasks")
       ->required()
       ->check(CLI::PositiveNumber);
-  slurm->add_option("-o,--output", args->output,
-                    "merged results file (default out/<experiment name>.h5); scripts, shards and "
-                    "logs go to <OUT stem>_slurm/ beside it");
-  slurm->add_option("--partition", args->partition, "Slurm partition (default: the cluster's)");
+  slurm
+      ->add_option("-o,--output", args->output,
+                   "merged results file; scripts, shards and logs go to <OUT stem>_slurm/ beside "
+                   "it")
+      ->default_str("out/<experiment name>.h5");
+  slurm->add_option("--partition", args->partition, "Slurm partition")
+      ->default_str("the cluster's");
   slurm->add_option("--time", args->time_limit, "time limit of each task, e.g. 04:00:00");
   slurm->add_option("--cpus-per-task", args->cpus_per_task, "CPUs (= OpenMP threads) per task")
       ->check(CLI::PositiveNumber);
   slurm
       ->add_option("--max-running", args->max_running,
-                   "run at most M array tasks at once (the array's %M throttle; default: no limit)")
+                   "run at most M array tasks at once (the array's %M throttle; 0: no limit)")
+      ->default_str("no limit")
       ->check(CLI::NonNegativeNumber);
   slurm->add_option("--trials", args->trials, "trials per sweep point (as vfe sweep --trials)")
       ->check(CLI::PositiveNumber);

@@ -320,8 +320,8 @@ void AddSweepCommand(CLI::App& app) {
   merge->add_option("output", *merge_out, "merged results file")->required();
   merge->add_option("shards", *merge_in, "shard files (vfe sweep --shard K/N)")->required();
   merge->add_flag("--allow-incomplete", merge_options->allow_incomplete,
-                  "write a partial file when trials are missing (default: refuse, naming the "
-                  "missing shards)");
+                  "write a partial file when trials are missing (without it: refuse, naming "
+                  "the missing shards)");
   merge->add_flag("--virtual", merge_options->virtual_index,
                   "write /trials as HDF5 virtual datasets over the shard files (no copy; the "
                   "shards must stay in place; docs/cluster.md)");

@@ -64,7 +64,10 @@ int main(int argc, char** argv) {
                  "vfe: failed: %s\nvfe: the output was not written (no partial file is left); free "
                  "space or choose another path, then run the same command again\n",
                  e.what());
-    return 1;
+    // Without the exit handlers, as below: the failed write may have been an HDF5 file's (vfe
+    // import -o X.h5), whose temporary file is already removed.
+    std::fflush(nullptr);
+    std::_Exit(1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vfe: failed: %s\n", e.what());
     // Leave without the exit handlers: after a failed write HDF5's own (H5_term_library) crashes
