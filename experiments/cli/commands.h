@@ -14,7 +14,7 @@ struct UsageError : std::runtime_error {
 };
 
 // Before any work: a UsageError (exit status 2) with the OS reason unless a file can be written at
-// path (vfe::CheckOutputWritable, experiments/output_file.h); `option` names the flag.
+// path (vfe::CheckOutputWritable, experiments/io/output_file.h); `option` names the flag.
 void CheckOutput(const std::string& path, const std::string& option);
 
 void AddEstimateCommand(CLI::App& app);

@@ -1,7 +1,7 @@
 // `vfe dynamics-coefficients LOG...`: the systematic NHC violations of logged drives as
 // coefficients (sim/nhc_coefficients.h): K (lateral, on v a_y), the roll lever (lateral, on the
 // roll rate) and K_z (vertical, on v a_x), one line per log. Reads any ImuLog (CSV or HDF5,
-// experiments/imu_log_io.h): a real log in the sensor's axes (KITTI's OXTS is mounted close to
+// experiments/io/imu_log_io.h): a real log in the sensor's axes (KITTI's OXTS is mounted close to
 // the car's axes; the mounting terms absorb the rest), or a simulated one (`vfe simulate
 // --no-noise`, identity mounting, zero lever arm: the true motion of V at Vo).
 #include <cstdio>

@@ -106,7 +106,7 @@ void RunSlurm(const SlurmArgs& a) {
     throw UsageError(std::string("slurm: ") + e.what());
   }
   experiments::WriteSlurmScripts(scripts);
-  std::int64_t groups = 0;  // shards split drive groups (experiments/monte_carlo.h)
+  std::int64_t groups = 0;  // shards split drive groups (experiments/sweep/monte_carlo.h)
   for (const experiments::SweepPoint& p : experiment.points) {
     groups += (experiment.trials + p.config.trials_per_drive - 1) / p.config.trials_per_drive;
   }

@@ -479,7 +479,7 @@ ImuLog ReadImuLogHdf5(const std::string& path, const ImuLogReadOptions& options,
 }
 
 void WriteImuLogCsv(const std::string& path, const ImuLog& log, int significant_digits) {
-  // Atomically (experiments/output_file.h): a full disk leaves no truncated log behind.
+  // Atomically (experiments/io/output_file.h): a full disk leaves no truncated log behind.
   WriteFileAtomically(path, [&](std::FILE* file) {
     std::string out = "t,vx,vy,vz,wx,wy,wz\n";
     char buf[64];
