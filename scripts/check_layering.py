@@ -17,7 +17,7 @@ ALLOWED = {
     "estimator": set(),
     "sim": {"estimator"},
     "experiments/io": {"estimator"},
-    "experiments/import": {"estimator"},
+    "experiments/import": {"estimator", "experiments/io"},
     "experiments/estimate": {"estimator", "experiments/io"},
     "experiments/results": {"estimator", "sim", "experiments/io"},
     "experiments/sweep": {"estimator", "sim", "experiments/io", "experiments/results"},
@@ -25,7 +25,6 @@ ALLOWED = {
                         "experiments/results", "experiments/sweep"},
 }
 TEST_EXTRA = {
-    "experiments/import": {"experiments/io"},
     "experiments/estimate": {"experiments/import"},
 }
 SHARED = {"estimator/testing", "experiments/testing"}  # test support headers, any test may include them

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
+#include <string>
 
 namespace vfe::cli {
 
@@ -14,9 +15,14 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown by a command whose result is not usable (exit status 3, after its output is written).
 struct ExitStatus {
   int code;
 };
+
+// Before any work: a UsageError (exit status 2) with the OS reason unless a file can be written at
+// path (vfe::CheckOutputWritable, experiments/io/output_file.h); `option` names the flag.
+void CheckOutput(const std::string& path, const std::string& option);
 
 void AddEstimateCommand(CLI::App& app);
 void AddImportCommand(CLI::App& app);

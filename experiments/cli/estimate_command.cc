@@ -17,6 +17,7 @@
 #include "experiments/estimate/estimate_output.h"
 #include "experiments/estimate/estimate_run.h"
 #include "experiments/import/log_import_text.h"
+#include "experiments/io/output_file.h"
 
 namespace vfe::cli {
 namespace {
@@ -40,6 +41,7 @@ struct EstimateArgs {
   bool no_outlier_rejection = false;
   std::optional<double> outlier_threshold_sigmas;
   bool skip_bad_rows = false;
+  double max_skip_fraction = 0.1;  // --skip-bad-rows refuses a log with more bad rows
   std::string json_path;
   bool quiet = false;
 };
@@ -117,9 +119,11 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
 }
 
 void Run(const EstimateArgs& args) {
+  if (!args.json_path.empty()) CheckOutput(args.json_path, "--json");
   const EstimatorOptions options = MakeOptions(args);
   ImuLogReadOptions read_options;
   read_options.skip_bad_rows = args.skip_bad_rows;
+  read_options.max_skip_fraction = args.max_skip_fraction;
   EstimateRun run;
   try {
     run = EstimateFromFile(args.log_path, options, read_options);
@@ -150,30 +154,30 @@ void AddEstimateCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--nominal-rpy-deg", args->nominal_rpy_deg,
                   "R,P,Y: nominal mounting angles in degrees, R_BV = euler312(roll, pitch, yaw); "
-                  "also the centre of "
-                  "the roll prior (default: none, the estimator initialises itself from the data)");
-  cmd->add_option(
-      "--nominal-lever-arm-m", args->nominal_lever_arm_m,
-      "X,Y,Z: nominal lever arm l_B from the IMU to the vehicle reference point, in IMU axes, m "
-      "(default 0,0,0); held there along directions the drive does not excite");
+                  "also the centre of the roll prior (none: the estimator initialises itself from "
+                  "the data)")
+      ->default_str("none");
+  cmd->add_option("--nominal-lever-arm-m", args->nominal_lever_arm_m,
+                  "X,Y,Z: nominal lever arm l_B from the IMU to the vehicle reference point, in "
+                  "IMU axes, m; "
+                  "held there along directions the drive does not excite")
+      ->default_str("0,0,0");
   cmd->add_option("--velocity-noise-mps", args->velocity_noise_mps,
-                  "white noise sigma of each axis of v_B, m/s (default " +
-                      Num(defaults.noise.velocity_sigma_mps) + ")");
+                  "white noise sigma of each axis of v_B, m/s")
+      ->default_str(Num(defaults.noise.velocity_sigma_mps));
   cmd->add_option("--gyro-noise-radps", args->gyro_noise_radps,
-                  "white noise sigma of each axis of w_B, rad/s (default " +
-                      Num(defaults.noise.gyro_sigma_radps) + ")");
-  cmd->add_option(
-      "--nhc-sigma-mps", args->nhc_sigma_mps,
-      "sigma of the NHC violations (sideslip, vertical) at the reference point, m/s (default " +
-          Num(defaults.noise.nhc_sigma_mps) + ")");
-  cmd->add_option(
-      "--roll-prior-deg", args->roll_prior_deg,
-      "sigma of the roll prior in degrees, or 'inf' for none (roll is unobservable from the NHC; "
-      "default " +
-          Num(defaults.prior.roll_sigma_rad / kRadPerDeg) + ")");
-  cmd->add_option(
-      "--min-speed-mps", args->min_speed_mps,
-      "samples slower than this are not used, m/s (default " + Num(defaults.min_speed_mps) + ")");
+                  "white noise sigma of each axis of w_B, rad/s")
+      ->default_str(Num(defaults.noise.gyro_sigma_radps));
+  cmd->add_option("--nhc-sigma-mps", args->nhc_sigma_mps,
+                  "sigma of the NHC violations (sideslip, vertical) at the reference point, m/s")
+      ->default_str(Num(defaults.noise.nhc_sigma_mps));
+  cmd->add_option("--roll-prior-deg", args->roll_prior_deg,
+                  "sigma of the roll prior in degrees, or 'inf' for none (roll is unobservable "
+                  "from the NHC)")
+      ->default_str(Num(defaults.prior.roll_sigma_rad / kRadPerDeg));
+  cmd->add_option("--min-speed-mps", args->min_speed_mps,
+                  "samples slower than this are not used, m/s")
+      ->default_str(Num(defaults.min_speed_mps));
   cmd->add_flag("--robust", args->robust,
                 "Huber loss (iteratively reweighted least squares) against outliers");
   cmd->add_option("--ky-prior-s2pm", args->ky_prior,
@@ -202,6 +206,11 @@ void AddEstimateCommand(CLI::App& app) {
                 "skip rows with bad values (non-numeric, NaN/Inf, time not increasing) and count "
                 "them in the output, "
                 "instead of stopping at the first");
+  cmd->add_option("--max-skip-fraction", args->max_skip_fraction,
+                  "with --skip-bad-rows: stop (exit 2) when more than this fraction of the data "
+                  "rows is bad; 1 accepts any")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--json", args->json_path,
                   "also write the result as JSON to this file (keys: docs/real_logs.md)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on stdout");

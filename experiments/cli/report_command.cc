@@ -115,9 +115,16 @@ void AddReportCommand(CLI::App& app) {
   cmd->add_option("-o,--output", args->output_dir, "output directory (created if missing)")
       ->required();
   cmd->add_option("--max-histograms", args->max_histograms,
-                  "draw error histograms for the first N sweep points (default 24)")
+                  "draw error histograms for the first N sweep points")
+      ->default_str("24")
       ->check(CLI::Range(0, 1000000));
   cmd->callback([args]() {
+    std::error_code ec;
+    if (fs::exists(args->output_dir, ec) && !fs::is_directory(args->output_dir, ec)) {
+      throw UsageError("-o " + args->output_dir +
+                       ": exists and is not a directory (the report is a directory: index.html, "
+                       "summary.csv, summary.json and the figures); choose a directory");
+    }
     const fs::path analysis_dir = FindAnalysisDir();
     const char* python_env = std::getenv("VFE_PYTHON");
     const std::string python =
@@ -129,7 +136,7 @@ void AddReportCommand(CLI::App& app) {
     }
     const int status = Run(argv, analysis_dir.string());
     if (status == 2) {
-      throw UsageError("the report generator rejected " + args->results +
+      throw UsageError("the report generator stopped on " + args->results +
                        " (its message is above)");
     }
     if (status == 127) {

@@ -1,12 +1,15 @@
 // `vfe sweep EXPERIMENT.toml -o OUT.h5` (the Monte Carlo engine, experiments/sweep/monte_carlo.h)
 // and `vfe merge OUT.h5 SHARDS...`. Only argument parsing, signals and progress printing live here.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -52,8 +55,10 @@ std::string Duration(double s) {
   } else if (s < 5400) {
     std::snprintf(text, sizeof text, "%d min %02d s", static_cast<int>(s) / 60,
                   static_cast<int>(s) % 60);
-  } else {
+  } else if (s < 3 * 86400) {
     std::snprintf(text, sizeof text, "%.1f h", s / 3600);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f days", s / 86400);
   }
   return text;
 }
@@ -66,6 +71,15 @@ class ProgressPrinter {
     const double rate = p.elapsed_s > 0 ? p.done_this_run / p.elapsed_s : 0.0;
     const double eta = rate > 0 ? (p.total - p.done) / rate : INFINITY;
     const double fraction = p.total > 0 ? static_cast<double>(p.done) / p.total : 1.0;
+    if (!warned_ && std::isfinite(eta) && eta > kLongRunS && p.elapsed_s >= 1.0) {
+      // Once, from the first rate measured over a second: a run that long was probably not meant.
+      std::fprintf(stderr,
+                   "%svfe sweep: warning: at %.1f trials/s the remaining %lld trials take about "
+                   "%s; Ctrl-C stops cleanly (finish later with --resume)\n",
+                   tty_ ? "\n" : "", rate, static_cast<long long>(p.total - p.done),
+                   Duration(eta).c_str());
+      warned_ = true;
+    }
     if (tty_) {
       constexpr int kWidth = 30;
       const int filled = static_cast<int>(fraction * kWidth);
@@ -88,7 +102,9 @@ class ProgressPrinter {
   }
 
  private:
+  static constexpr double kLongRunS = 12 * 3600.0;  // projected run time that earns a warning
   bool tty_;
+  bool warned_ = false;
   bool drew_ = false;
   double last_line_s_ = -1e9;
 };
@@ -119,8 +135,31 @@ struct SweepArgs {
   std::vector<std::string> sets;
   long long trials = 0, seed = -1;
   int threads = 0;
-  bool resume = false, list_keys = false;
+  bool resume = false, list_keys = false, force = false;
 };
+
+// --trials and --threads: an integer >= 1, said so (CLI::PositiveNumber prints the range up to
+// DBL_MAX).
+const CLI::Validator kAtLeastOne(
+    [](std::string& text) {
+      long long value = 0;
+      char rest = 0;
+      if (std::sscanf(text.c_str(), "%lld%c", &value, &rest) != 1 || value < 1) {
+        return "'" + text + "': expected an integer >= 1";
+      }
+      return std::string();
+    },
+    "INT>=1");
+
+// The command that runs the same experiment into the same file again (add --resume to finish it).
+std::string SameCommand(const SweepArgs& a, const std::string& output_path) {
+  std::string again = "vfe sweep " + a.experiment + " -o " + output_path;
+  if (a.trials > 0) again += " --trials " + std::to_string(a.trials);
+  if (a.seed >= 0) again += " --seed " + std::to_string(a.seed);
+  for (const std::string& set : a.sets) again += " --set '" + set + "'";
+  if (!a.shard.empty()) again += " --shard " + a.shard;
+  return again;
+}
 
 void RunSweep(const SweepArgs& a) {
   if (a.list_keys) {
@@ -130,6 +169,11 @@ void RunSweep(const SweepArgs& a) {
   if (a.experiment.empty())
     throw UsageError(
         "sweep: the experiment file is required (e.g. experiments/configs/default.toml)");
+  struct stat experiment_stat {};
+  if (stat(a.experiment.c_str(), &experiment_stat) == 0 && S_ISDIR(experiment_stat.st_mode)) {
+    throw UsageError("sweep: " + a.experiment + " is a directory; give one experiment file, e.g. " +
+                     a.experiment + "/default.toml");
+  }
   std::vector<std::string> overrides = a.sets;
   if (a.trials > 0) overrides.push_back("trials=" + std::to_string(a.trials));
   if (a.seed >= 0) overrides.push_back("seed=" + std::to_string(a.seed));
@@ -151,6 +195,14 @@ void RunSweep(const SweepArgs& a) {
         ".h5";
   }
   CreateParentDirectory(options.output_path);
+  struct stat output_stat {};
+  if (!a.resume && !a.force && stat(options.output_path.c_str(), &output_stat) == 0) {
+    throw UsageError("sweep: " + options.output_path +
+                     " exists; pass --resume to finish the run it holds, --force to overwrite it, "
+                     "or choose another -o");
+  }
+  if (!a.resume || stat(options.output_path.c_str(), &output_stat) != 0)
+    CheckOutput(options.output_path, "-o");  // a new file: its directory must take it
   options.threads = a.threads;
   options.resume = a.resume;
   options.cancel = &g_cancel;
@@ -173,6 +225,20 @@ void RunSweep(const SweepArgs& a) {
     throw UsageError(e.what());
   } catch (const experiments::ResumeError& e) {
     throw UsageError(e.what());
+  } catch (const std::runtime_error& e) {
+    // A write that failed (the disk filled up faster than the free-space check saw, an I/O
+    // error): say what the file holds now and how to go on.
+    printer.Finish();
+    struct stat st {};
+    const bool exists = stat(options.output_path.c_str(), &st) == 0;
+    throw std::runtime_error(
+        std::string(e.what()) + "\nvfe sweep: " +
+        (exists ? options.output_path +
+                      " holds the trials of the last successful write if it still opens (vfe "
+                      "report shows them); free space, then finish with: " +
+                      SameCommand(a, options.output_path) +
+                      " --resume (if it does not open, add --force instead of --resume)"
+                : "nothing was written; free space, then run the same command again"));
   }
   printer.Finish();
   const double rate = s.wall_s > 0 ? s.trials_run / s.wall_s : 0.0;
@@ -186,12 +252,21 @@ void RunSweep(const SweepArgs& a) {
                100 * s.imu_s / std::max(1e-9, s.drive_s + s.imu_s + s.solve_s),
                100 * s.solve_s / std::max(1e-9, s.drive_s + s.imu_s + s.solve_s),
                static_cast<long long>(s.drives_simulated));
+  const std::string again = SameCommand(a, options.output_path);
+  if (s.disk_full) {
+    std::fprintf(stderr,
+                 "vfe: failed: %s: %s: the disk is full (%.0f kB free, less than the next write "
+                 "needs); the sweep stopped before a write could fail\n"
+                 "vfe sweep: %lld of %lld trials are in %s (closed, valid: vfe report reads it); "
+                 "free space, then finish with: %s --resume\n",
+                 options.output_path.c_str(), std::strerror(ENOSPC),
+                 s.free_bytes >= 0 ? s.free_bytes / 1024.0 : 0.0,
+                 static_cast<long long>(s.trials_in_file), static_cast<long long>(s.trials_total),
+                 options.output_path.c_str(), again.c_str());
+    std::fflush(stderr);
+    std::exit(1);
+  }
   if (s.interrupted) {
-    std::string again = "vfe sweep " + a.experiment + " -o " + options.output_path;
-    if (a.trials > 0) again += " --trials " + std::to_string(a.trials);
-    if (a.seed >= 0) again += " --seed " + std::to_string(a.seed);
-    for (const std::string& set : a.sets) again += " --set '" + set + "'";
-    if (!a.shard.empty()) again += " --shard " + a.shard;
     std::printf("Partial results (%lld of %lld trials) in %s; finish with: %s --resume\n",
                 static_cast<long long>(s.trials_in_file), static_cast<long long>(s.trials_total),
                 options.output_path.c_str(), again.c_str());
@@ -212,12 +287,16 @@ void AddSweepCommand(CLI::App& app) {
       "Run a Monte Carlo experiment (TOML) into an HDF5 results file (layout: docs/results.md)");
   sweep->add_option("experiment", args->experiment,
                     "experiment file, e.g. experiments/configs/default.toml");
-  sweep->add_option("-o,--output", args->output, "results file (default out/<experiment name>.h5)");
+  sweep->add_option("-o,--output", args->output, "results file")
+      ->default_str("out/<experiment name>.h5");
   sweep->add_option("--trials", args->trials, "trials per sweep point (overrides `trials`)")
-      ->check(CLI::PositiveNumber);
-  sweep->add_option("--threads", args->threads, "OpenMP threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(kAtLeastOne)
+      ->default_str("the file's trials");
+  sweep->add_option("--threads", args->threads, "OpenMP threads")
+      ->check(kAtLeastOne)
+      ->default_str("all cores");
   sweep->add_option("--seed", args->seed, "master seed (overrides `seed`)")
+      ->default_str("the file's seed")
       ->check(CLI::NonNegativeNumber);
   sweep
       ->add_option("--set", args->sets,
@@ -226,6 +305,7 @@ void AddSweepCommand(CLI::App& app) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sweep->add_flag("--resume", args->resume,
                   "finish an interrupted run in the existing output file");
+  sweep->add_flag("--force", args->force, "overwrite an existing output file");
   sweep->add_option("--shard", args->shard,
                     "run only shard K of N (K/N) of the drive groups; merge with vfe merge");
   sweep->add_flag("--list-keys", args->list_keys,
@@ -240,8 +320,8 @@ void AddSweepCommand(CLI::App& app) {
   merge->add_option("output", *merge_out, "merged results file")->required();
   merge->add_option("shards", *merge_in, "shard files (vfe sweep --shard K/N)")->required();
   merge->add_flag("--allow-incomplete", merge_options->allow_incomplete,
-                  "write a partial file when trials are missing (default: refuse, naming the "
-                  "missing shards)");
+                  "write a partial file when trials are missing (without it: refuse, naming "
+                  "the missing shards)");
   merge->add_flag("--virtual", merge_options->virtual_index,
                   "write /trials as HDF5 virtual datasets over the shard files (no copy; the "
                   "shards must stay in place; docs/cluster.md)");

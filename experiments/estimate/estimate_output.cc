@@ -3,13 +3,13 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
 #include "estimator/mounting_angles.h"
 #include "estimator/nhc_normal_equations.h"
 #include "estimator/rotation.h"
+#include "experiments/io/output_file.h"
 
 namespace vfe {
 namespace {
@@ -151,6 +151,10 @@ std::string FormatEstimateText(const EstimateRun& run) {
                 run.read.rows_total);
   if (run.read.rows_skipped > 0) out += Format(", %zu bad rows skipped", run.read.rows_skipped);
   out += ")\n";
+  if (run.read.rows_skipped > 0) {
+    out += Format("  skipped %s (%.1f%% of the data rows)\n", SkippedRangesText(run.read).c_str(),
+                  100.0 * run.read.rows_skipped / run.read.rows_total);
+  }
   for (const std::string& m : run.read.skip_messages) out += "  skipped: " + m + "\n";
   if (run.read.rows_skipped > run.read.skip_messages.size()) {
     out += Format("  ... and %zu more skipped rows\n",
@@ -271,7 +275,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
                 {"format", run.read.format},
                 {"rows_total", run.read.rows_total},
                 {"rows_skipped", run.read.rows_skipped},
-                {"skip_messages", run.read.skip_messages}};
+                {"skip_messages", run.read.skip_messages},
+                {"skipped_ranges", run.read.skipped_ranges}};
   j["parameters"] = {kParameterNames[0], kParameterNames[1], kParameterNames[2],
                      kParameterNames[3], kParameterNames[4], kParameterNames[5]};
   j["R_VB"] = MatrixJson(s.R_VB);
@@ -331,10 +336,7 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
 }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& json) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << json.dump(2) << "\n";
-  if (!out) throw std::runtime_error(path + ": write error");
+  WriteTextFileAtomically(path, json.dump(2) + "\n");  // complete or absent (output_file.h)
 }
 
 }  // namespace vfe

@@ -3,7 +3,8 @@
 //
 // Every string vfe writes (attributes and string datasets) is a variable-length UTF-8 string;
 // ReadStringAttribute also reads fixed-length strings written by other tools. Failures throw
-// std::runtime_error("HDF5: ...") naming the object; callers that know the file add its path.
+// std::runtime_error("HDF5: ...") naming the object and, when HDF5 recorded one, the operating
+// system's reason (": No space left on device"); callers that know the file add its path.
 #pragma once
 
 #include <hdf5.h>
@@ -47,7 +48,14 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
+// Throws std::runtime_error("HDF5: WHAT" + SystemErrorSuffix()): call it right after the failed
+// HDF5 call, while the error stack still holds the reason.
 [[noreturn]] void Fail(const std::string& what);
+// The operating system's reason behind the HDF5 call that just failed, read from HDF5's error
+// stack: its file drivers record errno's text there ("..., errno = 28, error message = 'No space
+// left on device', ..."), while the API call itself only returns -1. ": <reason>", or "" when the
+// stack names no OS error.
+std::string SystemErrorSuffix();
 // `id` if >= 0, else Fail(what).
 hid_t Check(hid_t id, const std::string& what);
 // Fail("WHAT NAME") if status < 0.

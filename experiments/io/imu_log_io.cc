@@ -18,6 +18,8 @@
 #include <utility>
 
 #include "experiments/io/hdf5.h"
+#include "experiments/io/message_quote.h"
+#include "experiments/io/output_file.h"
 
 namespace vfe {
 namespace {
@@ -45,13 +47,7 @@ std::string FormatLocation(const std::string& file, long line, int column,
   return out;
 }
 
-std::string Quoted(std::string_view s) {
-  constexpr std::size_t kMax = 40;
-  std::string out = "'";
-  out.append(s.substr(0, kMax));
-  if (s.size() > kMax) out += "...";
-  return out + "'";
-}
+std::string Quoted(std::string_view s) { return QuoteForMessage(s); }  // binary bytes escaped
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -74,6 +70,12 @@ class RowErrorSink {
   void Add(const ImuLogError& error) {
     if (!options_.skip_bad_rows) throw error;
     ++report_->rows_skipped;
+    std::vector<std::pair<long, long>>& ranges = report_->skipped_ranges;
+    if (!ranges.empty() && error.line() == ranges.back().second + 1) {
+      ranges.back().second = error.line();
+    } else {
+      ranges.emplace_back(error.line(), error.line());
+    }
     if (report_->skip_messages.size() < options_.max_skip_messages) {
       report_->skip_messages.emplace_back(error.what());
     }
@@ -83,6 +85,28 @@ class RowErrorSink {
   const ImuLogReadOptions& options_;
   ImuLogReadReport* report_;
 };
+
+// Skipping more than options.max_skip_fraction of the rows stops the read (imu_log_io.h).
+void CheckSkippedFraction(const std::string& path, const ImuLogReadOptions& options,
+                          const ImuLogReadReport& report) {
+  if (report.rows_total == 0 ||
+      static_cast<double>(report.rows_skipped) <=
+          options.max_skip_fraction * static_cast<double>(report.rows_total)) {
+    return;
+  }
+  char fraction[64];
+  std::snprintf(fraction, sizeof fraction, "%.1f%% of %zu",
+                100.0 * report.rows_skipped / static_cast<double>(report.rows_total),
+                report.rows_total);
+  throw ImuLogError(
+      path, -1, 0, "",
+      "--skip-bad-rows would drop " + std::to_string(report.rows_skipped) + " rows (" + fraction +
+          " data rows, more than --max-skip-fraction " + ShortNumber(options.max_skip_fraction) +
+          "): " + SkippedRangesText(report) +
+          " (first: " + (report.skip_messages.empty() ? "?" : report.skip_messages.front()) +
+          "); repair the log, or pass --max-skip-fraction 1 to estimate from the "
+          "rest anyway");
+}
 
 // Splits off the next line from [p, end): returns it without '\n' or a trailing '\r'.
 std::string_view NextLine(const char*& p, const char* end) {
@@ -178,12 +202,22 @@ void WriteDataset(hid_t group, const char* name, const double* data, hsize_t row
       H5Dclose);
   if (!dataset.ok() ||
       (rows > 0 && H5Dwrite(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)) {
-    throw std::runtime_error(std::string("HDF5: cannot write dataset /imu/") + name);
+    h5::Fail(std::string("cannot write dataset /imu/") + name);
   }
   h5::WriteStringAttribute(dataset, "units", units);
 }
 
 }  // namespace
+
+std::string SkippedRangesText(const ImuLogReadReport& report) {
+  std::string out = report.format == "hdf5" ? "samples " : "lines ";
+  for (std::size_t i = 0; i < report.skipped_ranges.size(); ++i) {
+    const auto& [first, last] = report.skipped_ranges[i];
+    if (i > 0) out += ", ";
+    out += std::to_string(first) + (last > first ? "-" + std::to_string(last) : "");
+  }
+  return out;
+}
 
 ImuLogError::ImuLogError(std::string file, long line, int column, std::string column_name,
                          const std::string& problem)
@@ -301,8 +335,8 @@ ImuLog ParseImuLogCsv(const char* data, std::size_t size, const std::string& pat
   if (!missing.empty()) {
     throw ImuLogError(path, header_line, 0, "",
                       "missing column(s) " + missing +
-                          " in the header (need t,vx,vy,vz,wx,wy,wz; found '" +
-                          std::string(header) + "')");
+                          " in the header (need t,vx,vy,vz,wx,wy,wz; found " +
+                          QuoteForMessage(header, 80) + ")");
   }
   const std::size_t n_columns = column_names.size();
 
@@ -365,6 +399,7 @@ ImuLog ParseImuLogCsv(const char* data, std::size_t size, const std::string& pat
         "every one of the " + std::to_string(report->rows_total) + " data rows is bad (first: " +
             (report->skip_messages.empty() ? "?" : report->skip_messages.front()) + ")");
   }
+  CheckSkippedFraction(path, options, *report);
   return log;
 }
 
@@ -439,43 +474,44 @@ ImuLog ReadImuLogHdf5(const std::string& path, const ImuLogReadOptions& options,
     throw ImuLogError(path, -1, 0, "",
                       "every one of the " + std::to_string(n_t) + " samples is bad");
   }
+  CheckSkippedFraction(path, options, *report);
   return log;
 }
 
 void WriteImuLogCsv(const std::string& path, const ImuLog& log, int significant_digits) {
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) throw std::runtime_error(path + ": cannot open for writing: " + std::strerror(errno));
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(file, std::fclose);
-  std::string out = "t,vx,vy,vz,wx,wy,wz\n";
-  char buf[64];
-  auto append = [&](double x, char separator) {
-    std::to_chars_result r = significant_digits > 0
-                                 ? std::to_chars(buf, buf + sizeof buf, x,
-                                                 std::chars_format::general, significant_digits)
-                                 : std::to_chars(buf, buf + sizeof buf, x);
-    out.append(buf, r.ptr);
-    out.push_back(separator);
-  };
-  for (const ImuSample& s : log) {
-    append(s.t, ',');
-    append(s.v_B.x(), ',');
-    append(s.v_B.y(), ',');
-    append(s.v_B.z(), ',');
-    append(s.w_B.x(), ',');
-    append(s.w_B.y(), ',');
-    append(s.w_B.z(), '\n');
-    if (out.size() > (1 << 20)) {
-      std::fwrite(out.data(), 1, out.size(), file);
-      out.clear();
+  // Atomically (experiments/io/output_file.h): a full disk leaves no truncated log behind.
+  WriteFileAtomically(path, [&](std::FILE* file) {
+    std::string out = "t,vx,vy,vz,wx,wy,wz\n";
+    char buf[64];
+    auto append = [&](double x, char separator) {
+      std::to_chars_result r = significant_digits > 0
+                                   ? std::to_chars(buf, buf + sizeof buf, x,
+                                                   std::chars_format::general, significant_digits)
+                                   : std::to_chars(buf, buf + sizeof buf, x);
+      out.append(buf, r.ptr);
+      out.push_back(separator);
+    };
+    for (const ImuSample& s : log) {
+      append(s.t, ',');
+      append(s.v_B.x(), ',');
+      append(s.v_B.y(), ',');
+      append(s.v_B.z(), ',');
+      append(s.w_B.x(), ',');
+      append(s.w_B.y(), ',');
+      append(s.w_B.z(), '\n');
+      if (out.size() > (1 << 20)) {
+        std::fwrite(out.data(), 1, out.size(), file);
+        out.clear();
+      }
     }
-  }
-  if (std::fwrite(out.data(), 1, out.size(), file) != out.size() || std::fflush(file) != 0) {
-    throw std::runtime_error(path + ": write error");
-  }
+    std::fwrite(out.data(), 1, out.size(), file);
+  });
 }
 
-void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::string& source) {
-  h5::QuietErrors quiet;
+namespace {
+
+void WriteImuLogHdf5File(const std::string& path, const ImuLog& log, const std::string& source) {
+  h5::QuietErrors quiet;  // failures are thrown, with the OS reason
   h5::Handle file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
   if (!file.ok()) throw std::runtime_error(path + ": cannot create HDF5 file");
   h5::WriteStringAttribute(file, "format", "vfe-imu-log");
@@ -496,6 +532,27 @@ void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::stri
   WriteDataset(group, "t", t.data(), n, 0, "s");
   WriteDataset(group, "v_B", v.data(), n, 3, "m/s");
   WriteDataset(group, "w_B", w.data(), n, 3, "rad/s");
+  if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) {
+    throw std::runtime_error(path + ": cannot write" + h5::SystemErrorSuffix());
+  }
+}
+
+}  // namespace
+
+// Atomically, as the CSV: into a temporary file beside path, renamed onto it once complete.
+void WriteImuLogHdf5(const std::string& path, const ImuLog& log, const std::string& source) {
+  const std::string temp = path + ".tmp";
+  try {
+    WriteImuLogHdf5File(temp, log, source);
+  } catch (const std::exception& e) {
+    std::remove(temp.c_str());
+    throw OutputFileError(std::string(e.what()) + " (" + path + " was not written)");
+  }
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temp.c_str());
+    throw OutputFileError(path + ": cannot replace it: " + std::strerror(error));
+  }
 }
 
 }  // namespace vfe

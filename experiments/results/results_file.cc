@@ -545,7 +545,7 @@ void WriteResultsFile(const std::string& path, const ResultsHeader& header,
                                           : a.trial_index < b.trial_index;
   });
   const std::string tmp = path + ".tmp";
-  {
+  try {
     ResultsWriter w = ResultsWriter::Create(tmp, header);
     for (std::size_t start = 0; start < rows.size(); start += 4096) {
       const std::size_t end = std::min(rows.size(), start + 4096);
@@ -555,6 +555,9 @@ void WriteResultsFile(const std::string& path, const ResultsHeader& header,
     w.WritePoints(ComputePointStatistics(rows, header.n_points));
     w.SetComplete(complete);
     w.Close();
+  } catch (const std::exception&) {
+    std::remove(tmp.c_str());  // the file at path is untouched
+    throw;
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));
