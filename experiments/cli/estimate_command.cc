@@ -182,26 +182,26 @@ void AddEstimateCommand(CLI::App& app) {
                 "Huber loss (iteratively reweighted least squares) against outliers");
   cmd->add_option("--ky-prior-s2pm", args->ky_prior,
                   "MEAN,SIGMA: prior of the rear-tyre slip coefficient K_y, v_y(Vo) = -K_y v a_y, "
-                  "s^2/m (default " +
-                      Num(defaults.vehicle.K_y_prior_mean) + "," +
-                      Num(defaults.vehicle.K_y_prior_sigma) + "; docs/vehicle_terms.md)");
+                  "s^2/m (docs/vehicle_terms.md)")
+      ->default_str(Num(defaults.vehicle.K_y_prior_mean) + "," +
+                    Num(defaults.vehicle.K_y_prior_sigma));
   cmd->add_option("--kz-prior-s2pm", args->kz_prior,
                   "MEAN,SIGMA: prior of the squat/dive pitch coefficient K_z, v_z(Vo) = K_z v a_x, "
-                  "s^2/m (default " +
-                      Num(defaults.vehicle.K_z_prior_mean) + "," +
-                      Num(defaults.vehicle.K_z_prior_sigma) + ")");
+                  "s^2/m")
+      ->default_str(Num(defaults.vehicle.K_z_prior_mean) + "," +
+                    Num(defaults.vehicle.K_z_prior_sigma));
   cmd->add_flag("--no-vehicle-terms", args->no_vehicle_terms,
                 "hold K_y, K_z at their prior means instead of estimating them (their prior sigma "
                 "still enters the other sigmas)");
   cmd->add_option("--accel-half-window-s", args->accel_half_window_s,
-                  "a_x is the speed's central difference over +- this, s (default " +
-                      Num(defaults.vehicle.accel_half_window_s) + ")");
+                  "a_x is the speed's central difference over +- this, s")
+      ->default_str(Num(defaults.vehicle.accel_half_window_s));
   cmd->add_flag("--no-outlier-rejection", args->no_outlier_rejection,
-                "keep every sample (default: reject gross outliers, listed in the output)");
+                "keep every sample (without it, gross outliers are rejected and listed in the "
+                "output)");
   cmd->add_option("--outlier-threshold-sigmas", args->outlier_threshold_sigmas,
-                  "reject samples whose whitened residual exceeds this many robust sigmas "
-                  "(default " +
-                      Num(defaults.outliers.threshold_sigmas) + ")");
+                  "reject samples whose whitened residual exceeds this many robust sigmas")
+      ->default_str(Num(defaults.outliers.threshold_sigmas));
   cmd->add_flag("--skip-bad-rows", args->skip_bad_rows,
                 "skip rows with bad values (non-numeric, NaN/Inf, time not increasing) and count "
                 "them in the output, "
