@@ -1,5 +1,6 @@
-// vfe merge's completeness check (experiments/sweep/shard_coverage.h, MergeResults) and its virtual index
-// (experiments/results/virtual_index.h), on real shard files written by the Monte Carlo engine.
+// vfe merge's completeness check (experiments/sweep/shard_coverage.h, MergeResults) and its virtual
+// index (experiments/results/virtual_index.h), on real shard files written by the Monte Carlo
+// engine.
 #include "experiments/sweep/shard_coverage.h"
 
 #include <gtest/gtest.h>

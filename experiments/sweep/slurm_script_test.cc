@@ -1,5 +1,5 @@
-// The Slurm scripts of `vfe slurm` (experiments/sweep/slurm_script.h): what sbatch reads from them, and
-// that bash runs them as Slurm would. The whole pipeline on a real Slurm is
+// The Slurm scripts of `vfe slurm` (experiments/sweep/slurm_script.h): what sbatch reads from them,
+// and that bash runs them as Slurm would. The whole pipeline on a real Slurm is
 // experiments/sweep/slurm_test.sh.
 #include "experiments/sweep/slurm_script.h"
 
