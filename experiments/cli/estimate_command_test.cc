@@ -2,27 +2,19 @@
 // beside this test): exit status 2 and a message naming file, line and column on bad input; exit
 // status 0, the report and a JSON file on a shipped real log.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
+#include "experiments/testing/run_vfe.h"
 #include "experiments/testing/source_tree.h"
 
 namespace {
-
-std::string VfeBinary() {
-  char self[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n <= 0) return "vfe";
-  std::string dir(self, static_cast<std::size_t>(n));
-  return dir.substr(0, dir.rfind('/')) + "/vfe";
-}
 
 std::string DataDir() { return vfe::testing::SourceDir() + "/data"; }
 
@@ -30,26 +22,18 @@ std::string Temp(const std::string& name) {
   return ::testing::TempDir() + "estimate_command_test_" + std::to_string(::getpid()) + "_" + name;
 }
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
+using Result = vfe::testing::VfeResult;
+using vfe::testing::VfeBinary;
 
-// Runs `vfe ARGS`, capturing stdout and stderr.
+// Runs `vfe ARGS`, capturing stdout and stderr (in a scratch directory of this process: ctest runs
+// the cases in parallel).
 Result RunVfe(const std::string& args) {
-  const std::string out = Temp("stdout"), err = Temp("stderr");
-  const std::string command = "'" + VfeBinary() + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int raw = std::system(command.c_str());
-  Result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::stringstream so, se;
-  so << std::ifstream(out).rdbuf();
-  se << std::ifstream(err).rdbuf();
-  r.out = so.str();
-  r.err = se.str();
-  std::remove(out.c_str());
-  std::remove(err.c_str());
-  return r;
+  static const std::string scratch = [] {
+    const std::string dir = Temp("scratch");
+    ::mkdir(dir.c_str(), 0755);
+    return dir;
+  }();
+  return vfe::testing::RunVfe(args, scratch);
 }
 
 class VfeCommand : public ::testing::Test {
