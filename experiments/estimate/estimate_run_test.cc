@@ -315,7 +315,9 @@ TEST(EstimateOutput, JsonCarriesEveryDocumentedKey) {
   EXPECT_EQ(j["converged"], true);
   EXPECT_EQ(j["samples_total"], 18965);
   EXPECT_EQ(j["options"]["gyro_noise_radps"], 0.03);
-  EXPECT_EQ(j["rpy_deg"][2].get<double>(), run.summary.mounting_rpy_rad[2] / kDeg);
+  // Within 4 ulp: the writer multiplies by 180/pi, this divides by pi/180 (the JSON itself
+  // round-trips doubles exactly).
+  EXPECT_DOUBLE_EQ(j["rpy_deg"][2].get<double>(), run.summary.mounting_rpy_rad[2] / kDeg);
   EXPECT_FALSE(j["observability"]["unobservable"].empty());
 }
 
