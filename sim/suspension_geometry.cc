@@ -6,34 +6,22 @@
 #include "sim/vehicle_model_info.h"
 
 namespace vfe::sim {
-namespace {
-
-double Numeric(const mjModel* m, const std::string& name, const std::string& model_name) {
-  const int id = mj_name2id(m, mjOBJ_NUMERIC, name.c_str());
-  if (id < 0 || m->numeric_size[id] != 1) {
-    throw std::runtime_error("vehicle model '" + model_name + "': needs <numeric name=\"" + name +
-                             "\"> with one value");
-  }
-  return m->numeric_data[m->numeric_adr[id]];
-}
-
-}  // namespace
 
 SuspensionGeometry ReadSuspensionGeometry(const mjModel* m, const std::string& model_name) {
   SuspensionGeometry g;
-  g.roll_centre_height_front_m = Numeric(m, "vfe_roll_centre_height_front_m", model_name);
-  g.roll_centre_height_rear_m = Numeric(m, "vfe_roll_centre_height_rear_m", model_name);
-  g.anti_dive_front = Numeric(m, "vfe_anti_dive_front", model_name);
-  g.anti_squat_rear = Numeric(m, "vfe_anti_squat_rear", model_name);
-  g.cg_height_m = Numeric(m, "vfe_cg_height_m", model_name);
+  g.roll_centre_height_front_m = RequireNumeric(m, "vfe_roll_centre_height_front_m", model_name);
+  g.roll_centre_height_rear_m = RequireNumeric(m, "vfe_roll_centre_height_rear_m", model_name);
+  g.anti_dive_front = RequireNumeric(m, "vfe_anti_dive_front", model_name);
+  g.anti_squat_rear = RequireNumeric(m, "vfe_anti_squat_rear", model_name);
+  g.cg_height_m = RequireNumeric(m, "vfe_cg_height_m", model_name);
   return g;
 }
 
 void ApplySuspensionGeometry(mjModel* m, const std::string& model_name) {
   const SuspensionGeometry g = ReadSuspensionGeometry(m, model_name);
-  const double wheelbase = Numeric(m, "vfe_wheelbase_m", model_name);
-  const double track = Numeric(m, "vfe_track_m", model_name);
-  const double brake_front = Numeric(m, "vfe_brake_front_fraction", model_name);
+  const double wheelbase = RequireNumeric(m, "vfe_wheelbase_m", model_name);
+  const double track = RequireNumeric(m, "vfe_track_m", model_name);
+  const double brake_front = RequireNumeric(m, "vfe_brake_front_fraction", model_name);
   const char* const prefix[kNumWheels] = {"fl", "fr", "rl", "rr"};
   double s_z[kNumWheels];
   for (int w = 0; w < kNumWheels; ++w) {

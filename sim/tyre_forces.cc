@@ -5,17 +5,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/vehicle_model_info.h"
+
 namespace vfe::sim {
 namespace {
-
-double Numeric(const mjModel* m, const std::string& name, const std::string& model_name) {
-  const int id = mj_name2id(m, mjOBJ_NUMERIC, name.c_str());
-  if (id < 0 || m->numeric_size[id] != 1) {
-    throw std::runtime_error("vehicle model '" + model_name + "': needs <numeric name=\"" + name +
-                             "\"> with one value");
-  }
-  return m->numeric_data[m->numeric_adr[id]];
-}
 
 // One step of the deflection ODE  ds/dt = slip_velocity - |V_x| s / sigma  with the inputs held
 // over dt: its exact solution (so the fast decay at speed cannot overshoot), plain accumulation at
@@ -32,7 +25,7 @@ double AdvanceDeflection(double s, double slip_velocity, double abs_vx, double s
 PacejkaTyreParams ReadTyreParams(const mjModel* m, const std::string& model_name) {
   PacejkaTyreParams p;
   auto get = [&](const char* key) {
-    return Numeric(m, std::string("vfe_tyre_") + key, model_name);
+    return RequireNumeric(m, std::string("vfe_tyre_") + key, model_name);
   };
   p.nominal_load_n = get("nominal_load_n");
   p.pky1 = get("pky1");

@@ -18,6 +18,8 @@ int RequireId(const mjModel* m, mjtObj type, const std::string& name,
   return id;
 }
 
+}  // namespace
+
 double RequireNumeric(const mjModel* m, const std::string& name, const std::string& model_name) {
   const int id = RequireId(m, mjOBJ_NUMERIC, name, model_name);
   if (m->numeric_size[id] != 1) {
@@ -26,8 +28,6 @@ double RequireNumeric(const mjModel* m, const std::string& name, const std::stri
   }
   return m->numeric_data[m->numeric_adr[id]];
 }
-
-}  // namespace
 
 VehicleModelInfo ReadVehicleModelInfo(const mjModel* m, const std::string& model_name) {
   VehicleModelInfo info;

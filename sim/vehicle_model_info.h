@@ -50,6 +50,10 @@ struct VehicleModelInfo {
       -1;  // mocap index of the periodic terrain tile, -1 if the terrain is static
 };
 
+// The single value of the model's <numeric name=NAME>; throws std::runtime_error naming
+// `model_name` and NAME when it is missing or has another size.
+double RequireNumeric(const mjModel* m, const std::string& name, const std::string& model_name);
+
 // Reads the vehicle's names and `vfe_*` numerics from a compiled model; throws std::runtime_error
 // naming `model_name` and the missing element.
 VehicleModelInfo ReadVehicleModelInfo(const mjModel* m, const std::string& model_name);
