@@ -112,6 +112,31 @@ Matrix10d NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, 
   return N;
 }
 
+// Whether the regressor of vehicle term t carries more signal than noise: its measured second
+// moment exceeds twice the noise's expected share (NoiseMoment), i.e. the noise does not reach the
+// cap. A noise-free input (EstimatorOptions::noise_free_input) is all signal: its moment is
+// compared with the share a noisy one would add, so a prediction classifies as the noisy solve
+// would. (A constant-speed drive's a_x, a central difference of the measured speed, is almost pure
+// noise: left free, K_z would fit the noise, attenuated and spuriously "determined".) The
+// pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test.
+bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
+                             const Matrix10d& S, int t) {
+  if (t == 2) return true;
+  const double sv2 = options.noise.velocity_sigma_mps * options.noise.velocity_sigma_mps;
+  const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
+  double moment = 0.0, share = 0.0;
+  if (t == 0) {
+    for (int j = 0; j < 3; ++j) {
+      moment += S(6 + j, 6 + j);
+      share += weight * sums.sum_s4 * sw2;
+    }
+  } else {
+    moment = S(9, 9);
+    share = weight * sums.sum_s2_accel * sv2;
+  }
+  return options.noise_free_input ? moment > share : moment > 2.0 * share;
+}
+
 // The moment the estimating equations use: the measured one less the noise's expected share, or
 // the measured one itself when the input is noise-free (EstimatorOptions::noise_free_input).
 Matrix10d CorrectedMoment(const EstimatorOptions& options, const NoiseSums& sums, double n,
@@ -213,6 +238,7 @@ EstimatorSummary Failure(Status status, const std::string& message,
   summary.covariance.diagonal().setConstant(kInf);
   summary.covariance_full.setConstant(kNaN);
   summary.covariance_full.diagonal().setConstant(kInf);
+  summary.noise_covariance = summary.covariance;
   summary.sigma.setConstant(kInf);
   summary.vehicle.sigma.setConstant(kInf);
   summary.observability.determined.fill(false);
@@ -564,8 +590,11 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
       const Linearisation lin =
           Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n, held_terms);
       const double prior_info = std::isinf(k_sigma[t]) ? 0.0 : 1.0 / (k_sigma[t] * k_sigma[t]);
-      summary.vehicle.source[t] = ClassifyVehicleTerm(lin.fit.H, lin.prior.H, lin.basis, 6 + t,
-                                                      prior_info, options.max_variance_inflation);
+      summary.vehicle.source[t] =
+          VehicleRegressorExcited(options, samples.noise_sums(), m.n / n, m.S, t)
+              ? ClassifyVehicleTerm(lin.fit.H, lin.prior.H, lin.basis, 6 + t, prior_info,
+                                    options.max_variance_inflation)
+              : VehicleTermSource::kPriorNoExcitation;
       if (summary.vehicle.source[t] == VehicleTermSource::kFromData &&
           std::abs(s.k[t] - VehiclePriorMean(options)[t]) >
               options.vehicle.max_prior_sigmas * k_sigma[t])
@@ -673,12 +702,16 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     if (held_finite[static_cast<std::size_t>(j)]) continue;
     for (int k = 0; k < kParamDim; ++k) infinite[k] = infinite[k] || std::abs(U(k, j)) > 1e-6;
   }
+  ParamMatrix noise_only = B * (A_inv * hac.B * A_inv) * B.transpose();
   for (int k = 0; k < kParamDim; ++k) {
     if (!infinite[k]) continue;
-    full.row(k).setConstant(kNaN);
-    full.col(k).setConstant(kNaN);
-    full(k, k) = kInf;
+    for (ParamMatrix* c : {&full, &noise_only}) {
+      c->row(k).setConstant(kNaN);
+      c->col(k).setConstant(kNaN);
+      (*c)(k, k) = kInf;
+    }
   }
+  if (options.noise_free_input) summary.noise_covariance = noise_only.topLeftCorner<6, 6>();
   ApplyRollCentre(options.vehicle, lin.lever, &s, &full, &summary.vehicle);
   summary.l_B = s.l_B;
   summary.covariance_full = full;
