@@ -214,6 +214,12 @@ struct EstimatorSummary {
   Vector6d sigma = Vector6d::Zero();  // sqrt of the covariance's diagonal
   // Of (e, l_B, K_y, K_z, x_pc): the top-left 6 x 6 is `covariance`.
   ParamMatrix covariance_full = ParamMatrix::Zero();
+  // With EstimatorOptions::noise_free_input only: the scatter the modelled sensor noise alone gives
+  // the estimate (A^-1 B_noise A^-1, no prior information in the middle, nothing considered, no
+  // roll-centre sigma), of (e, l_B); +inf where undetermined. A prediction that draws the priors'
+  // centres and holds the car's true vehicle terms fixed, as the Monte Carlo does, adds the rest
+  // as the scatter of its solves (experiments/sweep/predict.h).
+  Matrix6d noise_covariance = Matrix6d::Zero();
   VehicleDynamicsEstimate vehicle;
   Observability observability;
   OutlierReport outliers;

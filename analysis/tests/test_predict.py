@@ -50,5 +50,5 @@ def test_predict_agrees_with_the_monte_carlo_of_the_kinematic_control(tmp_path):
         assert point["rmse"][k] == pytest.approx(np.hypot(sigma, predicted_bias))
     curve = point["sigma_vs_time"]
     assert curve["drive_time_s"][-1] == pytest.approx(point["drive_duration_s"])
-    assert curve["sigma"][-1][1] == pytest.approx(point["sigma"][1])  # the whole drive's pitch sigma
+    assert curve["sigma"][-1][1] == pytest.approx(point["reported_sigma"][1])  # the whole drive's pitch sigma
     assert curve["sigma"][0][1] > 2.0 * curve["sigma"][-1][1]  # a short prefix knows less

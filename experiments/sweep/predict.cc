@@ -1,10 +1,14 @@
 #include "experiments/sweep/predict.h"
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <optional>
 
 #include "estimator/mounting_angles.h"
+#include "estimator/prior_angles.h"
 #include "estimator/rotation.h"
 #include "experiments/sweep/monte_carlo.h"
 #include "sim/drive_simulator.h"
@@ -12,6 +16,59 @@
 #include "sim/random_stream.h"
 
 namespace vfe::experiments {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One trial's noise-free solve: its error (the bias at this mounting and nominal) and the
+// covariance the sensor noise alone gives it, angles about V's axes, lever arm along the true V.
+struct DrawnSolve {
+  EstimatorSummary summary;
+  Vector6d error = Vector6d::Zero();
+  Vector6d noise_variance = Vector6d::Zero();
+};
+
+DrawnSolve SolveDrawn(const EstimatorOptions& options, const ImuLog& log,
+                      const sim::Mounting& truth) {
+  DrawnSolve d;
+  d.summary = Solve(options, log);
+  if (!d.summary.IsSolutionUsable()) return d;
+  const EstimatorSummary& s = d.summary;
+  d.error.head<3>() = RotationErrorAngles(s.R_VB, truth.R_VB);
+  d.error.tail<3>() = truth.R_VB * (s.l_B - truth.l_B);
+  // Along the true V axes, as the Monte Carlo's lever_arm_error_V: R_VB_true P_ll R_VB_true^T.
+  const Eigen::Matrix3d P_ll = s.noise_covariance.block<3, 3>(3, 3);
+  d.noise_variance.head<3>() = s.noise_covariance.diagonal().head<3>();
+  d.noise_variance.tail<3>() =
+      P_ll.allFinite() ? Eigen::Vector3d((truth.R_VB * P_ll * truth.R_VB.transpose()).diagonal())
+                       : Eigen::Vector3d::Constant(kInf);
+  return d;
+}
+
+}  // namespace
+
+std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::size_t point) {
+  const PointConfig& config = experiment.points[point].config;
+  if (config.nominal.mode == NominalMode::kNone) return {{0.0, 1.0}};
+  // The roll the estimator holds (prior_angles.h: the left rotation about V's x between the truth
+  // and the nominal) of the Monte Carlo's trials 0, 1, ...: the nominal's roll error, and the
+  // second-order roll its pitch and yaw errors leave (a 5 deg pitch and yaw error: a few tenths
+  // of a degree).
+  std::vector<double> roll_rad(kRollErrorDraws);
+  for (std::size_t k = 0; k < roll_rad.size(); ++k) {
+    const sim::Mounting truth = DrawTrueMounting(config.mounting, experiment.seed, point, k);
+    const sim::Mounting nominal = *DrawNominal(config, truth, experiment.seed, point, k);
+    roll_rad[k] = PriorAngles(truth.R_VB, nominal.R_VB)[0];
+  }
+  std::sort(roll_rad.begin(), roll_rad.end());
+  std::vector<RollErrorNode> nodes;
+  for (int i = 0; i < kRollErrorNodes; ++i) {
+    const std::size_t k = (2 * static_cast<std::size_t>(i) + 1) * roll_rad.size() /
+                          (2 * static_cast<std::size_t>(kRollErrorNodes));
+    nodes.push_back({roll_rad[k], 1.0 / kRollErrorNodes});
+  }
+  return nodes;
+}
 
 PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, double curve_step_s) {
   const SweepPoint& sp = experiment.points[point];
@@ -20,41 +77,76 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   out.label = sp.label;
   for (std::size_t a = 0; a < experiment.axes.size(); ++a)
     out.values.push_back(experiment.axes[a].texts[sp.axis_index[a]]);
-  // The Monte Carlo's first drive of the point (the same seed stream as vfe sweep).
+  // The Monte Carlo's first drive of the point (the same seed stream as vfe sweep), the IMU at the
+  // mean mounting (the errors in V's axes do not depend on where the IMU sits: the log is a rigid
+  // transformation of Vo's motion).
   const sim::Drive drive = sim::SimulateDrive(
       config.drive, sim::StreamSeed(experiment.seed, point, 0, sim::RandomPurpose::kDrive));
-  const sim::Mounting truth = MeanMounting(config.mounting);
   sim::ImuErrorModel clean = config.imu;
   clean.enabled = false;
+  const sim::Mounting truth = MeanMounting(config.mounting);
   const ImuLog log = sim::MakeImuLog(drive, truth, clean, experiment.seed, point, 0);
   out.drive_duration_s = log.empty() ? 0.0 : log.back().t - log.front().t;
-
   EstimatorOptions options = ResolvedEstimatorOptions(config);
   options.noise_free_input = true;
-  // The priors' centre at the truth: the Monte Carlo's nominal errors average out of the bias
-  // (their spread is the priors' sigma, which the covariance carries).
-  if (config.nominal.mode != NominalMode::kNone) options.nominal_R_VB = truth.R_VB;
   options.nominal_l_B = truth.l_B;
-  const EstimatorSummary s = Solve(options, log);
-  out.status = s.status;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  out.sigma.setConstant(kInf);
-  out.bias.setConstant(std::numeric_limits<double>::quiet_NaN());
-  if (s.IsSolutionUsable()) {
-    out.bias.head<3>() = RotationErrorAngles(s.R_VB, truth.R_VB);
-    out.bias.tail<3>() = truth.R_VB * (s.l_B - truth.l_B);
-    out.sigma.head<3>() = s.sigma.head<3>();
-    // Along the true V axes, as the Monte Carlo's lever_arm_error_V: R_VB_true P_ll R_VB_true^T.
-    const Eigen::Matrix3d P = truth.R_VB * s.covariance.block<3, 3>(3, 3) * truth.R_VB.transpose();
-    for (int k = 0; k < 3; ++k)
-      out.sigma[3 + k] = s.covariance.block<3, 3>(3, 3).allFinite() ? std::sqrt(P(k, k)) : kInf;
+
+  // The nominal at the truth but for its roll, which the NHC cannot see (the estimator holds it
+  // at the nominal's, CONVENTIONS fact 1) and which moves the other parameters non-linearly
+  // where the vehicle terms are non-zero: the bias and its scatter are expectations over the roll
+  // error (RollErrorNodes). The nominal's other errors are estimated out.
+  const std::vector<RollErrorNode> nodes = RollErrorNodes(experiment, point);
+  std::size_t centre = 0;
+  for (std::size_t i = 1; i < nodes.size(); ++i)
+    if (std::abs(nodes[i].roll_rad) < std::abs(nodes[centre].roll_rad)) centre = i;
+  Vector6d mean = Vector6d::Zero(), second = Vector6d::Zero(), noise_variance = Vector6d::Zero();
+  out.status = Status::kConverged;
+  out.determined.fill(true);
+  EstimatorOptions centre_options = options;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const RollErrorNode& node = nodes[i];
+    EstimatorOptions node_options = options;
+    if (config.nominal.mode != NominalMode::kNone)
+      node_options.nominal_R_VB =
+          Eigen::AngleAxisd(-node.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+          truth.R_VB;
+    const DrawnSolve d = SolveDrawn(node_options, log, truth);
+    out.status = d.summary.status;
+    if (!d.summary.IsSolutionUsable()) break;
+    mean += node.weight * d.error;
+    second += node.weight * d.error.cwiseProduct(d.error);
+    noise_variance += node.weight * d.noise_variance;
+    for (int j = 0; j < 6; ++j)
+      out.determined[j] = out.determined[j] && d.summary.observability.determined[j];
+    if (i == centre) {
+      out.reported_sigma = d.summary.sigma;
+      const Eigen::Matrix3d P_ll = d.summary.covariance.block<3, 3>(3, 3);
+      if (P_ll.allFinite())
+        out.reported_sigma.tail<3>() =
+            (truth.R_VB * P_ll * truth.R_VB.transpose()).diagonal().cwiseSqrt();
+      centre_options = node_options;
+    }
   }
-  for (int k = 0; k < 6; ++k) {
-    out.determined[k] = std::isfinite(out.sigma[k]);
-    out.rmse[k] = out.determined[k] ? std::hypot(out.bias[k], out.sigma[k]) : kInf;
+  out.sigma.setConstant(kInf);
+  out.noise_sigma.setConstant(kInf);
+  out.roll_error_sigma.setConstant(kInf);
+  out.bias.setConstant(std::numeric_limits<double>::quiet_NaN());
+  if (out.status != Status::kConverged) {
+    out.determined.fill(false);
+    out.rmse.setConstant(kInf);
+    return out;
+  }
+  out.bias = mean;
+  out.noise_sigma = noise_variance.cwiseSqrt();
+  const Vector6d scatter = (second - mean.cwiseProduct(mean)).cwiseMax(0.0);
+  out.roll_error_sigma = scatter.cwiseSqrt();
+  out.sigma = (noise_variance + scatter).cwiseSqrt();
+  for (int j = 0; j < 6; ++j) {
+    if (!out.determined[j]) out.sigma[j] = kInf;
+    out.rmse[j] = out.determined[j] ? std::hypot(out.bias[j], out.sigma[j]) : kInf;
   }
   out.sigma_vs_time = ConvergenceCurve(
-      log, options,
+      log, centre_options,
       curve_step_s > 0.0 ? curve_step_s : DefaultConvergenceStep(out.drive_duration_s));
   return out;
 }

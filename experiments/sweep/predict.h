@@ -1,14 +1,16 @@
 // `vfe predict`: a calibration's accuracy at every sweep point of an experiment without Monte Carlo
 // (issue 12). Per point: the point's drive simulated once without sensor errors (drive 0 of the
-// point's seed), the IMU at the mean of the mounting distributions, and the estimator solved on it
-// with the point's own options and noise model in its noise-free mode
-// (EstimatorOptions::noise_free_input): its error is the drive's systematic bias (NHC violations
-// the model does not capture), its covariance the scatter the sensor noise would give around it
-// (the estimator's own information, priors and held vehicle terms considered). Angles are
-// rotations about V's axes and the lever arm is along V's axes, both independent of the IMU's yaw.
+// point's seed) and the estimator solved on it, in its noise-free mode
+// (EstimatorOptions::noise_free_input) with the point's own options and noise model, at the
+// nominal's roll errors of RollErrorNodes (the nominal otherwise at the truth). The errors'
+// expectation over the roll error is the systematic bias (NHC violations the model does not
+// capture, and what a held roll error does through them); the predicted sigma adds the covariance
+// the sensor noise alone gives (EstimatorSummary::noise_covariance) and the errors' scatter over
+// the roll error. Angles are rotations about V's axes, the lever arm is along V's axes.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -27,12 +29,35 @@ struct PointPrediction {
   // roll, pitch, yaw about V's axes (rad); lever arm x, y, z along V's axes (m). sigma +inf and
   // rmse +inf where not determined.
   Vector6d sigma = Vector6d::Zero();
+  // sigma's two parts: sigma^2 = noise_sigma^2 + roll_error_sigma^2. noise_sigma: the sensor
+  // noise's (RMS over the roll errors); roll_error_sigma: the errors' scatter over the roll error.
+  Vector6d noise_sigma = Vector6d::Zero();
+  Vector6d roll_error_sigma = Vector6d::Zero();
+  // The sigma the estimator itself reports at the roll error's centre node (priors and held
+  // vehicle terms considered, as vfe estimate and the Monte Carlo's /trials/sigma); sigma_vs_time
+  // is its curve.
+  Vector6d reported_sigma = Vector6d::Zero();
+  // the error's expectation over the roll error
   Vector6d bias = Vector6d::Zero();
   Vector6d rmse = Vector6d::Zero();
   std::array<bool, 6> determined{};
-  // sigma versus drive time (prefixes of the noise-free drive, ConvergenceCurve)
+  // reported sigma versus drive time (prefixes of the first draw's drive, ConvergenceCurve)
   std::vector<ConvergencePoint> sigma_vs_time;
 };
+
+// The held roll errors a prediction solves at, with their weights (sum 1): kRollErrorNodes
+// equal-probability nodes (the quantiles at (i + 1/2) / n) of the roll error the Monte Carlo's
+// first kRollErrorDraws trials' nominals leave (PriorAngles' roll between truth and nominal). The
+// bias is an even, sharply peaked function of it on a car whose tyres slip (the pitch centre takes
+// up the slip a roll error turns into the vertical), so a polynomial rule would not do. One node
+// (0) without a nominal.
+inline constexpr int kRollErrorNodes = 24;
+inline constexpr std::size_t kRollErrorDraws = 4096;
+struct RollErrorNode {
+  double roll_rad = 0.0;
+  double weight = 1.0;
+};
+std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::size_t point);
 
 // Predicts every point (in parallel over points with OpenMP; the result does not depend on the
 // thread count). curve_step_s: the prefix step of sigma_vs_time (<= 0: DefaultConvergenceStep).
