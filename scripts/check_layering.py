@@ -21,8 +21,9 @@ ALLOWED = {
     "experiments/estimate": {"estimator", "experiments/io"},
     "experiments/results": {"estimator", "sim", "experiments/io"},
     "experiments/sweep": {"estimator", "sim", "experiments/io", "experiments/results"},
+    "experiments/design": {"estimator", "sim", "experiments/io", "experiments/results", "experiments/sweep"},
     "experiments/cli": {"estimator", "sim", "experiments/io", "experiments/import", "experiments/estimate",
-                        "experiments/results", "experiments/sweep"},
+                        "experiments/results", "experiments/sweep", "experiments/design"},
 }
 TEST_EXTRA = {
     "experiments/estimate": {"experiments/import"},

@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ccache clang-format
   libeigen3-dev libmujoco-dev libqhull-dev libhdf5-dev hdf5-tools libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
-  libgtest-dev libbenchmark-dev libceres-dev libomp-dev
+  libgtest-dev libbenchmark-dev libceres-dev libomp-dev libnlopt-dev
   python3 python3-numpy python3-h5py python3-matplotlib python3-pytest
   slurm-wlm munge  # the real-Slurm test (experiments/sweep/slurm_test.sh)
 )

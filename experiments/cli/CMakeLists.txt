@@ -2,7 +2,7 @@
 file(GLOB vfe_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(FILTER vfe_cli_sources EXCLUDE REGEX "_test\\.cc$")
 add_executable(vfe ${vfe_cli_sources})
-target_link_libraries(vfe PRIVATE vfe::sweep vfe::estimate vfe::import vfe::io CLI11::CLI11)
+target_link_libraries(vfe PRIVATE vfe::design vfe::sweep vfe::estimate vfe::import vfe::io CLI11::CLI11)
 
 if(VFE_BUILD_TESTS)
   vfe_test(estimate_command_test nlohmann_json::nlohmann_json)

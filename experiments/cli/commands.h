@@ -32,5 +32,6 @@ void AddReportCommand(CLI::App& app);
 void AddSlurmCommand(CLI::App& app);  // experiments/sweep/slurm_script.h
 void AddDynamicsCoefficientsCommand(CLI::App& app);
 void AddPredictCommand(CLI::App& app);  // experiments/sweep/predict.h
+void AddDesignCommand(CLI::App& app);   // experiments/design/plan_search.h
 
 }  // namespace vfe::cli

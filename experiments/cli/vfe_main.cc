@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   vfe::cli::AddSlurmCommand(app);
   vfe::cli::AddDynamicsCoefficientsCommand(app);
   vfe::cli::AddPredictCommand(app);
+  vfe::cli::AddDesignCommand(app);
   try {
     CheckSubcommandNames(app, argc, argv);
     app.parse(argc, argv);

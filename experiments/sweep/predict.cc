@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct DrawnSolve {
   EstimatorSummary summary;
   Vector6d error = Vector6d::Zero();
-  Vector6d noise_variance = Vector6d::Zero();
+  Matrix6d noise_covariance_V = Matrix6d::Zero();
 };
 
 DrawnSolve SolveDrawn(const EstimatorOptions& options, const ImuLog& log,
@@ -36,12 +36,25 @@ DrawnSolve SolveDrawn(const EstimatorOptions& options, const ImuLog& log,
   const EstimatorSummary& s = d.summary;
   d.error.head<3>() = RotationErrorAngles(s.R_VB, truth.R_VB);
   d.error.tail<3>() = truth.R_VB * (s.l_B - truth.l_B);
-  // Along the true V axes, as the Monte Carlo's lever_arm_error_V: R_VB_true P_ll R_VB_true^T.
-  const Eigen::Matrix3d P_ll = s.noise_covariance.block<3, 3>(3, 3);
-  d.noise_variance.head<3>() = s.noise_covariance.diagonal().head<3>();
-  d.noise_variance.tail<3>() =
-      P_ll.allFinite() ? Eigen::Vector3d((truth.R_VB * P_ll * truth.R_VB.transpose()).diagonal())
-                       : Eigen::Vector3d::Constant(kInf);
+  // The lever arm along the true V axes, as the Monte Carlo's lever_arm_error_V: T P T^T with
+  // T = diag(I, R_VB_true). An undetermined parameter keeps its infinite variance, its
+  // covariances zero.
+  Matrix6d T = Matrix6d::Identity();
+  T.bottomRightCorner<3, 3>() = truth.R_VB;
+  Matrix6d P = s.noise_covariance;
+  Eigen::Matrix<bool, 6, 1> undetermined;
+  for (int k = 0; k < 6; ++k) undetermined[k] = !std::isfinite(P(k, k));
+  for (int k = 0; k < 6; ++k) {
+    if (!undetermined[k]) continue;
+    P.row(k).setZero();
+    P.col(k).setZero();
+  }
+  d.noise_covariance_V = T * P * T.transpose();
+  for (int k = 0; k < 6; ++k) {
+    const bool lever = k >= 3;
+    if (undetermined[k] || (lever && undetermined.tail<3>().any()))
+      d.noise_covariance_V(k, k) = kInf;
+  }
   return d;
 }
 
@@ -70,7 +83,8 @@ std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::siz
   return nodes;
 }
 
-PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, double curve_step_s) {
+PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, double curve_step_s,
+                             bool with_curve) {
   const SweepPoint& sp = experiment.points[point];
   const PointConfig& config = sp.config;
   PointPrediction out;
@@ -99,7 +113,8 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   std::size_t centre = 0;
   for (std::size_t i = 1; i < nodes.size(); ++i)
     if (std::abs(nodes[i].roll_rad) < std::abs(nodes[centre].roll_rad)) centre = i;
-  Vector6d mean = Vector6d::Zero(), second = Vector6d::Zero(), noise_variance = Vector6d::Zero();
+  Vector6d mean = Vector6d::Zero();
+  Matrix6d second = Matrix6d::Zero(), noise = Matrix6d::Zero();
   out.status = Status::kConverged;
   out.determined.fill(true);
   EstimatorOptions centre_options = options;
@@ -114,8 +129,8 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
     out.status = d.summary.status;
     if (!d.summary.IsSolutionUsable()) break;
     mean += node.weight * d.error;
-    second += node.weight * d.error.cwiseProduct(d.error);
-    noise_variance += node.weight * d.noise_variance;
+    second += node.weight * d.error * d.error.transpose();
+    noise += node.weight * d.noise_covariance_V;
     for (int j = 0; j < 6; ++j)
       out.determined[j] = out.determined[j] && d.summary.observability.determined[j];
     if (i == centre) {
@@ -137,14 +152,16 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
     return out;
   }
   out.bias = mean;
-  out.noise_sigma = noise_variance.cwiseSqrt();
-  const Vector6d scatter = (second - mean.cwiseProduct(mean)).cwiseMax(0.0);
-  out.roll_error_sigma = scatter.cwiseSqrt();
-  out.sigma = (noise_variance + scatter).cwiseSqrt();
+  const Matrix6d scatter = second - mean * mean.transpose();
+  out.covariance = noise + scatter;
+  out.noise_sigma = noise.diagonal().cwiseSqrt();
+  out.roll_error_sigma = scatter.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (int j = 0; j < 6; ++j) {
     if (!out.determined[j]) out.sigma[j] = kInf;
     out.rmse[j] = out.determined[j] ? std::hypot(out.bias[j], out.sigma[j]) : kInf;
   }
+  if (!with_curve) return out;
   out.sigma_vs_time = ConvergenceCurve(
       log, centre_options,
       curve_step_s > 0.0 ? curve_step_s : DefaultConvergenceStep(out.drive_duration_s));
@@ -159,7 +176,7 @@ std::vector<PointPrediction> PredictExperiment(const Experiment& experiment, dou
   for (long p = 0; p < n; ++p) {
     const std::size_t i = static_cast<std::size_t>(p);
     try {
-      out[i] = PredictPoint(experiment, i, curve_step_s);
+      out[i] = PredictPoint(experiment, i, curve_step_s, true);
     } catch (...) {
       failed[i] = std::current_exception();
     }

@@ -37,6 +37,9 @@ struct PointPrediction {
   // vehicle terms considered, as vfe estimate and the Monte Carlo's /trials/sigma); sigma_vs_time
   // is its curve.
   Vector6d reported_sigma = Vector6d::Zero();
+  // The predicted covariance of the error (noise_sigma's covariance plus the errors' scatter over
+  // the roll error), same order and axes; +inf on the diagonal where not determined.
+  Matrix6d covariance = Matrix6d::Zero();
   // the error's expectation over the roll error
   Vector6d bias = Vector6d::Zero();
   Vector6d rmse = Vector6d::Zero();
@@ -63,7 +66,9 @@ std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::siz
 // thread count). curve_step_s: the prefix step of sigma_vs_time (<= 0: DefaultConvergenceStep).
 std::vector<PointPrediction> PredictExperiment(const Experiment& experiment, double curve_step_s);
 
-// The predicted accuracy of one point (index `point` of experiment.points, for its seed).
-PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, double curve_step_s);
+// The predicted accuracy of one point (index `point` of experiment.points, for its seed); without
+// the curve (sigma_vs_time left empty) when with_curve is false.
+PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, double curve_step_s,
+                             bool with_curve);
 
 }  // namespace vfe::experiments

@@ -1,0 +1,508 @@
+#include "experiments/design/plan_search.h"
+
+#include <nlopt.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <limits>
+#include <map>
+
+#include "sim/drive_plan.h"
+
+namespace vfe::experiments {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// A candidate that cannot be scored: a large finite value keeps COBYLA's model finite.
+constexpr double kPenalty = 1e3;
+constexpr double kPi = M_PI;
+// Outside the lot by less than this counts as inside (the path is sampled every 0.5 s).
+constexpr double kAreaToleranceM = 0.5;
+constexpr double kMinBlockS = 5.0;
+constexpr double kEdgeMarginM = 2.0;  // kept free at the lot's edges
+
+double Lerp(double lo, double hi, double u) { return lo + (hi - lo) * std::clamp(u, 0.0, 1.0); }
+
+int BlockParameters(BlockKind kind) {
+  switch (kind) {
+    case BlockKind::kFigureEight:
+    case BlockKind::kCirclePair:
+    case BlockKind::kLaneChange:
+    case BlockKind::kBrakeCycle:
+      return 3;
+    case BlockKind::kSlalom:
+      return 4;
+    case BlockKind::kStraight:
+      return 2;
+  }
+  return 0;
+}
+
+// The largest turn radius the lot holds for a figure-eight (4 R x 2 R) or a circle (2 R x 2 R).
+double MaxRadius(const DesignSpec& spec, bool figure_eight) {
+  const double length = spec.area.length_m - 2.0 * kEdgeMarginM;
+  const double width = spec.area.width_m - 2.0 * kEdgeMarginM;
+  return figure_eight ? std::min(length / 4.0, width / 2.0) : std::min(length, width) / 2.0;
+}
+
+// The scored parameters: roll is never targeted, so it never counts.
+std::vector<int> Targeted(const DesignSpec& spec) {
+  std::vector<int> j;
+  for (int k = 1; k < 6; ++k)
+    if (std::isfinite(spec.target[k])) j.push_back(k);
+  return j;
+}
+
+void Score(const DesignSpec& spec, Candidate* c) {
+  const std::vector<int> j = Targeted(spec);
+  const PointPrediction& p = c->prediction;
+  const int n = static_cast<int>(j.size());
+  Eigen::MatrixXd M(n, n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      const double cov = a == b ? p.covariance(j[a], j[a]) : p.covariance(j[a], j[b]);
+      M(a, b) = (cov + p.bias[j[a]] * p.bias[j[b]]) / (spec.target[j[a]] * spec.target[j[b]]);
+    }
+  }
+  c->worst_ratio = 0.0;
+  for (int a = 0; a < n; ++a) {
+    if (!p.determined[j[a]] || !std::isfinite(M(a, a))) {
+      c->worst_ratio = kInf;
+      c->criterion = kInf;
+      return;
+    }
+    c->worst_ratio = std::max(c->worst_ratio, std::sqrt(M(a, a)));
+  }
+  switch (spec.criterion) {
+    case DesignCriterion::kMinimax:
+      c->criterion = c->worst_ratio;
+      break;
+    case DesignCriterion::kA:
+      c->criterion = M.trace();
+      break;
+    case DesignCriterion::kD: {
+      const double det = std::max(M.determinant(), 0.0);
+      c->criterion = std::pow(det, 1.0 / n);
+      break;
+    }
+    case DesignCriterion::kE:
+      c->criterion = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M).eigenvalues().maxCoeff();
+      break;
+  }
+}
+
+// How far the planned path leaves the area at its best orientation (lot: any rotation, in 2.5 deg
+// steps; road: along the road).
+void FitArea(const DesignSpec& spec, const sim::DrivePlan& plan, Candidate* c) {
+  const std::vector<sim::PlanSample> path = sim::SamplePlan(plan, 0.5);
+  const double length = spec.area.road ? spec.area.straight_length_m : spec.area.length_m;
+  const double width = spec.area.road ? 2.0 * spec.area.lane_width_m : spec.area.width_m;
+  c->area_excess_m = kInf;
+  const int steps = spec.area.road ? 1 : 72;
+  for (int i = 0; i < steps; ++i) {
+    const double angle = kPi * i / 72.0;
+    const double cs = std::cos(angle), sn = std::sin(angle);
+    double x_lo = kInf, x_hi = -kInf, y_lo = kInf, y_hi = -kInf;
+    for (const sim::PlanSample& s : path) {
+      const double x = cs * s.x_m - sn * s.y_m, y = sn * s.x_m + cs * s.y_m;
+      x_lo = std::min(x_lo, x);
+      x_hi = std::max(x_hi, x);
+      y_lo = std::min(y_lo, y);
+      y_hi = std::max(y_hi, y);
+    }
+    const double excess = std::max(0.0, x_hi - x_lo - length) + std::max(0.0, y_hi - y_lo - width);
+    if (excess < c->area_excess_m) {
+      c->area_excess_m = excess;
+      c->area_rotation_rad = angle;
+    }
+  }
+}
+
+struct SearchState {
+  const DesignSpec* spec;
+  const std::vector<BlockKind>* blocks;
+  std::map<std::vector<double>, Candidate> cache;
+  Candidate best;
+  bool have_best = false;
+  int evaluations = 0;
+
+  const Candidate& At(const double* u, unsigned n) {
+    std::vector<double> key(u, u + n);
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+    ++evaluations;
+    Candidate c = EvaluatePlan(*spec, TemplateSegments(*spec, *blocks, key));
+    Keep(c);
+    return cache.emplace(std::move(key), std::move(c)).first->second;
+  }
+
+  // The better of two candidates: feasible first, then the objective; among infeasible ones the
+  // smaller constraint violation.
+  double Objective(const Candidate& c) const {
+    if (!c.valid) return kPenalty;
+    return spec->time_budget_s > 0.0 ? std::min(c.criterion, kPenalty)
+                                     : c.duration_s / spec->max_duration_s;
+  }
+  double Violation(const Candidate& c) const {
+    if (!c.valid) return kPenalty;
+    const double target = spec->time_budget_s > 0.0
+                              ? std::max(0.0, c.duration_s / spec->time_budget_s - 1.0)
+                              : std::max(0.0, std::min(c.worst_ratio, kPenalty) - 1.0);
+    return target + std::max(0.0, c.area_excess_m - kAreaToleranceM) / 10.0;
+  }
+  void Keep(const Candidate& c) {
+    const bool better =
+        !have_best ||
+        (c.Feasible(*spec) && (!best.Feasible(*spec) || Objective(c) < Objective(best))) ||
+        (!c.Feasible(*spec) && !best.Feasible(*spec) && Violation(c) < Violation(best));
+    if (better) {
+      best = c;
+      have_best = true;
+    }
+  }
+};
+
+double ObjectiveFn(unsigned n, const double* u, double*, void* data) {
+  auto* s = static_cast<SearchState*>(data);
+  return s->Objective(s->At(u, n));
+}
+
+double TargetConstraint(unsigned n, const double* u, double*, void* data) {
+  auto* s = static_cast<SearchState*>(data);
+  const Candidate& c = s->At(u, n);
+  if (!c.valid) return kPenalty;
+  return s->spec->time_budget_s > 0.0 ? c.duration_s / s->spec->time_budget_s - 1.0
+                                      : std::min(c.worst_ratio, kPenalty) - 1.0;
+}
+
+double AreaConstraint(unsigned n, const double* u, double*, void* data) {
+  auto* s = static_cast<SearchState*>(data);
+  const Candidate& c = s->At(u, n);
+  if (!c.valid) return kPenalty;
+  return (c.area_excess_m - kAreaToleranceM) / 10.0;
+}
+
+TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
+  const unsigned n = static_cast<unsigned>(ParameterCount(blocks));
+  SearchState state{&spec, &blocks, {}, {}, false, 0};
+  nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, n);
+  const std::vector<double> lo(n, 0.0), hi(n, 1.0), step(n, 0.25);
+  nlopt_set_lower_bounds(opt, lo.data());
+  nlopt_set_upper_bounds(opt, hi.data());
+  nlopt_set_min_objective(opt, ObjectiveFn, &state);
+  nlopt_add_inequality_constraint(opt, TargetConstraint, &state, 1e-3);
+  nlopt_add_inequality_constraint(opt, AreaConstraint, &state, 1e-3);
+  nlopt_set_maxeval(opt, spec.max_evaluations);
+  nlopt_set_xtol_abs1(opt, 1e-3);
+  nlopt_set_initial_step(opt, step.data());
+  std::vector<double> u(n, 0.5);
+  double value = 0.0;
+  nlopt_optimize(opt, u.data(), &value);  // the best candidate is kept in `state`
+  nlopt_destroy(opt);
+  TemplateResult r;
+  r.blocks = blocks;
+  r.best = state.best;
+  r.evaluations = state.evaluations;
+  return r;
+}
+
+bool Allowed(const DesignSpec& spec, sim::ManoeuvreKind kind) {
+  return std::find(spec.manoeuvres.begin(), spec.manoeuvres.end(), kind) != spec.manoeuvres.end();
+}
+
+bool BlockAllowed(const DesignSpec& spec, BlockKind kind) {
+  using sim::ManoeuvreKind;
+  const bool turns_fit = !spec.area.road;
+  switch (kind) {
+    case BlockKind::kFigureEight:
+      return turns_fit && Allowed(spec, ManoeuvreKind::kFigureEight) &&
+             MaxRadius(spec, true) >= std::max(5.0, std::pow(spec.min_speed_mps, 2) /
+                                                        spec.limits.max_lateral_accel_mps2);
+    case BlockKind::kCirclePair:
+      return turns_fit && Allowed(spec, ManoeuvreKind::kCircle) &&
+             MaxRadius(spec, false) >= std::max(5.0, std::pow(spec.min_speed_mps, 2) /
+                                                         spec.limits.max_lateral_accel_mps2);
+    case BlockKind::kSlalom:
+      return Allowed(spec, ManoeuvreKind::kSlalom);
+    case BlockKind::kLaneChange:
+      return Allowed(spec, ManoeuvreKind::kLaneChange);
+    case BlockKind::kStraight:
+      return Allowed(spec, ManoeuvreKind::kStraight);
+    case BlockKind::kBrakeCycle:
+      return Allowed(spec, ManoeuvreKind::kStraight) && Allowed(spec, ManoeuvreKind::kBrake) &&
+             Allowed(spec, ManoeuvreKind::kAccelerate);
+  }
+  return false;
+}
+
+}  // namespace
+
+const char* BlockName(BlockKind kind) {
+  switch (kind) {
+    case BlockKind::kFigureEight:
+      return "figure-eight";
+    case BlockKind::kCirclePair:
+      return "circle pair";
+    case BlockKind::kSlalom:
+      return "slalom";
+    case BlockKind::kLaneChange:
+      return "lane changes";
+    case BlockKind::kStraight:
+      return "straight";
+    case BlockKind::kBrakeCycle:
+      return "brake-accelerate cycle";
+  }
+  return "";
+}
+
+bool Candidate::Feasible(const DesignSpec& spec) const {
+  if (!valid || area_excess_m > kAreaToleranceM) return false;
+  return spec.time_budget_s > 0.0 ? duration_s <= spec.time_budget_s + 1e-6 : worst_ratio <= 1.0;
+}
+
+std::vector<std::vector<BlockKind>> DesignTemplates(const DesignSpec& spec) {
+  using B = BlockKind;
+  // Turns at one or two speeds (two separate the tyres' slip from the lever arm's x, CONVENTIONS
+  // fact 6), with or without a speed change (pitch under braking: K_z and the pitch centre).
+  const std::vector<std::vector<B>> all = {
+      {B::kFigureEight},
+      {B::kFigureEight, B::kFigureEight},
+      {B::kFigureEight, B::kBrakeCycle},
+      {B::kFigureEight, B::kFigureEight, B::kBrakeCycle},
+      {B::kCirclePair},
+      {B::kCirclePair, B::kCirclePair},
+      {B::kCirclePair, B::kBrakeCycle},
+      {B::kSlalom},
+      {B::kSlalom, B::kSlalom},
+      {B::kSlalom, B::kBrakeCycle},
+      {B::kLaneChange, B::kBrakeCycle},
+      {B::kFigureEight, B::kSlalom},
+  };
+  std::vector<std::vector<B>> out;
+  for (const std::vector<B>& t : all) {
+    if (std::all_of(t.begin(), t.end(), [&](B b) { return BlockAllowed(spec, b); }))
+      out.push_back(t);
+  }
+  return out;
+}
+
+int ParameterCount(const std::vector<BlockKind>& blocks) {
+  int n = 0;
+  for (BlockKind b : blocks) n += BlockParameters(b);
+  return n;
+}
+
+std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
+                                                const std::vector<BlockKind>& blocks,
+                                                const std::vector<double>& u) {
+  std::vector<sim::DriveSegment> out;
+  std::size_t i = 0;
+  const double a_lat = spec.limits.max_lateral_accel_mps2;
+  const double a_long = spec.limits.max_longitudinal_accel_mps2;
+  const double d_hi = spec.max_duration_s / static_cast<double>(blocks.size());
+  int turn = 0;
+  for (BlockKind b : blocks) {
+    const double v = Lerp(spec.min_speed_mps, spec.limits.max_speed_mps, u[i++]);
+    sim::DriveSegment s;
+    s.speed_mps = v;
+    switch (b) {
+      case BlockKind::kFigureEight:
+      case BlockKind::kCirclePair: {
+        const bool eight = b == BlockKind::kFigureEight;
+        const double r_lo = std::max(5.0, v * v / a_lat);
+        s.radius_m = Lerp(r_lo, std::max(r_lo, MaxRadius(spec, eight)), u[i++]);
+        const double lap_s = (eight ? 4.0 : 2.0) * kPi * s.radius_m / v;
+        const double d = Lerp(std::max(kMinBlockS, lap_s), std::max(lap_s, d_hi), u[i++]);
+        s.direction = turn++ % 2 == 0 ? 1 : -1;
+        if (eight) {
+          s.manoeuvre = sim::ManoeuvreKind::kFigureEight;
+          s.duration_s = d;
+          out.push_back(s);
+        } else {
+          s.manoeuvre = sim::ManoeuvreKind::kCircle;
+          s.duration_s = 0.5 * d;
+          out.push_back(s);
+          s.direction = -s.direction;
+          out.push_back(s);
+        }
+        break;
+      }
+      case BlockKind::kSlalom: {
+        s.manoeuvre = sim::ManoeuvreKind::kSlalom;
+        s.wavelength_m = Lerp(20.0, 100.0, u[i++]);
+        // peak lateral acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v / lambda)^2
+        const double a_max = a_lat * std::pow(s.wavelength_m / (2.0 * kPi * v), 2);
+        const double lateral_room =
+            (spec.area.road ? spec.area.lane_width_m : spec.area.width_m / 4.0);
+        s.amplitude_m = Lerp(0.5, std::max(0.5, std::min({a_max, lateral_room, 5.0})), u[i++]);
+        const double d = Lerp(kMinBlockS, d_hi, u[i++]);
+        s.count = std::max(2, static_cast<int>(std::lround(d * v / s.wavelength_m)));
+        s.direction = turn++ % 2 == 0 ? 1 : -1;
+        out.push_back(s);
+        break;
+      }
+      case BlockKind::kLaneChange: {
+        s.manoeuvre = sim::ManoeuvreKind::kLaneChange;
+        s.amplitude_m = spec.area.road ? spec.area.lane_width_m : 3.5;
+        const double lambda_lo = std::max(20.0, 2.0 * kPi * v * std::sqrt(s.amplitude_m / a_lat));
+        s.wavelength_m = Lerp(lambda_lo, std::max(lambda_lo, 150.0), u[i++]);
+        const double d = Lerp(kMinBlockS, d_hi, u[i++]);
+        s.count = std::max(1, static_cast<int>(std::lround(d * v / (2.0 * s.wavelength_m))));
+        s.direction = turn++ % 2 == 0 ? 1 : -1;
+        out.push_back(s);
+        break;
+      }
+      case BlockKind::kStraight:
+        s.manoeuvre = sim::ManoeuvreKind::kStraight;
+        s.duration_s = Lerp(kMinBlockS, d_hi, u[i++]);
+        out.push_back(s);
+        break;
+      case BlockKind::kBrakeCycle: {
+        // 3 s straight at v, brake to the low speed, accelerate back: pitch under braking
+        const double low = std::max(spec.min_speed_mps, v * (1.0 - Lerp(0.2, 0.7, u[i++])));
+        const double accel = Lerp(0.5, a_long, u[i++]);
+        s.manoeuvre = sim::ManoeuvreKind::kStraight;
+        s.duration_s = 3.0;
+        out.push_back(s);
+        sim::DriveSegment brake;
+        brake.manoeuvre = sim::ManoeuvreKind::kBrake;
+        brake.speed_mps = low;
+        brake.accel_mps2 = accel;
+        if (low < v - 0.5) out.push_back(brake);
+        sim::DriveSegment go = brake;
+        go.manoeuvre = sim::ManoeuvreKind::kAccelerate;
+        go.speed_mps = v;
+        if (low < v - 0.5) out.push_back(go);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<sim::DriveSegment> RoundedForDriver(std::vector<sim::DriveSegment> segments) {
+  const auto round = [](double x, double step) {
+    return std::isnan(x) ? x : std::round(x / step) * step;
+  };
+  for (sim::DriveSegment& s : segments) {
+    s.speed_mps = round(s.speed_mps, 0.1);
+    s.radius_m = round(s.radius_m, 0.1);
+    s.amplitude_m = round(s.amplitude_m, 0.1);
+    s.accel_mps2 = round(s.accel_mps2, 0.1);
+    s.wavelength_m = round(s.wavelength_m, 1.0);
+    if (!std::isnan(s.duration_s)) s.duration_s = std::ceil(s.duration_s - 1e-9);
+  }
+  return segments;
+}
+
+Experiment PlanExperiment(const DesignSpec& spec, const std::vector<sim::DriveSegment>& segments) {
+  Experiment e = spec.experiment;
+  sim::DriveConfig& drive = e.points[0].config.drive;
+  drive.segments = segments;
+  drive.duration_s = sim::DrivePlanDuration(segments, spec.limits);
+  return e;
+}
+
+Candidate EvaluatePlan(const DesignSpec& spec, const std::vector<sim::DriveSegment>& segments) {
+  Candidate c;
+  c.segments = segments;
+  try {
+    const sim::DrivePlan plan = sim::BuildDrivePlan(segments, spec.limits);
+    c.duration_s = plan.duration_s;
+    FitArea(spec, plan, &c);
+    c.prediction = PredictPoint(PlanExperiment(spec, segments), 0, 0.0, false);
+    c.valid = c.prediction.status == Status::kConverged;
+    if (!c.valid) c.error = std::string("noise-free solve ") + StatusName(c.prediction.status);
+  } catch (const std::exception& e) {
+    c.valid = false;
+    c.error = e.what();
+  }
+  if (c.valid) Score(spec, &c);
+  return c;
+}
+
+DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int)>& progress) {
+  const std::vector<std::vector<BlockKind>> templates = DesignTemplates(spec);
+  DesignResult result;
+  result.templates.resize(templates.size());
+  std::vector<std::exception_ptr> failed(templates.size());
+  int done = 0;
+  const long n = static_cast<long>(templates.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long t = 0; t < n; ++t) {
+    try {
+      result.templates[static_cast<std::size_t>(t)] =
+          SearchTemplate(spec, templates[static_cast<std::size_t>(t)]);
+    } catch (...) {
+      failed[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+#pragma omp critical(vfe_design_progress)
+    {
+      ++done;
+      if (progress) progress(done, static_cast<int>(n));
+    }
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+
+  // The feasible template with the best objective (the shortest, or the best criterion within the
+  // budget); ties to the earlier template.
+  for (std::size_t t = 0; t < result.templates.size(); ++t) {
+    const Candidate& c = result.templates[t].best;
+    if (!c.Feasible(spec)) continue;
+    if (result.chosen < 0) {
+      result.chosen = static_cast<int>(t);
+      continue;
+    }
+    const Candidate& b = result.templates[static_cast<std::size_t>(result.chosen)].best;
+    const bool better =
+        spec.time_budget_s > 0.0 ? c.criterion < b.criterion : c.duration_s < b.duration_s;
+    if (better) result.chosen = static_cast<int>(t);
+  }
+  if (result.chosen >= 0 && spec.time_budget_s > 0.0) {
+    // Within a budget every target may still be missed: say which.
+    const Candidate& b = result.templates[static_cast<std::size_t>(result.chosen)].best;
+    if (b.worst_ratio <= 1.0) return result;
+  } else if (result.chosen >= 0) {
+    return result;
+  }
+  // Why a target is not reached: the smallest bias and RMSE any template's best got.
+  static const char* kNames[6] = {"roll",        "pitch",       "yaw",
+                                  "lever arm x", "lever arm y", "lever arm z"};
+  for (int k : Targeted(spec)) {
+    double best_rmse = kInf, best_bias = kInf;
+    for (const TemplateResult& t : result.templates) {
+      if (!t.best.valid || !t.best.prediction.determined[k]) continue;
+      best_rmse = std::min(best_rmse, t.best.prediction.rmse[k]);
+      best_bias = std::min(best_bias, std::abs(t.best.prediction.bias[k]));
+    }
+    if (best_rmse <= spec.target[k]) continue;
+    const double scale = k < 3 ? 180.0 / kPi : 1.0;
+    const char* unit = k < 3 ? "deg" : "m";
+    char text[512];
+    if (!std::isfinite(best_rmse)) {
+      std::snprintf(text, sizeof text,
+                    "%s: not determined by any plan the allowed manoeuvres and area give",
+                    kNames[k]);
+    } else if (best_bias > spec.target[k]) {
+      std::snprintf(text, sizeof text,
+                    "%s: target %.3g %s is below the systematic bias of every plan tried (at least "
+                    "%.3g %s: NHC violations the estimator's model does not capture; more driving "
+                    "does not remove them)",
+                    kNames[k], spec.target[k] * scale, unit, best_bias * scale, unit);
+    } else {
+      std::snprintf(text, sizeof text,
+                    "%s: target %.3g %s not reached within max_duration_s = %.0f s, the limits "
+                    "and the area (best RMSE %.3g %s)",
+                    kNames[k], spec.target[k] * scale, unit, spec.max_duration_s, best_rmse * scale,
+                    unit);
+    }
+    result.unreachable.push_back(text);
+  }
+  return result;
+}
+
+}  // namespace vfe::experiments
