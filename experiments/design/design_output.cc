@@ -4,10 +4,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <sstream>
 
-#include "estimator/rotation.h"
+#include "experiments/io/json_numbers.h"
 #include "experiments/results/results_file.h"
 #include "experiments/sweep/drive_segments_toml.h"
 #include "experiments/sweep/monte_carlo.h"
@@ -19,20 +18,8 @@
 namespace vfe::experiments {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kNamesV[6] = {"roll",          "pitch",         "yaw",
                                     "lever_arm_x_V", "lever_arm_y_V", "lever_arm_z_V"};
-
-nlohmann::json Vector(const Vector6d& v) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int k = 0; k < 6; ++k) {
-    if (std::isfinite(v[k]))
-      a.push_back(v[k]);
-    else
-      a.push_back(nullptr);
-  }
-  return a;
-}
 
 toml::table SegmentTable(const nlohmann::json& j) {
   toml::table t;
@@ -45,20 +32,6 @@ toml::table SegmentTable(const nlohmann::json& j) {
       t.insert(key, value.get<double>());
   }
   return t;
-}
-
-// The noise-only covariance's diagonal in V at zero roll error on `log` (empty: not usable).
-std::optional<Vector6d> NoiseVariance(const EstimatorOptions& options, const ImuLog& log,
-                                      const sim::Mounting& truth) {
-  const EstimatorSummary s = Solve(options, log);
-  if (!s.IsSolutionUsable()) return std::nullopt;
-  Vector6d v;
-  v.head<3>() = s.noise_covariance.diagonal().head<3>();
-  const Eigen::Matrix3d P = s.noise_covariance.block<3, 3>(3, 3);
-  v.tail<3>() = P.allFinite()
-                    ? Eigen::Vector3d((truth.R_VB * P * truth.R_VB.transpose()).diagonal())
-                    : Eigen::Vector3d::Constant(kInf);
-  return v;
 }
 
 }  // namespace
@@ -104,7 +77,13 @@ std::vector<Vector6d> SegmentInformationShares(const DesignSpec& spec,
   options.noise_free_input = true;
   options.nominal_l_B = truth.l_B;
   if (config.nominal.mode != NominalMode::kNone) options.nominal_R_VB = truth.R_VB;
-  const std::optional<Vector6d> all = NoiseVariance(options, log, truth);
+  // The noise-only variances in V, none when the solve is not usable.
+  const auto noise_variance = [&](const ImuLog& l) -> std::optional<Vector6d> {
+    const NoiseFreeSolve d = SolveNoiseFree(options, l, truth);
+    if (!d.summary.IsSolutionUsable()) return std::nullopt;
+    return Vector6d(d.noise_covariance_V.diagonal());
+  };
+  const std::optional<Vector6d> all = noise_variance(log);
   std::vector<Vector6d> shares;
   for (const sim::SegmentSpan& span : plan.spans) {
     ImuLog without;
@@ -114,7 +93,7 @@ std::vector<Vector6d> SegmentInformationShares(const DesignSpec& spec,
       if (t < span.begin_s || t >= span.end_s) without.push_back(s);
     }
     const std::optional<Vector6d> rest =
-        without.size() > 20 ? NoiseVariance(options, without, truth) : std::nullopt;
+        without.size() > 20 ? noise_variance(without) : std::nullopt;
     Vector6d share = Vector6d::Zero();
     for (int k = 0; k < 6; ++k) {
       if (!all || !std::isfinite((*all)[k])) continue;
@@ -172,7 +151,7 @@ nlohmann::json DesignJson(const DesignSpec& spec, const DesignResult& result,
   for (std::size_t s = 0; s < plan.spans.size(); ++s) {
     segments[s]["begin_s"] = plan.spans[s].begin_s;
     segments[s]["end_s"] = plan.spans[s].end_s;
-    segments[s]["information_share"] = Vector(shares[s]);
+    segments[s]["information_share"] = VectorJson(shares[s]);
   }
   // The path rotated into the area's frame (its best orientation), with its segment per sample.
   nlohmann::json path = {{"x_m", nlohmann::json::array()},
@@ -187,7 +166,7 @@ nlohmann::json DesignJson(const DesignSpec& spec, const DesignResult& result,
   nlohmann::json times = nlohmann::json::array(), sigmas = nlohmann::json::array();
   for (const ConvergencePoint& c : with_curve.sigma_vs_time) {
     times.push_back(c.drive_time_s);
-    sigmas.push_back(Vector(c.sigma_V));
+    sigmas.push_back(VectorJson(c.sigma_V));
   }
   nlohmann::json templates = nlohmann::json::array();
   for (const TemplateResult& t : result.templates) {
@@ -211,12 +190,12 @@ nlohmann::json DesignJson(const DesignSpec& spec, const DesignResult& result,
       {"reached", result.unreachable.empty()},
       {"unreachable", result.unreachable},
       {"names", kNamesV},
-      {"target", Vector(spec.target)},
+      {"target", VectorJson(spec.target)},
       {"drive_duration_s", chosen.duration_s},
       {"predicted",
-       {{"sigma", Vector(chosen.prediction.sigma)},
-        {"bias", Vector(chosen.prediction.bias)},
-        {"rmse", Vector(chosen.prediction.rmse)},
+       {{"sigma", VectorJson(chosen.prediction.sigma)},
+        {"bias", VectorJson(chosen.prediction.bias)},
+        {"rmse", VectorJson(chosen.prediction.rmse)},
         {"determined", chosen.prediction.determined}}},
       {"criterion_value", chosen.criterion},
       {"segments", segments},
@@ -236,11 +215,13 @@ nlohmann::json DesignJson(const DesignSpec& spec, const DesignResult& result,
       {"templates", templates},
   };
   if (verification) {
-    j["verification"] = {
-        {"trials", verification->trials},          {"usable", verification->usable},
-        {"results", verification->results_path},   {"rmse", Vector(verification->rmse)},
-        {"spread", Vector(verification->spread)},  {"bias", Vector(verification->bias)},
-        {"bias_se", Vector(verification->bias_se)}};
+    j["verification"] = {{"trials", verification->trials},
+                         {"usable", verification->usable},
+                         {"results", verification->results_path},
+                         {"rmse", VectorJson(verification->rmse)},
+                         {"spread", VectorJson(verification->spread)},
+                         {"bias", VectorJson(verification->bias)},
+                         {"bias_se", VectorJson(verification->bias_se)}};
   }
   return j;
 }

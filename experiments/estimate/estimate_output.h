@@ -11,6 +11,7 @@
 #include "estimator/mounting_angles.h"
 #include "estimator/nhc_estimator.h"
 #include "experiments/estimate/estimate_run.h"
+#include "experiments/io/json_numbers.h"
 
 namespace vfe {
 
@@ -18,19 +19,6 @@ namespace vfe {
 // sqrt(0.5 trace(ResidualCovariance)) (estimator/nhc_normal_equations.h, CONVENTIONS "Weights").
 double ExpectedResidualSigma(const NoiseModel& noise, const Eigen::Matrix3d& R_VB,
                              const Eigen::Vector3d& l_B);
-
-// JSON number, or null where not finite (JSON has no Inf/NaN).
-inline nlohmann::json NumberOrNull(double x) {
-  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
-}
-
-// A vector as a JSON array of NumberOrNull.
-template <typename Derived>
-nlohmann::json VectorJson(const Eigen::MatrixBase<Derived>& v) {
-  nlohmann::json out = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(NumberOrNull(v(i)));
-  return out;
-}
 
 // The human-readable report (several lines, ends in '\n').
 std::string FormatEstimateText(const EstimateRun& run);

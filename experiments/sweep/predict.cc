@@ -20,17 +20,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// One trial's noise-free solve: its error (the bias at this mounting and nominal) and the
-// covariance the sensor noise alone gives it, angles about V's axes, lever arm along the true V.
-struct DrawnSolve {
-  EstimatorSummary summary;
-  Vector6d error = Vector6d::Zero();
-  Matrix6d noise_covariance_V = Matrix6d::Zero();
-};
+}  // namespace
 
-DrawnSolve SolveDrawn(const EstimatorOptions& options, const ImuLog& log,
-                      const sim::Mounting& truth) {
-  DrawnSolve d;
+NoiseFreeSolve SolveNoiseFree(const EstimatorOptions& options, const ImuLog& log,
+                              const sim::Mounting& truth) {
+  NoiseFreeSolve d;
   d.summary = Solve(options, log);
   if (!d.summary.IsSolutionUsable()) return d;
   const EstimatorSummary& s = d.summary;
@@ -57,8 +51,6 @@ DrawnSolve SolveDrawn(const EstimatorOptions& options, const ImuLog& log,
   }
   return d;
 }
-
-}  // namespace
 
 std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::size_t point) {
   const PointConfig& config = experiment.points[point].config;
@@ -125,7 +117,7 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
       node_options.nominal_R_VB =
           Eigen::AngleAxisd(-node.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
           truth.R_VB;
-    const DrawnSolve d = SolveDrawn(node_options, log, truth);
+    const NoiseFreeSolve d = SolveNoiseFree(node_options, log, truth);
     out.status = d.summary.status;
     if (!d.summary.IsSolutionUsable()) break;
     mean += node.weight * d.error;

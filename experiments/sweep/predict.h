@@ -17,6 +17,7 @@
 #include "estimator/convergence.h"
 #include "estimator/nhc_estimator.h"
 #include "experiments/sweep/experiment_config.h"
+#include "sim/imu_model.h"
 
 namespace vfe::experiments {
 
@@ -47,6 +48,18 @@ struct PointPrediction {
   // reported sigma versus drive time (prefixes of the first draw's drive, ConvergenceCurve)
   std::vector<ConvergencePoint> sigma_vs_time;
 };
+
+// One noise-free solve (EstimatorOptions::noise_free_input) of a log made at the true mounting
+// `truth`: its error (the bias at this nominal) and the covariance the sensor noise alone gives it
+// (EstimatorSummary::noise_covariance), angles about V's axes, lever arm along the true V axes;
+// +inf on the diagonal where not determined.
+struct NoiseFreeSolve {
+  EstimatorSummary summary;
+  Vector6d error = Vector6d::Zero();
+  Matrix6d noise_covariance_V = Matrix6d::Zero();
+};
+NoiseFreeSolve SolveNoiseFree(const EstimatorOptions& options, const ImuLog& log,
+                              const sim::Mounting& truth);
 
 // The held roll errors a prediction solves at, with their weights (sum 1): kRollErrorNodes
 // equal-probability nodes (the quantiles at (i + 1/2) / n) of the roll error the Monte Carlo's
