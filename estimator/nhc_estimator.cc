@@ -21,6 +21,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kExcitationFloorRadps = 1e-4;  // RMS rate below which nothing counts as excitation
 constexpr double kDivergedLeverArmM = 1e4;
+// The vehicle terms' features are rebuilt at the estimated lever arm until it moves less than this.
+constexpr double kFeatureLeverToleranceM = 1e-4;
+constexpr int kMaxFeatureRounds = 5;
 constexpr double kChi2Median2Dof = 1.3862943611198906;  // 2 ln 2
 constexpr std::size_t kMedianSubsample = 16384;  // robust scale from at most this many samples
 
@@ -568,16 +571,22 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
     iterations += it.iterations;
   }
-  // The vehicle terms' features use the speed of Vo, |v_B + w_B x l_B|: rebuilt once at the
-  // estimated lever arm (they were built at the nominal).
+  // The vehicle terms' features use the speed of Vo, |v_B + w_B x l_B|: built at the nominal, then
+  // rebuilt at the estimated lever arm and solved again until the lever arm they were built at
+  // and the estimate agree (kFeatureLeverToleranceM; at most kMaxFeatureRounds). Stopping after
+  // one rebuild left the estimate depending on the nominal.
   bool resolve = false;
-  if (it.status == Status::kConverged && (s.l_B - options.nominal_l_B).norm() > 0.0) {
+  for (int round = 0;
+       round < kMaxFeatureRounds && it.status == Status::kConverged &&
+       (s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM;
+       ++round) {
     if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                         s.l_B, rejected_log, options.vehicle.tyre_relaxation_length_m))
       return Failure(Status::kBadInput, error, summary);
     summary.vehicle.feature_lever_arm_B = s.l_B;
     S_raw = samples.SecondMoment();
-    resolve = true;
+    it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
+    iterations += it.iterations;
   }
   // A term the data do not determine, or determine only through a small difference from another
   // parameter's regressor (ClassifyVehicleTerm), is held at its prior mean and considered: left
