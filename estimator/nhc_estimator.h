@@ -78,8 +78,11 @@ struct VehicleDynamicsOptions {
   double pitch_centre_x_prior_mean_m = 1.4;
   // > 0 (inf: no prior)
   double pitch_centre_x_prior_sigma_m = 1.5;
-  // a_x: central difference of the speed over +- this, s
-  double accel_half_window_s = 0.25;
+  // a_x: central difference of the speed over +- this, s. Its noise is sqrt(2) sigma_v / (2 h): at
+  // 0.25 s and 0.05 m/s, 0.14 m/s^2, and the errors in this regressor scattered the lever arm's y
+  // and yaw 30-50 % beyond what the white-noise covariance says; 1 s (0.035 m/s^2) keeps squat
+  // and dive, which last as long as a braking does (KITTI: K_z changes by 4-8 %).
+  double accel_half_window_s = 1.0;
   // The tyres' lateral relaxation length: the slip regressor is s L[s w_B] (sample_moments.h),
   // 0: no lag. Passenger-car tyres: 0.3-0.7 m at rated load (Pacejka, Tyre and Vehicle Dynamics,
   // 2012, ch. 7).

@@ -306,6 +306,8 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   c.drive.K_y = 0.006;
   c.drive.K_z = -0.004;
   c.drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
+  // the body's squat/dive follows the acceleration averaged as the estimator's regressor does
+  c.drive.accel_half_window_s = VehicleDynamicsOptions().accel_half_window_s;
   c.drive.pitch_centre_x_m = 1.2;
   ExpectConsistent(c);
 }
