@@ -98,8 +98,8 @@ DesignSpec LoadDesignSpec(const std::string& path) {
   }
   const Reader r(path);
   r.Known(root, "",
-          {"experiment", "criterion", "time_budget_s", "max_duration_s", "targets", "limits",
-           "area", "search"});
+          {"experiment", "criterion", "time_budget_s", "max_duration_s", "prediction_margin",
+           "targets", "limits", "area", "search"});
 
   const toml::node* experiment = root.get("experiment");
   if (experiment == nullptr || !experiment->is_string())
@@ -130,6 +130,10 @@ DesignSpec LoadDesignSpec(const std::string& path) {
   }
   r.Positive(root, "", "time_budget_s", 1.0, &spec.time_budget_s);
   r.Positive(root, "", "max_duration_s", 1.0, &spec.max_duration_s);
+  r.Positive(root, "", "prediction_margin", 1.0, &spec.prediction_margin);
+  if (spec.prediction_margin > 1.0)
+    r.Fail(*root.get("prediction_margin"), "prediction_margin",
+           "must be in (0, 1]: the share of each target the predicted RMSE may use");
 
   if (const toml::table* t = r.Table(root, "targets")) {
     r.Known(*t, "targets.",

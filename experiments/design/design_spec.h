@@ -40,6 +40,9 @@ struct DesignSpec {
   double time_budget_s = 0.0;
   // RMSE targets in V (roll, pitch, yaw rad; lever arm x, y, z m); +inf: not targeted
   Vector6d target = Vector6d::Constant(std::numeric_limits<double>::infinity());
+  // A plan must be predicted to reach prediction_margin x target: the prediction agrees with the
+  // Monte Carlo within about 10 %, and a 300-trial Monte Carlo's RMSE scatters by about 4 %.
+  double prediction_margin = 0.9;
   sim::VehicleLimits limits;
   double min_speed_mps = 3.0;
   DesignArea area;

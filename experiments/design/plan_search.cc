@@ -23,6 +23,7 @@ constexpr double kPi = M_PI;
 constexpr double kAreaToleranceM = 0.5;
 constexpr double kMinBlockS = 5.0;
 constexpr double kEdgeMarginM = 2.0;  // kept free at the lot's edges
+constexpr int kShortenSteps = 8;
 
 double Lerp(double lo, double hi, double u) { return lo + (hi - lo) * std::clamp(u, 0.0, 1.0); }
 
@@ -64,7 +65,9 @@ void Score(const DesignSpec& spec, Candidate* c) {
   for (int a = 0; a < n; ++a) {
     for (int b = 0; b < n; ++b) {
       const double cov = a == b ? p.covariance(j[a], j[a]) : p.covariance(j[a], j[b]);
-      M(a, b) = (cov + p.bias[j[a]] * p.bias[j[b]]) / (spec.target[j[a]] * spec.target[j[b]]);
+      M(a, b) =
+          (cov + p.bias[j[a]] * p.bias[j[b]]) /
+          (spec.prediction_margin * spec.prediction_margin * spec.target[j[a]] * spec.target[j[b]]);
     }
   }
   c->worst_ratio = 0.0;
@@ -185,6 +188,36 @@ double AreaConstraint(unsigned n, const double* u, double*, void* data) {
   return (c.area_excess_m - kAreaToleranceM) / 10.0;
 }
 
+// The segments with every cruise's time (duration_s, or count for slalom and lane changes) scaled
+// by f.
+std::vector<sim::DriveSegment> ScaledCruises(std::vector<sim::DriveSegment> segments, double f) {
+  for (sim::DriveSegment& s : segments) {
+    if (!std::isnan(s.duration_s) && s.manoeuvre != sim::ManoeuvreKind::kStop) s.duration_s *= f;
+    if (s.count > 0) s.count = std::max(1, static_cast<int>(std::lround(s.count * f)));
+  }
+  return segments;
+}
+
+// Shortest mode: COBYLA stops on its evaluation budget, often with every target met by a margin.
+// Information grows with drive time, so the best feasible plan's cruises are shortened by
+// bisection on a common factor (kShortenSteps predictions) while every target stays met.
+void ShortenFeasible(const DesignSpec& spec, SearchState* state) {
+  if (!state->best.Feasible(spec)) return;
+  const std::vector<sim::DriveSegment> base = state->best.segments;
+  double lo = 0.0, hi = 1.0;  // hi: feasible
+  for (int step = 0; step < kShortenSteps; ++step) {
+    const double f = 0.5 * (lo + hi);
+    const Candidate c = EvaluatePlan(spec, ScaledCruises(base, f));
+    ++state->evaluations;
+    if (c.Feasible(spec)) {
+      hi = f;
+      state->Keep(c);
+    } else {
+      lo = f;
+    }
+  }
+}
+
 TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
   const unsigned n = static_cast<unsigned>(ParameterCount(blocks));
   SearchState state{&spec, &blocks, {}, {}, false, 0};
@@ -202,6 +235,7 @@ TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKin
   double value = 0.0;
   nlopt_optimize(opt, u.data(), &value);  // the best candidate is kept in `state`
   nlopt_destroy(opt);
+  if (spec.time_budget_s <= 0.0) ShortenFeasible(spec, &state);
   TemplateResult r;
   r.blocks = blocks;
   r.best = state.best;
@@ -318,8 +352,10 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
         const double d = Lerp(std::max(kMinBlockS, lap_s), std::max(lap_s, d_hi), u[i++]);
         s.direction = turn++ % 2 == 0 ? 1 : -1;
         if (eight) {
+          // Whole laps: a part lap leaves the turns unbalanced, which confounds yaw with the lever
+          // arm's x (CONVENTIONS fact 2).
           s.manoeuvre = sim::ManoeuvreKind::kFigureEight;
-          s.duration_s = d;
+          s.count = std::max(1, static_cast<int>(std::lround(d / lap_s)));
           out.push_back(s);
         } else {
           s.manoeuvre = sim::ManoeuvreKind::kCircle;
@@ -388,8 +424,10 @@ std::vector<sim::DriveSegment> RoundedForDriver(std::vector<sim::DriveSegment> s
     return std::isnan(x) ? x : std::round(x / step) * step;
   };
   for (sim::DriveSegment& s : segments) {
-    s.speed_mps = round(s.speed_mps, 0.1);
-    s.radius_m = round(s.radius_m, 0.1);
+    // a cruise's speed down and its radius up: the lateral acceleration stays within the limit
+    const bool turn = !std::isnan(s.radius_m);
+    s.speed_mps = turn ? std::floor(s.speed_mps * 10.0) / 10.0 : round(s.speed_mps, 0.1);
+    s.radius_m = turn ? std::ceil(s.radius_m * 10.0) / 10.0 : s.radius_m;
     s.amplitude_m = round(s.amplitude_m, 0.1);
     s.accel_mps2 = round(s.accel_mps2, 0.1);
     s.wavelength_m = round(s.wavelength_m, 1.0);
@@ -479,7 +517,8 @@ DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int
       best_rmse = std::min(best_rmse, t.best.prediction.rmse[k]);
       best_bias = std::min(best_bias, std::abs(t.best.prediction.bias[k]));
     }
-    if (best_rmse <= spec.target[k]) continue;
+    const double target = spec.prediction_margin * spec.target[k];
+    if (best_rmse <= target) continue;
     const double scale = k < 3 ? 180.0 / kPi : 1.0;
     const char* unit = k < 3 ? "deg" : "m";
     char text[512];
@@ -487,18 +526,19 @@ DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int
       std::snprintf(text, sizeof text,
                     "%s: not determined by any plan the allowed manoeuvres and area give",
                     kNames[k]);
-    } else if (best_bias > spec.target[k]) {
+    } else if (best_bias > target) {
       std::snprintf(text, sizeof text,
-                    "%s: target %.3g %s is below the systematic bias of every plan tried (at least "
-                    "%.3g %s: NHC violations the estimator's model does not capture; more driving "
-                    "does not remove them)",
-                    kNames[k], spec.target[k] * scale, unit, best_bias * scale, unit);
+                    "%s: target %.3g %s (x prediction_margin %.2g) is below the systematic bias of "
+                    "every plan tried (at least %.3g %s: NHC violations the estimator's model does "
+                    "not capture; more driving does not remove them)",
+                    kNames[k], spec.target[k] * scale, unit, spec.prediction_margin,
+                    best_bias * scale, unit);
     } else {
       std::snprintf(text, sizeof text,
-                    "%s: target %.3g %s not reached within max_duration_s = %.0f s, the limits "
-                    "and the area (best RMSE %.3g %s)",
-                    kNames[k], spec.target[k] * scale, unit, spec.max_duration_s, best_rmse * scale,
-                    unit);
+                    "%s: target %.3g %s (x prediction_margin %.2g) not reached within "
+                    "max_duration_s = %.0f s, the limits and the area (best RMSE %.3g %s)",
+                    kNames[k], spec.target[k] * scale, unit, spec.prediction_margin,
+                    spec.max_duration_s, best_rmse * scale, unit);
     }
     result.unreachable.push_back(text);
   }

@@ -67,8 +67,9 @@ Candidate EvaluatePlan(const DesignSpec& spec, const std::vector<sim::DriveSegme
 DesignResult RunDesign(const DesignSpec& spec,
                        const std::function<void(int, int)>& progress = nullptr);
 
-// The plan with numbers a driver can follow: speeds to 0.1 m/s, radii, amplitudes and
-// accelerations to 0.1, wavelengths to 1 m, durations rounded up to whole seconds.
+// The plan with numbers a driver can follow: speeds to 0.1 m/s (down on turns, whose radii go up
+// to 0.1 m), amplitudes and accelerations to 0.1, wavelengths to 1 m, durations up to whole
+// seconds.
 std::vector<sim::DriveSegment> RoundedForDriver(std::vector<sim::DriveSegment> segments);
 
 // The experiment of a plan: the spec's experiment with the plan as its drive.
