@@ -142,20 +142,24 @@ struct SearchState {
     return cache.emplace(std::move(key), std::move(c)).first->second;
   }
 
-  // The better of two candidates: feasible first, then the objective; among infeasible ones the
-  // smaller constraint violation.
+  // What COBYLA minimises: the drive time (shortest mode, scaled by max_duration_s) or the
+  // criterion (budget mode).
   double Objective(const Candidate& c) const {
     if (!c.valid) return kPenalty;
     return spec->time_budget_s > 0.0 ? std::min(c.criterion, kPenalty)
                                      : c.duration_s / spec->max_duration_s;
   }
-  double Violation(const Candidate& c) const {
+  // The constraints, <= 0 when met: the targets (shortest mode) or the budget, and the area.
+  double TargetConstraint(const Candidate& c) const {
     if (!c.valid) return kPenalty;
-    const double target = spec->time_budget_s > 0.0
-                              ? std::max(0.0, c.duration_s / spec->time_budget_s - 1.0)
-                              : std::max(0.0, std::min(c.worst_ratio, kPenalty) - 1.0);
-    return target + std::max(0.0, c.area_excess_m - kAreaToleranceM) / 10.0;
+    return spec->time_budget_s > 0.0 ? c.duration_s / spec->time_budget_s - 1.0
+                                     : std::min(c.worst_ratio, kPenalty) - 1.0;
   }
+  double AreaConstraint(const Candidate& c) const {
+    return c.valid ? (c.area_excess_m - kAreaToleranceM) / 10.0 : kPenalty;
+  }
+  // Keeps c when it beats the best so far: feasible first, then the objective; among infeasible
+  // ones the smaller constraint violation.
   void Keep(const Candidate& c) {
     const bool better =
         !have_best ||
@@ -166,6 +170,10 @@ struct SearchState {
       have_best = true;
     }
   }
+  // How far c is from meeting both constraints (0: feasible).
+  double Violation(const Candidate& c) const {
+    return std::max(0.0, TargetConstraint(c)) + std::max(0.0, AreaConstraint(c));
+  }
 };
 
 double ObjectiveFn(unsigned n, const double* u, double*, void* data) {
@@ -173,19 +181,14 @@ double ObjectiveFn(unsigned n, const double* u, double*, void* data) {
   return s->Objective(s->At(u, n));
 }
 
-double TargetConstraint(unsigned n, const double* u, double*, void* data) {
+double TargetConstraintFn(unsigned n, const double* u, double*, void* data) {
   auto* s = static_cast<SearchState*>(data);
-  const Candidate& c = s->At(u, n);
-  if (!c.valid) return kPenalty;
-  return s->spec->time_budget_s > 0.0 ? c.duration_s / s->spec->time_budget_s - 1.0
-                                      : std::min(c.worst_ratio, kPenalty) - 1.0;
+  return s->TargetConstraint(s->At(u, n));
 }
 
-double AreaConstraint(unsigned n, const double* u, double*, void* data) {
+double AreaConstraintFn(unsigned n, const double* u, double*, void* data) {
   auto* s = static_cast<SearchState*>(data);
-  const Candidate& c = s->At(u, n);
-  if (!c.valid) return kPenalty;
-  return (c.area_excess_m - kAreaToleranceM) / 10.0;
+  return s->AreaConstraint(s->At(u, n));
 }
 
 // The segments with every cruise's time (duration_s, or count for slalom and lane changes) scaled
@@ -226,8 +229,8 @@ TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKin
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_min_objective(opt, ObjectiveFn, &state);
-  nlopt_add_inequality_constraint(opt, TargetConstraint, &state, 1e-3);
-  nlopt_add_inequality_constraint(opt, AreaConstraint, &state, 1e-3);
+  nlopt_add_inequality_constraint(opt, TargetConstraintFn, &state, 1e-3);
+  nlopt_add_inequality_constraint(opt, AreaConstraintFn, &state, 1e-3);
   nlopt_set_maxeval(opt, spec.max_evaluations);
   nlopt_set_xtol_abs1(opt, 1e-3);
   nlopt_set_initial_step(opt, step.data());
