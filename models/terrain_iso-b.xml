@@ -1,9 +1,10 @@
-<!-- ISO 8608 class B road: random roughness (sim/iso8608_road.h) on the plane z = 0. The roughness is a periodic
-     64 m tile generated at load time; it exists for the tyres only (sim/road_surface.h), MuJoCo shows the plane.
-     The mocap body terrain_tile carries the tile's origin: the drive's seed places it, as for the bumpy road. -->
+<!-- ISO 8608 class B road: random roughness (sim/iso8608_road.h) on the plane z = 0. The roughness (a periodic
+     64 m tile generated at load time, laid out so that it does not repeat: sim/rough_road.h) exists for the tyres
+     only (sim/road_surface.h); MuJoCo shows the plane. The mocap body terrain_tile carries the roughness' origin:
+     the drive's seed places it. -->
 <mujoco model="terrain_iso-b">
   <custom>
-    <text name="vfe_road_iso8608_class" data="B"/>
+    <text name="vfe_road_roughness" data="iso8608 B"/>
   </custom>
   <worldbody>
     <geom name="road" type="plane" size="0 0 1" contype="1" conaffinity="1" group="0" rgba="0.35 0.35 0.35 1"/>

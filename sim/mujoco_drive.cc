@@ -92,10 +92,10 @@ Drive SimulateMujocoDrive(const DriveConfig& config, const Manoeuvre& manoeuvre,
 
   Driver driver(vehicle.params, manoeuvre);
 
-  // Road roughness under the path: the seed picks where on the periodic bumpy road the drive
-  // starts.
+  // Road roughness under the path: the seed picks where on the (non-repeating) rough road the
+  // drive starts.
   RandomEngine terrain_rng = MakeStream(seed, 0, 1, RandomPurpose::kDrive);
-  std::uniform_real_distribution<double> tile_offset(0.0, kBumpyRoadPeriodM);
+  std::uniform_real_distribution<double> tile_offset(0.0, kRoughRoadOriginRangeM);
   const double offset_x = tile_offset(terrain_rng), offset_y = tile_offset(terrain_rng);
 
   const double steer0 = driver.InitialSteer();
@@ -122,8 +122,6 @@ Drive SimulateMujocoDrive(const DriveConfig& config, const Manoeuvre& manoeuvre,
   for (long step = 0; step < total_steps; ++step) {
     // Manoeuvre time: 0 at the first recorded sample; negative during the lead-in.
     const double t = static_cast<double>(step - lead_in_steps) * dt;
-    const mjtNum* p_chassis = d->qpos + vehicle.free_qpos;
-    RecentreTerrainTile(m, d, vehicle.terrain_tile_mocap, p_chassis[0], p_chassis[1]);
     mj_step1(m, d);
     VehicleState state = ReadVehicleState(m, d, vehicle);
     state.t = t;

@@ -116,11 +116,10 @@ std::shared_ptr<const MujocoScene> GetMujocoScene(const std::string& vehicle,
   }
   scene->model = CompileXml(vehicle + "_on_" + terrain + ".xml",
                             ComposeSceneXml(vehicle, terrain, timestep_s));
-  FillBumpyRoad(scene->model.get());
   TiltRoad(scene->model.get(), slope);
   ApplySuspensionGeometry(scene->model.get(), vehicle);
   scene->vehicle = ReadVehicleModelInfo(scene->model.get(), vehicle);
-  scene->road = RoadSurface(scene->model.get(), scene->name, slope);
+  scene->road = RoadSurface(scene->model.get(), scene->name);
   cache.emplace(key, scene);
   return scene;
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "sim/mujoco_handles.h"
+#include "sim/road_slope.h"
 #include "sim/road_surface.h"
 #include "sim/vehicle_model_info.h"
 

@@ -122,42 +122,37 @@ TEST_P(SettledCarTest, RestsOnItsTyresAtDesignRideHeight) {
 
 INSTANTIATE_TEST_SUITE_P(Vehicles, SettledCarTest, ::testing::Values("car", "suv"));
 
-// The heightfield holds BumpyRoadHeight relative to the tile centre (rows along y, columns along
-// x), and it is periodic, so recentring the tile by whole periods leaves the surface unchanged.
-TEST(MujocoTerrainTest, BumpyHeightfieldIsThePeriodicRoadFunction) {
+// The bumpy road under the tyres: 25 mm RMS about the plane, its normal the gradient of its
+// height, and it does not repeat with the tile's period (sim/rough_road.h).
+TEST(MujocoTerrainTest, BumpyRoadIsTheNonRepeatingUndulatingRoad) {
   const auto scene = GetMujocoScene("car", "bumpy", 0.005);
-  const mjModel* m = scene->model.get();
-  MjDataPtr data(mj_makeData(m));
+  MjDataPtr data(mj_makeData(scene->model.get()));
   const int tile = scene->vehicle.terrain_tile_mocap;
   ASSERT_GE(tile, 0);
   data->mocap_pos[3 * tile] = 5.0;
   data->mocap_pos[3 * tile + 1] = -7.0;
-  mj_kinematics(m, data.get());
-  const mjtByte groups[mjNGROUP] = {1, 0, 0, 0, 0, 0};
-  double max_error = 0.0, sum_sq = 0.0;
+  double sum_sq = 0.0, sum_shifted = 0.0, max_normal_error = 0.0;
   int n = 0;
-  for (double x = -40.0; x <= 40.0; x += 3.7) {
-    for (double y = -40.0; y <= 40.0; y += 2.9) {
-      const mjtNum start[3] = {x, y, 10.0}, down[3] = {0, 0, -1};
-      int geom = -1;
-      const double z = 10.0 - mj_ray(m, data.get(), start, down, groups, 1, -1, &geom);
-      ASSERT_GE(geom, 0);
-      const double h = BumpyRoadHeight(x - 5.0, y + 7.0);
-      max_error = std::max(max_error, std::abs(z - h));
-      sum_sq += h * h;
+  for (double x = -400.0; x <= 400.0; x += 3.7) {
+    for (double y = -400.0; y <= 400.0; y += 29.0) {
+      const RoadPoint p = scene->road.At(data.get(), x, y);
+      const double h = 1e-4;
+      const double sx =
+          (scene->road.At(data.get(), x + h, y).z_m - scene->road.At(data.get(), x - h, y).z_m) /
+          (2.0 * h);
+      const double sy =
+          (scene->road.At(data.get(), x, y + h).z_m - scene->road.At(data.get(), x, y - h).z_m) /
+          (2.0 * h);
+      const Eigen::Vector3d n_fd = Eigen::Vector3d(-sx, -sy, 1.0).normalized();
+      max_normal_error = std::max(max_normal_error, (p.n_W - n_fd).norm());
+      sum_sq += p.z_m * p.z_m;
+      sum_shifted += p.z_m * scene->road.At(data.get(), x + kBumpyRoadPeriodM, y).z_m;
       ++n;
     }
   }
-  // Linear interpolation on a 0.25 m grid of waves >= 4 m long: error <= a k^2 dx^2 / 8, about 1
-  // mm.
-  EXPECT_LT(max_error, 2e-3);
-  EXPECT_NEAR(std::sqrt(sum_sq / n), 0.025, 0.008);  // RMS of the road, 25 mm by design
-  EXPECT_NEAR(BumpyRoadHeight(1.3 + kBumpyRoadPeriodM, -2.1 - kBumpyRoadPeriodM),
-              BumpyRoadHeight(1.3, -2.1), 1e-12);
-
-  RecentreTerrainTile(m, data.get(), tile, 5.0 + 40.0, -7.0 - 100.0);
-  EXPECT_DOUBLE_EQ(data->mocap_pos[3 * tile], 5.0 + 64.0);
-  EXPECT_DOUBLE_EQ(data->mocap_pos[3 * tile + 1], -7.0 - 128.0);
+  EXPECT_LT(max_normal_error, 1e-6);
+  EXPECT_NEAR(std::sqrt(sum_sq / n), 0.025, 0.005);  // RMS of the road, 25 mm by design
+  EXPECT_LT(std::abs(sum_shifted / sum_sq), 0.15);   // one tile period on: uncorrelated
 }
 
 // The engine's warning counters become an exception (an inline model with room for one contact

@@ -1,12 +1,8 @@
 #include "sim/mujoco_terrain.h"
 
-#include <array>
 #include <cmath>
 #include <random>
-#include <stdexcept>
 #include <vector>
-
-#include "sim/iso8608_road.h"
 
 namespace vfe::sim {
 namespace {
@@ -78,37 +74,6 @@ bool IsKnownTerrain(const std::string& name) {
          name == "iso-a" || name == "iso-b" || name == "iso-c" || name == "iso-d";
 }
 
-void FillBumpyRoad(mjModel* m) {
-  const int id = mj_name2id(m, mjOBJ_HFIELD, "bumpy_road");
-  if (id < 0) return;
-  const int nrow = m->hfield_nrow[id], ncol = m->hfield_ncol[id];
-  const mjtNum* size = m->hfield_size + 4 * id;  // radius x, radius y, elevation range, base
-  if (std::abs(size[0] - kBumpyRoadPeriodM) > 1e-9 ||
-      std::abs(size[1] - kBumpyRoadPeriodM) > 1e-9 || nrow % 2 != 1 || ncol % 2 != 1) {
-    throw std::runtime_error("terrain 'bumpy': heightfield must span two periods (size " +
-                             std::to_string(kBumpyRoadPeriodM) + ") with odd nrow/ncol");
-  }
-  // The hfield geom sits at z = -range/2 in its body, so data in [0, 1] maps to heights [-range/2,
-  // range/2].
-  const double range = size[2];
-  const int geom = mj_name2id(m, mjOBJ_GEOM, "road");
-  if (geom < 0 || std::abs(m->body_pos[3 * m->geom_bodyid[geom] + 2] + 0.5 * range) > 1e-9) {
-    throw std::runtime_error("terrain 'bumpy': the tile body must sit at z = -range/2");
-  }
-  // MuJoCo's heightfield: row r is at y = -size_y + 2 size_y r / (nrow-1), column c at x likewise.
-  float* data = m->hfield_data + m->hfield_adr[id];
-  for (int r = 0; r < nrow; ++r) {
-    const double y = -size[1] + 2.0 * size[1] * r / (nrow - 1);
-    for (int c = 0; c < ncol; ++c) {
-      const double x = -size[0] + 2.0 * size[0] * c / (ncol - 1);
-      const double h = BumpyRoadHeight(x, y);
-      if (std::abs(h) > 0.5 * range)
-        throw std::runtime_error("terrain 'bumpy': road exceeds the elevation range");
-      data[r * ncol + c] = static_cast<float>(h / range + 0.5);
-    }
-  }
-}
-
 void TiltRoad(mjModel* m, const RoadSlope& slope) {
   const int geom = mj_name2id(m, mjOBJ_GEOM, "road");
   if (slope.IsLevel() || geom < 0 || m->geom_type[geom] != mjGEOM_PLANE) return;
@@ -132,15 +97,6 @@ void TiltRoad(mjModel* m, const RoadSlope& slope) {
   // The added plane is zero at W's origin, so the point of the geom rises by its value there.
   mjtNum* p = m->geom_pos + 3 * geom;
   p[2] += slope.DzDx() * p[0] + slope.DzDy() * p[1];
-}
-
-static_assert(kIsoRoadPeriodM == kBumpyRoadPeriodM, "one recentring period for both rough roads");
-
-void RecentreTerrainTile(const mjModel* /*m*/, mjData* d, int tile_mocap, double x, double y) {
-  if (tile_mocap < 0) return;
-  mjtNum* c = d->mocap_pos + 3 * tile_mocap;
-  c[0] += kBumpyRoadPeriodM * std::round((x - c[0]) / kBumpyRoadPeriodM);
-  c[1] += kBumpyRoadPeriodM * std::round((y - c[1]) / kBumpyRoadPeriodM);
 }
 
 }  // namespace vfe::sim

@@ -1,5 +1,5 @@
 // Grade and crossfall as road properties (sim/road_slope.h): the named sloped terrains are the flat
-// road with a slope, a slope adds to every terrain (planes, the bumpy heightfield's road function,
+// road with a slope, a slope adds to every terrain (planes, the bumpy and
 // ISO 8608 roughness), MuJoCo's road plane is turned with it, and a car coasting up a grade loses
 // the gravity component along the road.
 #include <gtest/gtest.h>

@@ -311,13 +311,12 @@ TEST(TyreDynamicsTest, TenMinutesWithStopsStayOnTheRoadAndHoldAtRest) {
   const DriveConfig c = Config("car", "iso-c", 0.0, 25.0, duration);
   const Drive drive = SimulateMujocoDrive(c, manoeuvre, 5);
   ASSERT_FALSE(drive.states.empty());
-  // The road under Vo: the tile where sim/mujoco_drive.cc puts it for this seed (its kDrive
-  // stream's first two draws, uniform over the period; recentring by whole periods leaves it
-  // unchanged).
+  // The road under Vo: the roughness' origin where sim/mujoco_drive.cc puts it for this seed (its
+  // kDrive stream's first two draws).
   const auto scene = GetMujocoScene("car", "iso-c", 0.005);
   MjDataPtr road_data(mj_makeData(scene->model.get()));
   RandomEngine terrain_rng = MakeStream(5, 0, 1, RandomPurpose::kDrive);
-  std::uniform_real_distribution<double> tile_offset(0.0, kBumpyRoadPeriodM);
+  std::uniform_real_distribution<double> tile_offset(0.0, kRoughRoadOriginRangeM);
   road_data->mocap_pos[3 * scene->vehicle.terrain_tile_mocap] = tile_offset(terrain_rng);
   road_data->mocap_pos[3 * scene->vehicle.terrain_tile_mocap + 1] = tile_offset(terrain_rng);
   double max_tilt = 0.0, max_speed = 0.0, max_height = 0.0;
