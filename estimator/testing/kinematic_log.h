@@ -3,7 +3,8 @@
 // (CONVENTIONS): w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Optionally the vehicle-dynamics
 // violations of docs/vehicle_terms_derivation.txt are added at Vo: v_V.y = -K_y v L[a_y] + h w_x
 // with a_y = v w_z (L the tyres' relaxation lag, none by default), v_V.z = K_z v a_x + x_pc w_y
-// with a_x = dv/dt (exact, or averaged over a window). Independent of sim/ so that estimator tests depend on Eigen only.
+// with a_x = dv/dt (exact, or averaged over a window). Independent of sim/ so that estimator tests
+// depend on Eigen only.
 #pragma once
 
 #include <Eigen/Core>
@@ -56,10 +57,9 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
         d.speed_mps + d.speed_amplitude_mps * std::sin(two_pi * t / d.speed_period_s);
     // d/dt of the speed, times sin(w h) / (w h) for the average over +-h
     const double w_speed = two_pi / d.speed_period_s;
-    const double window = d.accel_half_window_s > 0.0
-                              ? std::sin(w_speed * d.accel_half_window_s) /
-                                    (w_speed * d.accel_half_window_s)
-                              : 1.0;
+    const double window = d.accel_half_window_s > 0.0 ? std::sin(w_speed * d.accel_half_window_s) /
+                                                            (w_speed * d.accel_half_window_s)
+                                                      : 1.0;
     const double a_x = window * d.speed_amplitude_mps * w_speed * std::cos(w_speed * t);
     Eigen::Vector3d v_V(speed, 0.0, 0.0);
     const Eigen::Vector3d w_V(
