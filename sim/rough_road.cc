@@ -24,7 +24,7 @@ double Unit(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0
 RoughRoad::RoughRoad(RoadTileFunction tile, double period_m, std::uint64_t seed)
     : tile_(std::move(tile)), period_m_(period_m), seed_(seed) {}
 
-RoughRoad::Placement RoughRoad::At(long long i, long long j) const {
+RoughRoad::Placement RoughRoad::PlacementAt(long long i, long long j) const {
   std::uint64_t h =
       Mix(seed_ ^ Mix(static_cast<std::uint64_t>(i) ^ Mix(static_cast<std::uint64_t>(j))));
   const double theta = 2.0 * kPi * Unit(h);
@@ -54,7 +54,7 @@ double RoughRoad::HeightAndSlope(double x, double y, double* dh_dx, double* dh_d
   double h = 0.0, sx = 0.0, sy = 0.0;
   for (int di = 0; di < 2; ++di) {
     for (int dj = 0; dj < 2; ++dj) {
-      const Placement p = At(i0 + di, j0 + dj);
+      const Placement p = PlacementAt(i0 + di, j0 + dj);
       // Tile coordinates R(theta) (x, y) + o and the tile's slopes turned back: grad_p = R^T
       // grad_q.
       const double tx = p.cos_theta * x - p.sin_theta * y + p.ox;

@@ -45,7 +45,7 @@ class RoughRoad {
   struct Placement {
     double cos_theta, sin_theta, ox, oy;
   };
-  Placement At(long long i, long long j) const;
+  Placement PlacementAt(long long i, long long j) const;
 
   RoadTileFunction tile_;
   double period_m_;

@@ -46,7 +46,7 @@ struct VehicleModelInfo {
   std::array<int, 2> steer_actuator{};
   // wheel centres at static ride height, in V
   std::array<Eigen::Vector3d, kNumWheels> p_VoWheel_V{};
-  // mocap index of the periodic terrain tile, -1 if the terrain is static
+  // mocap index of the road roughness' origin (body terrain_tile), -1 if the road is a plane only
   int terrain_tile_mocap = -1;
 };
 
