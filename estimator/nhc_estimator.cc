@@ -580,9 +580,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
        round < kMaxFeatureRounds && it.status == Status::kConverged &&
        (s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM;
        ++round) {
-    if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
-                        s.l_B, rejected_log, options.vehicle.tyre_relaxation_length_m))
-      return Failure(Status::kBadInput, error, summary);
+    samples.Rebuild(s.l_B, rejected_log);
     summary.vehicle.feature_lever_arm_B = s.l_B;
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace vfe {
 namespace {
@@ -72,23 +73,41 @@ inline void AccumulatePairs(Columns rows, Columns cols, std::size_t len, Lanes (
 
 }  // namespace
 
-void SampleSet::AddNoiseSums(std::size_t i) {
+void SampleSet::ComputeNoiseSums() {
   // White gyro noise n_i of variance sigma_w^2 enters u_i = s_i y_i through y_i = (1 - g_i) y_{i-1}
   // + g_i s_i (w_i + n_i): E[n_i u_i] = g_i s_i^2 sigma_w^2 and, for a slowly varying gain, E[(s_i
-  // y_i)^2] from the noise = s_i^4 sigma_w^2 g_i / (2 - g_i) (g = 1: s^2 and s^4, no lag).
-  const double v2 = speed2_[i], g = lag_gain_[i];
-  noise_sums_.sum_s2 += g * v2;
-  noise_sums_.sum_s4 += v2 * v2 * g / (2.0 - g);
-  noise_sums_.sum_s2_accel += accel_var_factor_[i];
+  // y_i)^2] from the noise = s_i^4 sigma_w^2 g_i / (2 - g_i) (g = 1: s^2 and s^4, no lag); a_x
+  // over a window dt_i has noise variance 2 sigma_v^2 / dt_i^2 (NoiseSums).
+  noise_sums_ = {};
+  const bool lag = log_.relaxation_length_m > 0.0;
+  if (size_ == log_.size) {  // every sample kept: one vectorised pass over the log's arrays
+    const auto n = static_cast<Eigen::Index>(size_);
+    const Eigen::Map<const Eigen::ArrayXd> s(speed_.data(), n), dt(log_.window_dt.data(), n);
+    if (lag) {
+      const Eigen::Map<const Eigen::ArrayXd> g(gain_.data(), n);
+      noise_sums_.sum_s2 = (g * s.square()).sum();
+      noise_sums_.sum_s4 = (s.square().square() * g / (2.0 - g)).sum();
+    } else {
+      noise_sums_.sum_s2 = s.square().sum();
+      noise_sums_.sum_s4 = s.square().square().sum();
+    }
+    noise_sums_.sum_s2_accel = (dt > 0.0).select(2.0 * s.square() / dt.square(), 0.0).sum();
+    return;
+  }
+  for (std::size_t q = 0; q < size_; ++q) {
+    const std::size_t i = log_index_[q];
+    const double v2 = speed_[i] * speed_[i], g = lag ? gain_[i] : 1.0, dt = log_.window_dt[i];
+    noise_sums_.sum_s2 += g * v2;
+    noise_sums_.sum_s4 += v2 * v2 * g / (2.0 - g);
+    noise_sums_.sum_s2_accel += dt > 0.0 ? 2.0 * v2 / (dt * dt) : 0.0;
+  }
 }
 
 bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
                        std::string* error, const Eigen::Vector3d& lbar_B,
                        const std::vector<char>& drop, double relaxation_length_m) {
-  const double min_speed2 = min_speed_mps * min_speed_mps;
-  const std::size_t n_log = log.size();
-  std::vector<double> speed(n_log);
-  for (std::size_t i = 0; i < n_log; ++i) {
+  const std::size_t n = log.size();
+  for (std::size_t i = 0; i < n; ++i) {
     const ImuSample& s = log[i];
     if (!s.v_B.allFinite() || !s.w_B.allFinite() || !std::isfinite(s.t)) {
       if (error)
@@ -102,108 +121,154 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
                  " s): time does not increase";
       return false;
     }
-    speed[i] = (s.v_B + s.w_B.cross(lbar_B)).norm();
   }
-  for (auto& c : columns_) c.resize(n_log + kLanes);
-  time_.resize(n_log);
-  speed2_.resize(n_log);
-  accel_var_factor_.resize(n_log);
-  lag_gain_.resize(n_log);
-  log_index_.resize(n_log);
-  noise_sums_ = {};
-  std::size_t n = 0, lo = 0, hi = 0;
+  LogColumns& L = log_;
+  L.size = n;
+  L.relaxation_length_m = relaxation_length_m;
+  L.t.resize(n);
+  for (int j = 0; j < 3; ++j) L.v[j].resize(n), L.w[j].resize(n);
+  L.step_dt.resize(n);
+  L.lo.resize(n);
+  L.hi.resize(n);
+  L.window_dt.resize(n);
+  L.moving.resize(n);
+  const double min_speed2 = min_speed_mps * min_speed_mps;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ImuSample& s = log[i];
+    L.t[i] = s.t;
+    for (int j = 0; j < 3; ++j) L.v[j][i] = s.v_B[j], L.w[j][i] = s.w_B[j];
+    L.step_dt[i] = i > 0 ? s.t - log[i - 1].t : 0.0;
+    L.moving[i] = s.v_B.squaredNorm() >= min_speed2;
+  }
+  // The a_x window's ends: the first sample at or after t - h, the last at or before t + h.
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (L.t[lo] < L.t[i] - accel_half_window_s) ++lo;
+    if (hi < i) hi = i;
+    while (hi + 1 < n && L.t[hi + 1] <= L.t[i] + accel_half_window_s) ++hi;
+    L.lo[i] = static_cast<std::uint32_t>(lo);
+    L.hi[i] = static_cast<std::uint32_t>(hi);
+    L.window_dt[i] = L.t[hi] - L.t[lo];
+  }
+  log_index_.clear();  // a new log: every column is rebuilt
+  Rebuild(lbar_B, drop);
+  return true;
+}
+
+void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop) {
+  const LogColumns& L = log_;
+  const std::size_t n_log = L.size;
+  const auto n = static_cast<Eigen::Index>(n_log);
+  using Column = Eigen::Map<const Eigen::ArrayXd>;
+  const Column v0(L.v[0].data(), n), v1(L.v[1].data(), n), v2(L.v[2].data(), n);
+  const Column w0(L.w[0].data(), n), w1(L.w[1].data(), n), w2(L.w[2].data(), n);
+  const double l0 = lbar_B[0], l1 = lbar_B[1], l2 = lbar_B[2];
+  // s = |v_B + w_B x lbar_B| of every sample, in one vectorised pass.
+  speed_.resize(n_log);
+  Eigen::Map<Eigen::ArrayXd> speed(speed_.data(), n);
+  speed = ((v0 + (w1 * l2 - w2 * l1)).square() + (v1 + (w2 * l0 - w0 * l2)).square() +
+           (v2 + (w0 * l1 - w1 * l0)).square())
+              .sqrt();
   // The tyres' lateral slip follows the steady-state slip with a relaxation length sigma: in
   // distance, d(alpha)/dx = (alpha_ss - alpha) / sigma, so over a sample of length s dt the lagged
   // lateral acceleration y = L[s w_B] moves a fraction g = 1 - exp(-s dt / sigma) towards s w_B
   // (docs/vehicle_terms_derivation.txt, "Tyre relaxation"). sigma = 0: no lag, u_B = s^2 w_B.
-  Eigen::Vector3d lagged = Eigen::Vector3d::Zero();
-  if (!log.empty()) lagged = speed[0] * log[0].w_B;
-  // The gains in one vectorised pass (Eigen's array exp): g_i = 1 - exp(-s_i dt_i / sigma).
-  Eigen::ArrayXd gains;
-  if (relaxation_length_m > 0.0 && n_log > 0) {
-    gains.resize(static_cast<Eigen::Index>(n_log));
-    gains[0] = 0.0;
-    for (std::size_t i = 1; i < n_log; ++i)
-      gains[static_cast<Eigen::Index>(i)] =
-          -speed[i] * (log[i].t - log[i - 1].t) / relaxation_length_m;
-    gains = 1.0 - gains.exp();
-    gains[0] = 1.0;
+  const double sigma = L.relaxation_length_m;
+  const bool lag = sigma > 0.0;
+  if (lag && n_log > 0) {
+    gain_.resize(n_log);
+    Eigen::Map<Eigen::ArrayXd> gain(gain_.data(), n);
+    gain = 1.0 - (-speed * Column(L.step_dt.data(), n) / sigma).exp();
+    gain[0] = 1.0;
   }
+  // The kept samples: moving and not dropped. Columns v_B, w_B are gathered only when they change.
+  scratch_index_.resize(n_log);
+  std::size_t k = 0;
   for (std::size_t i = 0; i < n_log; ++i) {
-    const ImuSample& s = log[i];
-    // The window's ends: the first sample at or after t - h, the last at or before t + h.
-    while (log[lo].t < s.t - accel_half_window_s) ++lo;
-    if (hi < i) hi = i;
-    while (hi + 1 < n_log && log[hi + 1].t <= s.t + accel_half_window_s) ++hi;
-    const double dt = log[hi].t - log[lo].t;
-    const double a_x = dt > 0.0 ? (speed[hi] - speed[lo]) / dt : 0.0;
-    const double v = speed[i], v2 = v * v;
-    double gain = 1.0;
-    if (relaxation_length_m > 0.0) {
-      gain = gains[static_cast<Eigen::Index>(i)];
-      lagged += gain * (v * s.w_B - lagged);
+    scratch_index_[k] = i;
+    k += L.moving[i] && (drop.empty() || !drop[i]);
+  }
+  scratch_index_.resize(k);
+  const bool same_samples = scratch_index_ == log_index_ && columns_[0].size() >= k;
+  if (!same_samples) log_index_.swap(scratch_index_);
+  size_ = k;
+  const std::size_t padded = (k + kLanes - 1) / kLanes * kLanes;
+  const bool all = k == n_log;  // kept index i is log index i
+  const std::size_t* const idx = log_index_.data();
+  for (auto& c : columns_) c.resize(padded);
+  if (!same_samples) {
+    for (int j = 0; j < 3; ++j) {
+      for (const auto& [from, to] : {std::pair{L.v[j].data(), columns_[j].data()},
+                                     std::pair{L.w[j].data(), columns_[3 + j].data()}}) {
+        for (std::size_t q = 0; q < k; ++q) to[q] = from[all ? q : idx[q]];
+      }
     }
-    columns_[0][n] = s.v_B[0];
-    columns_[1][n] = s.v_B[1];
-    columns_[2][n] = s.v_B[2];
-    columns_[3][n] = s.w_B[0];
-    columns_[4][n] = s.w_B[1];
-    columns_[5][n] = s.w_B[2];
+  }
+  // u_B = s L[s w_B] (the lag runs over every sample, moving or not) and s a_x, written straight
+  // into the columns when every sample is kept.
+  double* u[3];
+  double* s_a_x;
+  if (all) {
+    for (int j = 0; j < 3; ++j) u[j] = columns_[6 + j].data();
+    s_a_x = columns_[9].data();
+  } else {
+    for (auto& c : full_) c.resize(n_log);
+    for (int j = 0; j < 3; ++j) u[j] = full_[j].data();
+    s_a_x = full_[3].data();
+  }
+  const double* const sp = speed_.data();
+  if (lag) {
+    const double* const g = gain_.data();
+    const double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
+    double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s w_B]; g_0 = 1 starts it at s_0 w_0
+    for (std::size_t i = 0; i < n_log; ++i) {
+      const double v = sp[i], gi = g[i];
+      y0 += gi * (v * w[0][i] - y0);
+      y1 += gi * (v * w[1][i] - y1);
+      y2 += gi * (v * w[2][i] - y2);
+      u[0][i] = v * y0;
+      u[1][i] = v * y1;
+      u[2][i] = v * y2;
+    }
+  } else {
     for (int j = 0; j < 3; ++j)
-      columns_[6 + j][n] = relaxation_length_m > 0.0 ? v * lagged[j] : v2 * s.w_B[j];
-    columns_[9][n] = v * a_x;
-    time_[n] = s.t;
-    speed2_[n] = v2;
-    log_index_[n] = i;
-    accel_var_factor_[n] = dt > 0.0 ? 2.0 * v2 / (dt * dt) : 0.0;
-    lag_gain_[n] = gain;
-    const bool dropped = !drop.empty() && drop[i];
-    if (s.v_B.squaredNorm() >= min_speed2 && !dropped) {  // keep the moving samples
-      AddNoiseSums(n);
-      ++n;
+      Eigen::Map<Eigen::ArrayXd>(u[j], n) = speed * speed * Column(L.w[j].data(), n);
+  }
+  const std::uint32_t* const lo = L.lo.data();
+  const std::uint32_t* const hi = L.hi.data();
+  const double* const window_dt = L.window_dt.data();
+  for (std::size_t i = 0; i < n_log; ++i) {
+    const double dt = window_dt[i];
+    s_a_x[i] = dt > 0.0 ? sp[i] * ((sp[hi[i]] - sp[lo[i]]) / dt) : 0.0;
+  }
+  if (!all) {
+    for (int c = 0; c < 4; ++c) {
+      const double* from = c < 3 ? u[c] : s_a_x;
+      double* to = columns_[6 + c].data();
+      for (std::size_t q = 0; q < k; ++q) to[q] = from[idx[q]];
     }
   }
-  size_ = n;
-  time_.resize(n);
-  speed2_.resize(n);
-  accel_var_factor_.resize(n);
-  lag_gain_.resize(n);
-  log_index_.resize(n);
   // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
-  const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
-  for (auto& c : columns_) {
-    std::fill(c.begin() + static_cast<std::ptrdiff_t>(n),
-              c.begin() + static_cast<std::ptrdiff_t>(padded), 0.0);
-    c.resize(padded);
-  }
-  return true;
+  for (auto& c : columns_) std::fill(c.begin() + static_cast<std::ptrdiff_t>(k), c.end(), 0.0);
+  ComputeNoiseSums();
 }
 
 void SampleSet::Keep(const std::vector<char>& keep) {
   std::size_t n = 0;
-  noise_sums_ = {};
   for (std::size_t i = 0; i < size_; ++i) {
     if (!keep[i]) continue;
     for (auto& c : columns_) c[n] = c[i];
-    time_[n] = time_[i];
     log_index_[n] = log_index_[i];
-    accel_var_factor_[n] = accel_var_factor_[i];
-    speed2_[n] = speed2_[i];
-    lag_gain_[n] = lag_gain_[i];
-    AddNoiseSums(n);
     ++n;
   }
   size_ = n;
-  time_.resize(n);
-  accel_var_factor_.resize(n);
-  lag_gain_.resize(n);
   log_index_.resize(n);
-  speed2_.resize(n);
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
   for (auto& c : columns_) {
     c.resize(padded);
     std::fill(c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), 0.0);
   }
+  ComputeNoiseSums();
 }
 
 Matrix10d SampleSet::SecondMoment(Vector10d* sum_z) const {

@@ -14,10 +14,12 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "estimator/imu_sample.h"
+#include "estimator/uninitialized_vector.h"
 
 namespace vfe {
 
@@ -67,11 +69,16 @@ class SampleSet {
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0);
 
+  // The same as Assign with the log, speed limit, window and relaxation length of the last
+  // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
+  // at a new feature lever arm and drop mask: what the estimator's feature rounds redo, without
+  // validating the log and finding the a_x windows again.
+  void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop);
+
   std::size_t size() const { return size_; }
   // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x.
   const double* column(int k) const { return columns_[k].data(); }
-  double time(std::size_t i) const { return time_[i]; }
-  double speed2(std::size_t i) const { return speed2_[i]; }  // s_i^2
+  double time(std::size_t i) const { return log_.t[log_index_[i]]; }
   std::size_t log_index(std::size_t i) const { return log_index_[i]; }
   const NoiseSums& noise_sums() const { return noise_sums_; }
 
@@ -91,16 +98,27 @@ class SampleSet {
                     std::vector<double>* out) const;
 
  private:
-  // Adds kept sample i's noise shares to noise_sums_.
-  void AddNoiseSums(std::size_t i);
+  // noise_sums_ over the kept samples.
+  void ComputeNoiseSums();
+
+  // The whole log in structure-of-arrays form and what depends on its times only (Assign).
+  struct LogColumns {
+    std::size_t size = 0;
+    UninitializedVector<double> t, v[3], w[3];
+    UninitializedVector<double> step_dt;        // t_i - t_{i-1} (0 for i = 0)
+    UninitializedVector<std::uint32_t> lo, hi;  // the a_x window's ends per sample
+    UninitializedVector<double> window_dt;      // t_hi - t_lo
+    UninitializedVector<char> moving;           // |v_B| >= min speed
+    double relaxation_length_m = 0.0;
+  };
+  LogColumns log_;
+  // Per log sample (Rebuild): s and the lag gain g; scratch for u_B and s a_x when samples are
+  // dropped.
+  UninitializedVector<double> speed_, gain_, full_[4];
 
   std::size_t size_ = 0;
-  std::vector<double> columns_[kDataDim];
-  std::vector<double> time_;
-  std::vector<double> speed2_;            // s_i^2 per kept sample
-  std::vector<double> accel_var_factor_;  // 2 s_i^2 / dt_i^2 per kept sample
-  std::vector<double> lag_gain_;          // g_i per kept sample (1 without lag)
-  std::vector<std::size_t> log_index_;
+  UninitializedVector<double> columns_[kDataDim];
+  UninitializedVector<std::size_t> log_index_, scratch_index_;
   NoiseSums noise_sums_;
 };
 

@@ -34,6 +34,51 @@ Vector10d Z(const SampleSet& set, std::size_t i) {
   return z;
 }
 
+// Everything a set holds, exactly: kept samples, their columns (padding included) and noise sums.
+void ExpectSameSet(const SampleSet& a, const SampleSet& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.log_index(i), b.log_index(i));
+    ASSERT_EQ(a.time(i), b.time(i));
+  }
+  const std::size_t padded = (a.size() + 3) / 4 * 4;
+  for (int k = 0; k < kDataDim; ++k)
+    for (std::size_t i = 0; i < padded; ++i)
+      ASSERT_EQ(a.column(k)[i], b.column(k)[i]) << k << " " << i;
+  EXPECT_EQ(a.noise_sums().sum_s2, b.noise_sums().sum_s2);
+  EXPECT_EQ(a.noise_sums().sum_s4, b.noise_sums().sum_s4);
+  EXPECT_EQ(a.noise_sums().sum_s2_accel, b.noise_sums().sum_s2_accel);
+}
+
+// The estimator's feature rounds: Rebuild at a new lever arm and drop mask is Assign with them, bit
+// for bit, whether every sample is kept, some are dropped, or the samples are those Keep left.
+TEST(SampleSet, RebuildIsAssignAtTheNewLeverArm) {
+  ImuLog log = RandomLog(1003, 5);
+  log[17].v_B = Eigen::Vector3d(0.2, 0.0, 0.0);  // not moving
+  const Eigen::Vector3d l1(0.3, -0.2, 0.5), l2(1.1, 0.4, -0.7);
+  std::vector<char> drop(log.size(), 0);
+  drop[100] = drop[101] = drop[640] = 1;
+  for (double relaxation_m : {0.0, 0.6}) {
+    SCOPED_TRACE(relaxation_m);
+    for (const std::vector<char>& mask : {std::vector<char>{}, drop}) {
+      SampleSet rebuilt, fresh;
+      ASSERT_TRUE(rebuilt.Assign(log, 1.0, kHalfWindowS, nullptr, l1, {}, relaxation_m));
+      rebuilt.Rebuild(l2, mask);
+      ASSERT_TRUE(fresh.Assign(log, 1.0, kHalfWindowS, nullptr, l2, mask, relaxation_m));
+      ExpectSameSet(rebuilt, fresh);
+    }
+    // Keep removes the dropped samples; a Rebuild with the same mask keeps the same ones.
+    SampleSet kept, fresh;
+    ASSERT_TRUE(kept.Assign(log, 1.0, kHalfWindowS, nullptr, l1, {}, relaxation_m));
+    std::vector<char> keep(kept.size(), 1);
+    for (std::size_t i = 0; i < kept.size(); ++i) keep[i] = !drop[kept.log_index(i)];
+    kept.Keep(keep);
+    kept.Rebuild(l2, drop);
+    ASSERT_TRUE(fresh.Assign(log, 1.0, kHalfWindowS, nullptr, l2, drop, relaxation_m));
+    ExpectSameSet(kept, fresh);
+  }
+}
+
 TEST(SampleSet, KeepsOnlySamplesAtOrAboveTheMinimumSpeed) {
   ImuLog log = RandomLog(10, 1);
   log[3].v_B = Eigen::Vector3d(0.5, 0.0, 0.0);  // |v| = 0.5 < 1: dropped

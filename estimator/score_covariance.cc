@@ -6,6 +6,7 @@
 
 #include "estimator/nhc_normal_equations.h"
 #include "estimator/rotation.h"
+#include "estimator/uninitialized_vector.h"
 
 namespace vfe {
 namespace {
@@ -35,8 +36,10 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k);
   Eigen::Matrix<double, 1, 6> T0;
   T0 << Rbar_VB.row(0), (-Rbar_VB * Skew(lbar_B)).row(0);
-  std::vector<double> score[kParamDim];
-  for (auto& c : score) c.assign(padded, 0.0);
+  // Entries 1.. are written for every (padded) sample below; roll's score is 0 (expected roll).
+  UninitializedVector<double> score[kParamDim];
+  for (auto& c : score) c.resize(padded);
+  std::fill(score[0].begin(), score[0].end(), 0.0);
   const double* z[kDataDim];
   for (int q = 0; q < kDataDim; ++q) z[q] = samples.column(q);
   const double tiny = huber_k * huber_k * 1e-300;
