@@ -11,6 +11,9 @@ its earlier lines wrote; a `\\` at the end of a line continues it. Every `vfe sw
 `--trials 2` (replacing a `--trials N` shown), so a block costs seconds: the doc-test checks that a
 command runs, the statistical tests check what the full runs give.
 
+A block identical to one that already ran (the same commands: each block runs in a fresh sandbox,
+and vfe is deterministic) is reported with the place it ran and not run again.
+
 A block that must not run here is marked by the line `<!-- doc-test: skip: REASON -->` right above
 its fence (e.g. `scripts/test.sh`, which runs this test). Marks are few by design: the test fails on
 a mark without a reason, or on more than MAX_SKIPPED marks in all.
@@ -84,6 +87,7 @@ def sandbox(binary, workdir):
 
 def run_commands(binary):
     failures, skipped, ran = [], [], 0
+    already = {}  # commands of a block that ran -> where
     for page in PAGES:
         rel = page.relative_to(ROOT)
         for line, reason, commands in blocks(page):
@@ -93,6 +97,10 @@ def run_commands(binary):
                     failures.append(f"{where}: skip mark without a reason")
                 skipped.append(where)
                 continue
+            if tuple(commands) in already:
+                print(f"{where}: ok: the same block as {already[tuple(commands)]}", flush=True)
+                continue
+            already[tuple(commands)] = where
             with tempfile.TemporaryDirectory(prefix="vfe_doc_") as tmp:
                 workdir = pathlib.Path(tmp)
                 sandbox(binary, workdir)
