@@ -5,7 +5,8 @@
 // lagged by the tyres' relaxation, outlier screen, HAC covariance); weights fixed and isotropic
 // (velocity and gyro sigma declared 0, NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and Ceres
 // minimise the identical cost
-//   sum_i |rows y,z of R_VB (v_B + w_B x l_B) + [K_y u_z,i(V); -K_z s_i a_x,i - x_pc w_y,i(V)]|^2
+//   sum_i |rows y,z of R_VB (v_B + w_B x l_B) + [K_y u_z,i(V); -K_z (s_i a_x,i + a_r v_x,i(V)) -
+//   x_pc w_y,i(V)]|^2
 //   / sigma^2 + (d1 / sigma_roll)^2 + sum_t ((k_t - k_t,prior) / sigma_t)^2,
 // with the features u_B,i, s_i a_x,i those vfe's final solve holds (at its feature lever arm) and
 // the terms vfe holds at their prior means held constant in Ceres too. Before the timings, main()
@@ -57,6 +58,8 @@ EstimatorOptions Options(bool robust) {
 // roll prior sees d1: the same cost, written so that Ceres's Gauss-Newton Hessian does not carry
 // the spurious ~2N roll information of noisy data. (With the naive euler312(e) parameterisation
 // Ceres's LM stalls along roll: 100 iterations without converging, measured.)
+const double kDriveResistance = VehicleDynamicsOptions().drive_resistance_prior_mean_mps2;
+
 struct NhcResidualFunctor {
   NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s, const Eigen::Vector3d& u,
                      double s_a_x)
@@ -77,7 +80,8 @@ struct NhcResidualFunctor {
     const T u_z_V = R.row(2).dot(u_B.cast<T>());
     const T w_y_V = R.row(1).dot(w_B.cast<T>());
     residual[0] = (v_V[1] + K_y[0] * u_z_V) / kNhcSigma;
-    residual[1] = (v_V[2] - K_z[0] * f - x_pc[0] * w_y_V) / kNhcSigma;
+    // The squat term K_z (s a_x + a_r v_x(V)), a_r the default drive resistance.
+    residual[1] = (v_V[2] - K_z[0] * (f + kDriveResistance * v_V[0]) - x_pc[0] * w_y_V) / kNhcSigma;
     return true;
   }
   Eigen::Matrix3d R0_VB;

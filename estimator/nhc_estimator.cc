@@ -166,13 +166,14 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
                         const State& s, const Matrix10d& S, double n, const NoiseSums& sums,
                         double n_samples, const TermMask& held_terms) {
   Linearisation lin;
+  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   lin.W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                              options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
               .inverse();
   // Errors in variables: gyro (and velocity) noise inflate S by their expected share; removing it
   // keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
   const Matrix10d S_fit = CorrectedMoment(options, sums, n, n / n_samples, S);
-  lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, lin.W, /*expected_roll=*/true);
+  lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, a_r, lin.W, /*expected_roll=*/true);
   lin.prior = BuildPrior(options, R0_VB, s);
 
   Matrix10d S_threshold = Matrix10d::Zero();
@@ -181,7 +182,7 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
       n * kExcitationFloorRadps * kExcitationFloorRadps);
   const ParamMatrix H_threshold =
-      BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, lin.W, true).H;
+      BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, a_r, lin.W, true).H;
   lin.lever =
       AnalyzeLeverArmExcitation(lin.fit.H.topLeftCorner<6, 6>(), H_threshold.topLeftCorner<6, 6>(),
                                 s.R_VB, options.max_variance_inflation);
@@ -267,7 +268,8 @@ WeightedMoments MomentsAt(const EstimatorOptions& options, const SampleSet& samp
       ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                          options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
           .inverse();
-  return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B, at.k), W, options.huber_threshold,
+  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
+  return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B, at.k, a_r), W, options.huber_threshold,
                               with_squared);
 }
 
@@ -282,6 +284,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
                         const SampleSet& samples, const Matrix10d& S_raw,
                         const TermMask& held_terms, State* s) {
   IterationResult result;
+  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   const double n_raw = static_cast<double>(samples.size());
   const NoiseSums& sums = samples.noise_sums();
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
@@ -310,7 +313,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
         State trial = *s;
         Apply(dx, &trial);
         const double cost =
-            BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k, lin.W, true).cost +
+            BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k, a_r, lin.W, true).cost +
             BuildPrior(options, R0_VB, trial).cost;
         // Ten halvings: the quadratic model no longer predicts the cost, which is flat at its
         // minimum within round-off.
@@ -345,12 +348,13 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
 int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* samples,
                    std::vector<double>* rejected_times, std::vector<char>* rejected_log,
                    double* robust_sigma) {
+  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   const Eigen::Matrix2d W =
       ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                          options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
           .inverse();
   std::vector<double> m2;
-  samples->Mahalanobis2(ResidualMap(s.R_VB, s.l_B, s.k), W, &m2);
+  samples->Mahalanobis2(ResidualMap(s.R_VB, s.l_B, s.k, a_r), W, &m2);
   const std::size_t n = m2.size();
   const std::size_t stride = std::max<std::size_t>(1, n / kMedianSubsample);
   std::vector<double> sub;
@@ -463,6 +467,10 @@ bool EstimatorOptions::IsValid(std::string* error) const {
       !(vehicle.roll_centre_height_prior_sigma_m >= 0.0) ||
       !std::isfinite(vehicle.roll_centre_height_prior_sigma_m))
     return fail("roll-centre height prior: mean must be finite, sigma finite and >= 0 m");
+  if (!std::isfinite(vehicle.drive_resistance_prior_mean_mps2) ||
+      !(vehicle.drive_resistance_prior_sigma_mps2 >= 0.0) ||
+      !std::isfinite(vehicle.drive_resistance_prior_sigma_mps2))
+    return fail("drive-resistance prior: mean must be finite, sigma finite and >= 0 m/s^2");
   if (!(vehicle.max_prior_sigmas > 0.0)) return fail("max prior sigmas must be > 0");
   if (!(vehicle.accel_half_window_s > 0.0) || !std::isfinite(vehicle.accel_half_window_s))
     return fail("acceleration half window must be finite and > 0 s");
@@ -640,6 +648,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // scores' covariance (score_covariance.h: NHC violations are correlated in time) plus the
   // priors' information (so the roll prior's sigma comes out unscaled).
   const double n_raw = static_cast<double>(samples.size());
+  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   const WeightedMoments m = MomentsAt(options, samples, S_raw, s, true);
   const Linearisation lin =
       Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n_raw, held_terms);
@@ -654,9 +663,9 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     const Eigen::Matrix2d Sigma_s = ResidualCovariance(
         options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps, 0.0, s.R_VB, s.l_B);
     hac.B = B.transpose() *
-            BuildNormalEquations(m.S, s.R_VB, s.l_B, s.k, lin.W * Sigma_s * lin.W, true).H * B;
+            BuildNormalEquations(m.S, s.R_VB, s.l_B, s.k, a_r, lin.W * Sigma_s * lin.W, true).H * B;
   } else {
-    hac = HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, lin.W,
+    hac = HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, a_r, lin.W,
                              options.robust ? options.huber_threshold : 0.0, B);
   }
   const Eigen::MatrixXd C = A_inv * (hac.B + B.transpose() * lin.prior.H * B) * A_inv;
@@ -685,7 +694,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   Eigen::MatrixXd C_roll = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
     const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
-    ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, lin.W);
+    ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, a_r, lin.W);
     h_roll[0] = 0.0;
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_roll);  // per rad of roll error
     const double var_roll = C(0, 0);
@@ -693,6 +702,16 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     sens_others[0] = 0.0;
     C_roll += var_roll * sens_others * sens_others.transpose();
     for (Eigen::Index j = 1; j < p; ++j) C_roll(0, j) = C_roll(j, 0) = C(0, j) + var_roll * sens[j];
+  }
+  // The drive resistance a_r of the squat term K_z s (a_x + a_r) is a model constant with an
+  // uncertainty (VehicleDynamicsOptions): a resistance error moves the estimate by -A^-1 B^T h_a
+  // per m/s^2; consider it (at K_z = 0, e.g. held there, it moves nothing).
+  const double sigma_a = options.vehicle.drive_resistance_prior_sigma_mps2;
+  if (sigma_a > 0.0) {
+    const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
+    const ParamVector h_a = DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, a_r, lin.W);
+    const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_a);
+    C_roll += sigma_a * sigma_a * sens * sens.transpose();
   }
   Eigen::MatrixXd T(kParamDim, p + h);
   T << B, U;
@@ -726,11 +745,11 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   summary.sigma = summary.covariance.diagonal().cwiseSqrt();
   summary.vehicle.sigma = full.diagonal().tail<kVehicleTermCount>().cwiseSqrt();
 
-  const NormalEquations raw = BuildNormalEquations(S_raw, s.R_VB, s.l_B, s.k, lin.W, true);
+  const NormalEquations raw = BuildNormalEquations(S_raw, s.R_VB, s.l_B, s.k, a_r, lin.W, true);
   const double data_cost = options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost;
   summary.final_cost = data_cost + lin.prior.cost;
   summary.covariance_report.residual_ratio = std::sqrt(raw.cost / n_raw);
-  const ResidualMatrix Tyz = ResidualMap(s.R_VB, s.l_B, s.k);
+  const ResidualMatrix Tyz = ResidualMap(s.R_VB, s.l_B, s.k, a_r);
   summary.residual_rms_mps =
       std::sqrt(std::max(0.0, (Tyz * S_raw * Tyz.transpose()).trace() / (2.0 * n_raw)));
 

@@ -83,6 +83,17 @@ struct VehicleDynamicsOptions {
   // and yaw 30-50 % beyond what the white-noise covariance says; 1 s (0.035 m/s^2) keeps squat
   // and dive, which last as long as a braking does (KITTI: K_z changes by 4-8 %).
   double accel_half_window_s = 1.0;
+  // The drive resistance a_r: at constant speed the tyres push against rolling resistance and
+  // aerodynamic drag, and the body squats under that force as under an acceleration, so the squat
+  // term is K_z s (a_x + a_r) (docs/vehicle_terms_derivation.txt, "Drive resistance"). Without it
+  // a cruising car's constant squat K_z a_r is charged to the mounting pitch. Passenger cars:
+  // rolling resistance 0.010-0.015 g (0.10-0.15 m/s^2; Gillespie ch. 4, Wong, Theory of Ground
+  // Vehicles, 2008, ch. 1) plus aerodynamic drag rho C_d A v^2 / 2m, about 0.03 m/s^2 at 10 m/s
+  // and 0.1 at 20 m/s (C_d A = 0.65 m^2, 1500 kg). The sigma also covers a squat gain under the
+  // resistance that differs from K_z's (the suspension's anti-squat geometry acts on tyre forces,
+  // the load transfer on a_x). Not estimated (a constant squat is a mounting pitch); considered.
+  double drive_resistance_prior_mean_mps2 = 0.15;
+  double drive_resistance_prior_sigma_mps2 = 0.05;  // >= 0
   // The tyres' lateral relaxation length: the slip regressor is s L[s w_B] (sample_moments.h),
   // 0: no lag. Passenger-car tyres: 0.3-0.7 m at rated load (Pacejka, Tyre and Vehicle Dynamics,
   // 2012, ch. 7).

@@ -256,6 +256,10 @@ void ExpectConsistent(const MonteCarloCase& c) {
     testing::KinematicDrive drive = c.drive;
     drive.roll_centre_height_m = options.vehicle.roll_centre_height_prior_mean_m +
                                  options.vehicle.roll_centre_height_prior_sigma_m * gauss(rng);
+    // Likewise the drive resistance of the squat term (considered: its sigma is inside the
+    // reported pitch sigma wherever K_z is not zero).
+    drive.drive_resistance_mps2 = options.vehicle.drive_resistance_prior_mean_mps2 +
+                                  options.vehicle.drive_resistance_prior_sigma_mps2 * gauss(rng);
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, c.noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;

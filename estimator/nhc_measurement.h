@@ -19,26 +19,31 @@ struct NhcSample {
   Eigen::Vector3d u_B = Eigen::Vector3d::Zero();
 };
 
-// Returns rows y, z of euler312(e) * Rbar_VB * (v_B + w_B x l_B) (seed, "Meas. model") plus the
-// vehicle-dynamics terms k = (K_y, K_z, x_pc): [K_y u_z(V); -K_z s a_x - x_pc w_y(V)], with u_V =
-// euler312(e) Rbar_VB u_B and w_V = euler312(e) Rbar_VB w_B. Zero where the car slips sideways by
-// v_y(Vo) = -K_y s a_y (a_y = s w_z(V), lagged by the tyres' relaxation), pitches so that v_z(Vo) =
-// K_z s a_x, and pitches at rate w_y(V) about a point x_pc ahead of Vo (v_z(Vo) = x_pc w_y(V)).
+// Returns rows y, z of euler312(e) * Rbar_VB * (v_B + w_B x l_B) = v_V (seed, "Meas. model") plus
+// the vehicle-dynamics terms k = (K_y, K_z, x_pc): [K_y u_z(V); -K_z (s a_x + a_r v_x(V)) - x_pc
+// w_y(V)], with u_V = euler312(e) Rbar_VB u_B, w_V = euler312(e) Rbar_VB w_B and a_r the drive
+// resistance (m/s^2). Zero where the car slips sideways by v_y(Vo) = -K_y s a_y (a_y = s w_z(V),
+// lagged by the tyres' relaxation), squats so that v_z(Vo) = K_z v (a_x + a_r) (the speed of the
+// resistance term taken as v_x(V), linear in v_B and w_B), and pitches at rate w_y(V) about a
+// point x_pc ahead of Vo (v_z(Vo) = x_pc w_y(V)).
 Eigen::Vector2d NhcResidual(const Eigen::Vector3d& e, const Eigen::Matrix3d& Rbar_VB,
                             const Eigen::Vector3d& l_B, const VehicleTerms& k,
-                            const NhcSample& sample);
+                            double drive_resistance_mps2, const NhcSample& sample);
 
 // The Jacobians at e = 0, l_B = lbar_B, k: with a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B
 // and c = Rbar_VB w_B,
-//   H1 = d(residual)/de = [[a3 - K_y b2, K_y b1, -a1], [-a2 - x_pc c3, a1, x_pc c1]]
+//   H1 = d(residual)/de = [[a3 - K_y b2, K_y b1, -a1],
+//                          [-a2 - x_pc c3, a1 + K_z a_r a3, x_pc c1 - K_z a_r a2]]
 // (the seed's H1 plus the terms'), H2 = d(residual)/dl_B = rows 2-3 of Rbar_VB [w_B x] (the
-// seed's), H3 = d(residual)/dk = [[b3, 0, 0], [0, -s a_x, -c2]].
+// seed's) with row z less K_z a_r (row x of Rbar_VB [w_B x]), H3 = d(residual)/dk = [[b3, 0, 0],
+// [0, -s a_x - a_r a1, -c2]].
 struct NhcJacobians {
   Eigen::Matrix<double, 2, 3> H1;
   Eigen::Matrix<double, 2, 3> H2;
   Eigen::Matrix<double, 2, kVehicleTermCount> H3;
 };
 NhcJacobians NhcJacobiansAt(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
-                            const VehicleTerms& k, const NhcSample& sample);
+                            const VehicleTerms& k, double drive_resistance_mps2,
+                            const NhcSample& sample);
 
 }  // namespace vfe

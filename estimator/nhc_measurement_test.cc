@@ -1,6 +1,7 @@
 // The analytic Jacobians (the seed's H1, H2 and the vehicle-dynamics terms') against central finite
-// differences, at random points (not at a solution); the moment form of the normal equations and
-// of the HAC scores against explicit stacking of the per-sample Jacobians; the smoothed a_x.
+// differences, at random points (not at a solution); the moment form of the normal equations, of
+// the HAC scores and of the drive resistance's cross information against explicit stacking of the
+// per-sample Jacobians; the smoothed a_x.
 #include "estimator/nhc_measurement.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +20,7 @@ struct RandomPoint {
   Eigen::Matrix3d Rbar_VB;
   Eigen::Vector3d l_B;
   VehicleTerms k;
+  double a_r = 0.0;  // drive resistance, m/s^2
   NhcSample sample;
 };
 
@@ -28,6 +30,7 @@ RandomPoint Draw(std::mt19937_64& rng) {
   p.Rbar_VB = Euler312(Eigen::Vector3d(u(rng), 3 * u(rng), 3 * u(rng)));
   p.l_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 2.0;
   p.k = VehicleTerms(0.01 * u(rng), 0.01 * u(rng), 2.0 * u(rng));
+  p.a_r = 0.3 * (1.0 + u(rng));
   p.sample.v_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 15.0;
   p.sample.w_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.8;
   p.sample.a_x = 3.0 * u(rng);
@@ -53,13 +56,13 @@ TEST(NhcMeasurementTest, JacobiansMatchCentralDifferences) {
   const double h = 1e-6;
   for (int trial = 0; trial < 200; ++trial) {
     const RandomPoint p = Draw(rng);
-    const Jacobian J = FullJacobian(NhcJacobiansAt(p.Rbar_VB, p.l_B, p.k, p.sample));
+    const Jacobian J = FullJacobian(NhcJacobiansAt(p.Rbar_VB, p.l_B, p.k, p.a_r, p.sample));
     const Eigen::Vector3d e0 = Eigen::Vector3d::Zero();
     for (int k = 0; k < kParamDim; ++k) {
       const ParamVector d = ParamVector::Unit(k) * h;
       auto r = [&](double sign) {
         return NhcResidual(e0 + sign * d.head<3>(), p.Rbar_VB, p.l_B + sign * d.segment<3>(3),
-                           p.k + sign * d.tail<kVehicleTermCount>(), p.sample);
+                           p.k + sign * d.tail<kVehicleTermCount>(), p.a_r, p.sample);
       };
       const Eigen::Vector2d numeric = (r(1.0) - r(-1.0)) / (2 * h);
       // Central differences: truncation O(h^2 |r|) ~ 1e-10, rounding O(eps |r| / h) ~ 3e-8 for
@@ -94,27 +97,38 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   W << 3.0, 0.4, 0.4, 2.0;
   ParamMatrix H = ParamMatrix::Zero();
   ParamVector g = ParamVector::Zero();
+  ParamVector h_a = ParamVector::Zero();
   double cost = 0.0;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const NhcSample s = Unlagged(log[i], WindowAccel(log, i, half_window));
-    const Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, s));
-    const Eigen::Vector2d r = NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, s);
+    const Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, at.a_r, s));
+    const Eigen::Vector2d r =
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r, s);
     H += J.transpose() * W * J;
     g += J.transpose() * W * r;
     cost += 0.5 * r.dot(W * r);
+    // The drive resistance's cross information: J (expected, zero roll column) against dr/da_r.
+    Jacobian J_expected = J;
+    J_expected.col(0).setZero();
+    const Eigen::Vector2d dr_da =
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r + 1.0, s) - r;
+    h_a += J_expected.transpose() * W * dr_da;
   }
   SampleSet samples;
   ASSERT_TRUE(samples.Assign(log, 0.0, half_window, nullptr));
   const NormalEquations ne =
-      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, W, false);
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.a_r, W, false);
   // Same sums in a different order: relative agreement to ~1e-13 of their magnitude.
   EXPECT_LT((ne.H - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
   EXPECT_LT((ne.g - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
   EXPECT_NEAR(ne.cost, cost, 1e-12 * cost);
+  const ParamVector h_a_moment =
+      DriveResistanceCrossInformation(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.a_r, W);
+  EXPECT_LT((h_a_moment - h_a).cwiseAbs().maxCoeff(), 1e-9 * h_a.cwiseAbs().maxCoeff());
 
   // The expected-information form differs only in the roll column: zero.
   const NormalEquations expected =
-      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, W, true);
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.a_r, W, true);
   EXPECT_EQ(expected.H.row(0).cwiseAbs().maxCoeff(), 0.0);
   constexpr int kRest = kParamDim - 1;
   EXPECT_LT((expected.H.bottomRightCorner<kRest, kRest>() - H.bottomRightCorner<kRest, kRest>())
@@ -126,16 +140,18 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   // J^T W r (roll entry 0), their sum of outer products times the degrees-of-freedom correction
   // n_b / (n_b - p).
   const Eigen::MatrixXd basis = ParamMatrix::Identity().rightCols<kRest>();
-  const ScoreCovariance hac = HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, W, 0.0, basis);
+  const ScoreCovariance hac =
+      HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, at.a_r, W, 0.0, basis);
   const std::size_t b = static_cast<std::size_t>(hac.batch_samples);
   ParamMatrix outer = ParamMatrix::Zero();
   ParamVector batch = ParamVector::Zero();
   int batches = 0;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const NhcSample s = Unlagged(log[i], WindowAccel(log, i, half_window));
-    Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, s));
+    Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, at.a_r, s));
     J.col(0).setZero();
-    batch += J.transpose() * W * NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, s);
+    batch += J.transpose() * W *
+             NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r, s);
     if ((i + 1) % b == 0 || i + 1 == log.size()) {
       outer += batch * batch.transpose();
       batch.setZero();
@@ -166,7 +182,7 @@ TEST(NhcMeasurementTest, HacBatchesCorrelatedScores) {
   const Eigen::MatrixXd basis = ParamMatrix::Identity().middleCols<2>(1);  // pitch, yaw
   const ScoreCovariance hac =
       HacScoreCovariance(samples, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
-                         VehicleTerms::Zero(), Eigen::Matrix2d::Identity(), 0.0, basis);
+                         VehicleTerms::Zero(), 0.0, Eigen::Matrix2d::Identity(), 0.0, basis);
   EXPECT_GT(hac.batch_samples, 10);
   EXPECT_GT(hac.lag1_correlation, 0.9);
   // Yaw score -r_y a1 = -10 lateral: batch sums of ~50 equal values give ~50x sum s s^T.
@@ -193,7 +209,7 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
     const ImuSample& s = log[i];
     const double a_x = WindowAccel(log, i, half_window);
     const Eigen::Vector2d r =
-        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, Unlagged(s, a_x));
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r, Unlagged(s, a_x));
     const double m = std::sqrt(r.dot(W * r));
     const double rho = m <= k ? 1.0 : k / m;
     const double v = s.v_B.norm();
@@ -203,7 +219,7 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
     n += rho;
   }
   const WeightedMoments m =
-      samples.HuberMoments(ResidualMap(at.Rbar_VB, at.l_B, at.k), W, k, false);
+      samples.HuberMoments(ResidualMap(at.Rbar_VB, at.l_B, at.k, at.a_r), W, k, false);
   EXPECT_LT((m.S - S).cwiseAbs().maxCoeff(), 1e-12 * S.cwiseAbs().maxCoeff());
   EXPECT_NEAR(m.n, n, 1e-12 * n);
 }

@@ -2,13 +2,13 @@
 // (docs/vehicle_terms_derivation.txt), built from the data's second moment.
 //
 // With z = (v_B, w_B, u_B, s a_x) (sample_moments.h; u_B = s L[s w_B] the lagged slip regressor),
-// a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B and k = (K_y, K_z, x_pc), the
-// residual
-//   r = rows y,z of a + [K_y b3 ; -K_z s a_x - x_pc c2] = Tyz z
-// is linear in z, and so is the Jacobian J = [H1 + H1k, H2, H3] = sum_m z_m M_m over x = (e, l_B,
-// k): H1 = [[a3, 0, -a1], [-a2, a1, 0]], H1k = [[-K_y b2, K_y b1, 0], [-x_pc c3, 0, x_pc c1]],
-// H2 = rows 2-3 of Rbar_VB [w_B x], H3 = [[b3, 0, 0], [0, -s a_x, -c2]]. For a weight W common to
-// all samples:
+// a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, k = (K_y, K_z, x_pc) and a_r
+// the drive resistance of the squat term (VehicleDynamicsOptions), the residual
+//   r = rows y,z of a + [K_y b3 ; -K_z (s a_x + a_r a1) - x_pc c2] = Tyz z
+// is linear in z, and so is the Jacobian J = [H1 + H1k, H2 + H2k, H3] = sum_m z_m M_m over x = (e,
+// l_B, k): H1 = [[a3, 0, -a1], [-a2, a1, 0]], H1k = [[-K_y b2, K_y b1, 0], [-x_pc c3, K_z a_r a3,
+// x_pc c1 - K_z a_r a2]], H2 = rows 2-3 of Rbar_VB [w_B x], H2k = [0; -K_z a_r (row x of Rbar_VB
+// [w_B x])], H3 = [[b3, 0, 0], [0, -s a_x - a_r a1, -c2]]. For a weight W common to all samples:
 //   sum J^T W J = sum_mn S_mn M_m^T W M_n,  sum J^T W r = sum_mn S_mn M_m^T W Tyz_n,  sum r^T W r =
 //   tr(W Tyz S Tyz^T),
 // with S = sum z z^T: one pass over the data builds S, every iteration after it costs O(1).
@@ -32,9 +32,10 @@ struct NormalEquations {
   double cost = 0.0;  // 0.5 sum r^T W r
 };
 
-// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z, x_pc)).
+// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z, x_pc)) with the drive
+// resistance a_r (m/s^2).
 ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
-                           const VehicleTerms& k);
+                           const VehicleTerms& k, double drive_resistance_mps2);
 
 // The Jacobian's coefficient matrices: J = sum_m z_m M_m (2 x kParamDim each). expected_roll: the
 // roll column at its expected value, zero (H1's roll column [a3, -a2] vanishes where the NHC hold,
@@ -42,22 +43,31 @@ ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d
 // carry no roll information or gradient).
 std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
     const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-    bool expected_roll);
+    double drive_resistance_mps2, bool expected_roll);
 
 // Normal equations from S = sum z z^T.
 NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                     const Eigen::Matrix2d& W, bool expected_roll);
+                                     double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                                     bool expected_roll);
 
 // The residual's sensitivity to roll where the model holds: the full roll column [a3 - K_y b2,
-// -a2 - x_pc c3] with a2, a3 at their model values a2 = -K_y b3, a3 = K_z s a_x + x_pc c2, i.e.
-// [K_z s a_x + x_pc c2 - K_y b2, K_y b3 - x_pc c3]: zero without vehicle terms (CONVENTIONS fact
+// -a2 - x_pc c3] with a2, a3 at their model values a2 = -K_y b3, a3 = K_z (s a_x + a_r a1) + x_pc
+// c2, i.e. [K_z (s a_x + a_r a1) + x_pc c2 - K_y b2, K_y b3 - x_pc c3]: zero without vehicle terms
+// (CONVENTIONS fact
 // 1), but with tyre slip the lateral velocity at Vo turns into the vertical under a roll error.
 // Returns sum J^T W J_roll over (e, l_B, k), J with the expected (zero) roll column: the cross
 // information through which a roll error moves the other parameters (consider analysis in Solve).
 ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                 const Eigen::Matrix2d& W);
+                                 double drive_resistance_mps2, const Eigen::Matrix2d& W);
+
+// The residual's sensitivity to the drive resistance a_r of the squat term: [0, -K_z a1] per
+// m/s^2. Returns sum J^T W J_a over (e, l_B, k), J with the expected (zero) roll column (consider
+// analysis in Solve: the resistance is a model constant with an uncertainty, not estimated).
+ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+                                            const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                            double drive_resistance_mps2, const Eigen::Matrix2d& W);
 
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =

@@ -26,12 +26,13 @@ struct ScoreCovariance {
   double lag1_correlation = 0.0;  // largest |rho_a| over the estimated directions
 };
 
-// Scores of every sample at (Rbar_VB, lbar_B, k) with weight W, expected roll (roll entry 0),
-// Huber weights rho_i = min(1, huber_k / m_i) when huber_k > 0 (else rho_i = 1), projected on the
-// columns of basis (kParamDim x p, orthonormal), and their HAC covariance as above.
+// Scores of every sample at (Rbar_VB, lbar_B, k) and drive resistance a_r with weight W, expected
+// roll (roll entry 0), Huber weights rho_i = min(1, huber_k / m_i) when huber_k > 0 (else rho_i =
+// 1), projected on the columns of basis (kParamDim x p, orthonormal), and their HAC covariance as
+// above.
 ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                   const Eigen::Matrix2d& W, double huber_k,
-                                   const Eigen::MatrixXd& basis);
+                                   double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                                   double huber_k, const Eigen::MatrixXd& basis);
 
 }  // namespace vfe

@@ -61,9 +61,12 @@ struct KinematicConfig {
   double speed_amplitude_mps = 2.0;  // speed = speed_mps + amplitude * sin(2 pi t / speed_period_s)
   double speed_period_s = 30.0;
   // Vehicle-dynamics violations added to the truth at Vo (docs/vehicle_terms.md), s^2/m:
-  // v_y(Vo) = -K_y v a_y with a_y = v w_z (rear-tyre slip), v_z(Vo) = K_z v a_x (squat/dive pitch).
+  // v_y(Vo) = -K_y v a_y with a_y = v w_z (rear-tyre slip), v_z(Vo) = K_z v (a_x + a_r) (squat/dive
+  // pitch under the tyres' longitudinal force: the acceleration plus the drive resistance a_r,
+  // m/s^2, that the tyres push against at constant speed; the estimator's default a_r).
   double K_y = 0.0;
   double K_z = 0.0;
+  double drive_resistance_mps2 = 0.15;
 };
 
 struct DriveConfig {

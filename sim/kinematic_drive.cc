@@ -79,8 +79,9 @@ struct SinusoidProfile {
   // v_WVo_V: the NHC hold exactly, up to the vehicle-dynamics terms K_y, K_z (zero by default).
   Eigen::Vector3d v_V(double t) const {
     const double v = Speed(t);
-    return Eigen::Vector3d(v, -config.kinematic.K_y * v * v * w_V(t).z(),
-                           config.kinematic.K_z * v * Accel(t));
+    return Eigen::Vector3d(
+        v, -config.kinematic.K_y * v * v * w_V(t).z(),
+        config.kinematic.K_z * v * (Accel(t) + config.kinematic.drive_resistance_mps2));
   }
   // w_WV_V = (roll rate, pitch rate, yaw rate).
   Eigen::Vector3d w_V(double t) const {
@@ -139,7 +140,8 @@ struct PlanProfile {
   Eigen::Vector3d v_V(double t) const {
     const double v = plan.SpeedAt(t);
     return Eigen::Vector3d(v, -config.kinematic.K_y * v * v * YawRate(t),
-                           config.kinematic.K_z * v * plan.AccelerationAt(t));
+                           config.kinematic.K_z * v *
+                               (plan.AccelerationAt(t) + config.kinematic.drive_resistance_mps2));
   }
   Eigen::Vector3d w_V(double t) const {
     const KinematicConfig& k = config.kinematic;

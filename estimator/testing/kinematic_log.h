@@ -24,7 +24,9 @@ struct KinematicDrive {
   double pitch_rate_amplitude_radps = 0.02, pitch_rate_period_s = 3.0;
   double roll_rate_amplitude_radps = 0.05, roll_rate_period_s = 2.0;
   double K_y = 0.0;  // s^2/m, rear-tyre slip: v_y(Vo) = -K_y v L[a_y]
-  double K_z = 0.0;  // s^2/m, squat/dive: v_z(Vo) = K_z v a_x
+  double K_z = 0.0;  // s^2/m, squat/dive: v_z(Vo) = K_z v (a_x + a_r)
+  // m/s^2, a_r: the drive resistance the squat also responds to (the estimator's default)
+  double drive_resistance_mps2 = 0.15;
   // s: a_x of the squat/dive term is (v(t + h) - v(t - h)) / 2h, the body responding to the
   // acceleration averaged over +-h (0: dv/dt)
   double accel_half_window_s = 0.0;
@@ -74,7 +76,7 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     a_y_lagged += gain * (a_y - a_y_lagged);
     v_V.y() += -d.K_y * speed * a_y_lagged + d.roll_centre_height_m * w_V.x() +
                noise.nhc_sigma_mps * gauss(rng);
-    v_V.z() += d.K_z * speed * a_x + d.pitch_centre_x_m * w_V.y();
+    v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y();
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);
     ImuSample& s = log[i];
     s.t = t;

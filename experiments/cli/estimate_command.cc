@@ -39,6 +39,7 @@ struct EstimateArgs {
   std::string kz_prior;
   std::string pitch_centre_prior;
   std::string roll_centre_prior;
+  std::string drive_resistance_prior;
   std::optional<double> tyre_relaxation_length_m;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
@@ -125,6 +126,10 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
     ParsePrior(a.roll_centre_prior, "--roll-centre-prior-m",
                &o.vehicle.roll_centre_height_prior_mean_m,
                &o.vehicle.roll_centre_height_prior_sigma_m, "m", "0.15,0.1", true);
+  if (!a.drive_resistance_prior.empty())
+    ParsePrior(a.drive_resistance_prior, "--drive-resistance-prior-mps2",
+               &o.vehicle.drive_resistance_prior_mean_mps2,
+               &o.vehicle.drive_resistance_prior_sigma_mps2, "m/s^2", "0.15,0.05", true);
   if (a.tyre_relaxation_length_m)
     o.vehicle.tyre_relaxation_length_m =
         NonNegative(*a.tyre_relaxation_length_m, "--tyre-relaxation-length-m");
@@ -228,8 +233,8 @@ void AddEstimateCommand(CLI::App& app) {
       ->default_str(Num(defaults.vehicle.K_y_prior_mean) + "," +
                     Num(defaults.vehicle.K_y_prior_sigma));
   cmd->add_option("--kz-prior-s2pm", args->kz_prior,
-                  "MEAN,SIGMA: prior of the squat/dive pitch coefficient K_z, v_z(Vo) = K_z v a_x, "
-                  "s^2/m")
+                  "MEAN,SIGMA: prior of the squat/dive pitch coefficient K_z, v_z(Vo) = K_z v (a_x "
+                  "+ a_r), s^2/m")
       ->default_str(Num(defaults.vehicle.K_z_prior_mean) + "," +
                     Num(defaults.vehicle.K_z_prior_sigma));
   cmd->add_option(
@@ -242,6 +247,12 @@ void AddEstimateCommand(CLI::App& app) {
                   "the NHC ends on the roll axis and is moved down by MEAN (0,0: a rigid body)")
       ->default_str(Num(defaults.vehicle.roll_centre_height_prior_mean_m) + "," +
                     Num(defaults.vehicle.roll_centre_height_prior_sigma_m));
+  cmd->add_option("--drive-resistance-prior-mps2", args->drive_resistance_prior,
+                  "MEAN,SIGMA: the drive resistance a_r (rolling resistance and drag per unit "
+                  "mass) the tyres push against at constant speed, under which the body squats as "
+                  "under an acceleration; m/s^2, not estimated, SIGMA considered (0,0: none)")
+      ->default_str(Num(defaults.vehicle.drive_resistance_prior_mean_mps2) + "," +
+                    Num(defaults.vehicle.drive_resistance_prior_sigma_mps2));
   cmd->add_option("--tyre-relaxation-length-m", args->tyre_relaxation_length_m,
                   "the tyres' lateral relaxation length: the slip term lags the lateral "
                   "acceleration by this distance travelled, m (0: no lag)")

@@ -87,7 +87,9 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"roll_centre_height_prior_sigma_m", o.vehicle.roll_centre_height_prior_sigma_m},
       {"tyre_relaxation_length_m", o.vehicle.tyre_relaxation_length_m},
       {"max_prior_sigmas", NumberOrNull(o.vehicle.max_prior_sigmas)},
-      {"accel_half_window_s", o.vehicle.accel_half_window_s}};
+      {"accel_half_window_s", o.vehicle.accel_half_window_s},
+      {"drive_resistance_prior_mean_mps2", o.vehicle.drive_resistance_prior_mean_mps2},
+      {"drive_resistance_prior_sigma_mps2", o.vehicle.drive_resistance_prior_sigma_mps2}};
   j["outlier_rejection"] = {{"enabled", o.outliers.reject},
                             {"threshold_sigmas", o.outliers.threshold_sigmas},
                             {"max_speed_mps", o.outliers.max_speed_mps},
@@ -175,7 +177,7 @@ std::string FormatEstimateText(const EstimateRun& run) {
                   k < 2 ? ", " : "\n");
   out +=
       "\nVehicle dynamics (docs/vehicle_terms.md): v_y(Vo) = -K_y v a_y + h w_x(V), v_z(Vo) = "
-      "K_z v a_x + x_pc w_y(V)\n";
+      "K_z v (a_x + a_r) + x_pc w_y(V)\n";
   static const char* kTerm[kVehicleTermCount] = {
       "K_y (rear-tyre slip)      ", "K_z (squat/dive pitch)    ", "x_pc (pitch centre)       "};
   static const char* kUnit[kVehicleTermCount] = {"s^2/m", "s^2/m", "m    "};
@@ -191,6 +193,9 @@ std::string FormatEstimateText(const EstimateRun& run) {
   out += Format(
       "  h (roll centre above Vo)  %9.5f m      +/- %.3g m (prior; lever arm moved down by it)\n",
       s.vehicle.roll_centre_height_m, s.vehicle.roll_centre_height_sigma_m);
+  out += Format("  a_r (drive resistance)    %9.5f m/s^2  +/- %.3g m/s^2 (prior; not estimated)\n",
+                run.options.vehicle.drive_resistance_prior_mean_mps2,
+                run.options.vehicle.drive_resistance_prior_sigma_mps2);
   out += "\nR_VB (maps IMU components to vehicle components, x_V = R_VB x_B):\n";
   for (int i = 0; i < 3; ++i) {
     out += Format("  [%10.7f %10.7f %10.7f]\n", s.R_VB(i, 0), s.R_VB(i, 1), s.R_VB(i, 2));

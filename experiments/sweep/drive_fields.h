@@ -78,7 +78,11 @@ void VisitDriveFields(Archive& a, sim::DriveConfig& d) {
     a.Flag(nullptr);
     a.Number("K_y", k.K_y, kS2pm, kAnyFinite, "truth: rear-tyre slip, v_y(Vo) = -K_y v a_y");
     a.Flag(nullptr);
-    a.Number("K_z", k.K_z, kS2pm, kAnyFinite, "truth: squat/dive pitch, v_z(Vo) = K_z v a_x");
+    a.Number("K_z", k.K_z, kS2pm, kAnyFinite,
+             "truth: squat/dive pitch, v_z(Vo) = K_z v (a_x + drive_resistance_mps2)");
+    a.Flag(nullptr);
+    a.Number("drive_resistance_mps2", k.drive_resistance_mps2, kMps2, kAnyFinite,
+             "truth: drive resistance of the squat term");
   });
 }
 
