@@ -58,12 +58,10 @@ EstimatorOptions Options(bool robust) {
 // roll prior sees d1: the same cost, written so that Ceres's Gauss-Newton Hessian does not carry
 // the spurious ~2N roll information of noisy data. (With the naive euler312(e) parameterisation
 // Ceres's LM stalls along roll: 100 iterations without converging, measured.)
-const double kDriveResistance = VehicleDynamicsOptions().drive_resistance_prior_mean_mps2;
-
 struct NhcResidualFunctor {
   NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s, const Eigen::Vector3d& u,
-                     double s_a_x)
-      : R0_VB(R0), v_B(s.v_B), w_B(s.w_B), u_B(u), f(s_a_x) {}
+                     double s_a_x, const ModelConstants& m)
+      : R0_VB(R0), v_B(s.v_B), w_B(s.w_B), u_B(u), f(s_a_x), model(m) {}
   template <typename T>
   bool operator()(const T* d23, const T* l, const T* K_y, const T* K_z, const T* x_pc,
                   T* residual) const {
@@ -78,15 +76,17 @@ struct NhcResidualFunctor {
     const M3 R = Ry * Rz * R0_VB.cast<T>();
     const V3 v_V = R * u;
     const T u_z_V = R.row(2).dot(u_B.cast<T>());
-    const T w_y_V = R.row(1).dot(w_B.cast<T>());
+    const T w_y_V = (R.row(1) - model.pitch_rate_yaw_share * R.row(2)).dot(w_B.cast<T>());
     residual[0] = (v_V[1] + K_y[0] * u_z_V) / kNhcSigma;
-    // The squat term K_z (s a_x + a_r v_x(V)), a_r the default drive resistance.
-    residual[1] = (v_V[2] - K_z[0] * (f + kDriveResistance * v_V[0]) - x_pc[0] * w_y_V) / kNhcSigma;
+    // The squat term K_z (s a_x + a_r v_x(V)); the pitch-centre term on w_y(V) - beta w_z(V).
+    residual[1] = (v_V[2] - K_z[0] * (f + model.drive_resistance_mps2 * v_V[0]) - x_pc[0] * w_y_V) /
+                  kNhcSigma;
     return true;
   }
   Eigen::Matrix3d R0_VB;
   Eigen::Vector3d v_B, w_B, u_B;
   double f;
+  ModelConstants model;  // vfe's final a_r and beta
 };
 
 // (k_t - mean) / sigma for one vehicle term.
@@ -122,6 +122,7 @@ struct FeatureSamples {
   std::vector<Eigen::Vector3d> u_B;
   std::vector<double> s_a_x;
   std::array<bool, kVehicleTermCount> held{};
+  ModelConstants model;
 };
 FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   const VehicleDynamicsOptions d;
@@ -136,6 +137,7 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   }
   for (int t = 0; t < kVehicleTermCount; ++t)
     out.held[t] = vfe.vehicle.source[t] != VehicleTermSource::kFromData;
+  out.model = {d.drive_resistance_prior_mean_mps2, vfe.vehicle.pitch_rate_yaw_share};
   return out;
 }
 
@@ -152,7 +154,7 @@ CeresResult SolveWithCeres(const FeatureSamples& data,
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1>(
-            new NhcResidualFunctor(R0, data.samples[i], data.u_B[i], data.s_a_x[i])),
+            new NhcResidualFunctor(R0, data.samples[i], data.u_B[i], data.s_a_x[i], data.model)),
         nullptr, d23, l, &k[0], &k[1], &k[2]);
   }
   for (int t = 0; t < kVehicleTermCount; ++t) {

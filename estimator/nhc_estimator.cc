@@ -41,7 +41,39 @@ struct State {
   Eigen::Matrix3d R_VB;
   Eigen::Vector3d l_B;
   VehicleTerms k;
+  // beta of ModelConstants, set from the data at R_VB (PitchRateYawShare) before each step
+  double pitch_rate_yaw_share = 0.0;
 };
+
+// The model's constants at a state (ModelConstants).
+ModelConstants Constants(const EstimatorOptions& options, const State& s) {
+  return {options.vehicle.drive_resistance_prior_mean_mps2, s.pitch_rate_yaw_share};
+}
+
+// beta: the share of the yaw rate in the pitch rate that a roll error delta puts there (delta
+// w_z(V)) and the pitch-centre term leaves out (ModelConstants). Estimated as the regression of
+// w_y(V) on w_z(V) over the samples at Rbar_VB, about their means (a steady yaw rate cannot tell a
+// roll error from the body's roll in a one-way turn, phi w_z: that stays in the regressor, and beta
+// is scaled by the centred share of sum w_z^2), with the roll prior as the prior of beta
+// (shrinkage: a drive with little yaw-rate variation keeps beta near 0) and at most 3 prior
+// sigmas.
+double PitchRateYawShare(const Matrix10d& S, const Eigen::Vector3d& sum_w_B, double n,
+                         const Eigen::Matrix3d& Rbar_VB, double roll_sigma_rad) {
+  if (!(n > 1.0)) return 0.0;
+  const Eigen::Vector3d sum_w_V = Rbar_VB * sum_w_B;
+  const Eigen::Matrix3d C =
+      Rbar_VB * S.block<3, 3>(3, 3) * Rbar_VB.transpose() - sum_w_V * sum_w_V.transpose() / n;
+  if (!(C(2, 2) > 0.0)) return 0.0;
+  // w_y's variance about beta w_z per sample, the noise of the regression
+  const double var_y = std::max(0.0, C(1, 1) - C(1, 2) * C(1, 2) / C(2, 2)) / n;
+  const double prior = std::isinf(roll_sigma_rad) ? 0.0 : var_y / (roll_sigma_rad * roll_sigma_rad);
+  // Removing beta w_z also removes beta times the mean yaw rate, which the fluctuations do not
+  // measure: a turn mostly one way keeps only the centred share of beta.
+  const double centred_share = C(2, 2) / (C(2, 2) + sum_w_V[2] * sum_w_V[2] / n);
+  const double beta = centred_share * C(1, 2) / (C(2, 2) + prior);
+  const double bound = std::isinf(roll_sigma_rad) ? kInf : 3.0 * roll_sigma_rad;
+  return std::clamp(beta, -bound, bound);
+}
 
 // Which vehicle-dynamics terms the step holds at their prior means (true: held).
 using TermMask = std::array<bool, kVehicleTermCount>;
@@ -166,14 +198,14 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
                         const State& s, const Matrix10d& S, double n, const NoiseSums& sums,
                         double n_samples, const TermMask& held_terms) {
   Linearisation lin;
-  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   lin.W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                              options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
               .inverse();
   // Errors in variables: gyro (and velocity) noise inflate S by their expected share; removing it
   // keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
   const Matrix10d S_fit = CorrectedMoment(options, sums, n, n / n_samples, S);
-  lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, a_r, lin.W, /*expected_roll=*/true);
+  lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W,
+                                 /*expected_roll=*/true);
   lin.prior = BuildPrior(options, R0_VB, s);
 
   Matrix10d S_threshold = Matrix10d::Zero();
@@ -182,7 +214,7 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
       n * kExcitationFloorRadps * kExcitationFloorRadps);
   const ParamMatrix H_threshold =
-      BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, a_r, lin.W, true).H;
+      BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W, true).H;
   lin.lever =
       AnalyzeLeverArmExcitation(lin.fit.H.topLeftCorner<6, 6>(), H_threshold.topLeftCorner<6, 6>(),
                                 s.R_VB, options.max_variance_inflation);
@@ -268,9 +300,8 @@ WeightedMoments MomentsAt(const EstimatorOptions& options, const SampleSet& samp
       ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                          options.noise.nhc_sigma_mps, at.R_VB, at.l_B)
           .inverse();
-  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
-  return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B, at.k, a_r), W, options.huber_threshold,
-                              with_squared);
+  return samples.HuberMoments(ResidualMap(at.R_VB, at.l_B, at.k, Constants(options, at)), W,
+                              options.huber_threshold, with_squared);
 }
 
 struct IterationResult {
@@ -284,11 +315,13 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
                         const SampleSet& samples, const Matrix10d& S_raw,
                         const TermMask& held_terms, State* s) {
   IterationResult result;
-  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   const double n_raw = static_cast<double>(samples.size());
   const NoiseSums& sums = samples.noise_sums();
+  const Eigen::Vector3d sum_w_B = samples.SumRates();
   for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
     result.iterations = iteration;
+    s->pitch_rate_yaw_share =
+        PitchRateYawShare(S_raw, sum_w_B, n_raw, s->R_VB, options.prior.roll_sigma_rad);
     const WeightedMoments m = MomentsAt(options, samples, S_raw, *s, false);
     const Linearisation lin = Linearise(options, R0_VB, *s, m.S, m.n, sums, n_raw, held_terms);
     const ParamMatrix H = lin.fit.H + lin.prior.H;
@@ -312,9 +345,10 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
       for (int halving = 0; halving < 30; ++halving) {
         State trial = *s;
         Apply(dx, &trial);
-        const double cost =
-            BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k, a_r, lin.W, true).cost +
-            BuildPrior(options, R0_VB, trial).cost;
+        const double cost = BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k,
+                                                 Constants(options, trial), lin.W, true)
+                                .cost +
+                            BuildPrior(options, R0_VB, trial).cost;
         // Ten halvings: the quadratic model no longer predicts the cost, which is flat at its
         // minimum within round-off.
         stalled = halving >= 10;
@@ -348,13 +382,12 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
 int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* samples,
                    std::vector<double>* rejected_times, std::vector<char>* rejected_log,
                    double* robust_sigma) {
-  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   const Eigen::Matrix2d W =
       ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                          options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
           .inverse();
   std::vector<double> m2;
-  samples->Mahalanobis2(ResidualMap(s.R_VB, s.l_B, s.k, a_r), W, &m2);
+  samples->Mahalanobis2(ResidualMap(s.R_VB, s.l_B, s.k, Constants(options, s)), W, &m2);
   const std::size_t n = m2.size();
   const std::size_t stride = std::max<std::size_t>(1, n / kMedianSubsample);
   std::vector<double> sub;
@@ -647,8 +680,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // noise-corrected moment (the estimating equations) plus the priors, B the HAC estimate of the
   // scores' covariance (score_covariance.h: NHC violations are correlated in time) plus the
   // priors' information (so the roll prior's sigma comes out unscaled).
+  summary.vehicle.pitch_rate_yaw_share = s.pitch_rate_yaw_share;
   const double n_raw = static_cast<double>(samples.size());
-  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
   const WeightedMoments m = MomentsAt(options, samples, S_raw, s, true);
   const Linearisation lin =
       Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n_raw, held_terms);
@@ -663,9 +696,12 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     const Eigen::Matrix2d Sigma_s = ResidualCovariance(
         options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps, 0.0, s.R_VB, s.l_B);
     hac.B = B.transpose() *
-            BuildNormalEquations(m.S, s.R_VB, s.l_B, s.k, a_r, lin.W * Sigma_s * lin.W, true).H * B;
+            BuildNormalEquations(m.S, s.R_VB, s.l_B, s.k, Constants(options, s),
+                                 lin.W * Sigma_s * lin.W, true)
+                .H *
+            B;
   } else {
-    hac = HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, a_r, lin.W,
+    hac = HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W,
                              options.robust ? options.huber_threshold : 0.0, B);
   }
   const Eigen::MatrixXd C = A_inv * (hac.B + B.transpose() * lin.prior.H * B) * A_inv;
@@ -694,7 +730,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   Eigen::MatrixXd C_roll = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
     const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
-    ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, a_r, lin.W);
+    ParamVector h_roll =
+        RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W);
     h_roll[0] = 0.0;
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_roll);  // per rad of roll error
     const double var_roll = C(0, 0);
@@ -709,7 +746,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   const double sigma_a = options.vehicle.drive_resistance_prior_sigma_mps2;
   if (sigma_a > 0.0) {
     const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
-    const ParamVector h_a = DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, a_r, lin.W);
+    const ParamVector h_a =
+        DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W);
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_a);
     C_roll += sigma_a * sigma_a * sens * sens.transpose();
   }
@@ -745,11 +783,12 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   summary.sigma = summary.covariance.diagonal().cwiseSqrt();
   summary.vehicle.sigma = full.diagonal().tail<kVehicleTermCount>().cwiseSqrt();
 
-  const NormalEquations raw = BuildNormalEquations(S_raw, s.R_VB, s.l_B, s.k, a_r, lin.W, true);
+  const NormalEquations raw =
+      BuildNormalEquations(S_raw, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W, true);
   const double data_cost = options.robust ? 0.5 * m.sum_rho_mahalanobis2 : raw.cost;
   summary.final_cost = data_cost + lin.prior.cost;
   summary.covariance_report.residual_ratio = std::sqrt(raw.cost / n_raw);
-  const ResidualMatrix Tyz = ResidualMap(s.R_VB, s.l_B, s.k, a_r);
+  const ResidualMatrix Tyz = ResidualMap(s.R_VB, s.l_B, s.k, Constants(options, s));
   summary.residual_rms_mps =
       std::sqrt(std::max(0.0, (Tyz * S_raw * Tyz.transpose()).trace() / (2.0 * n_raw)));
 

@@ -196,6 +196,9 @@ struct VehicleDynamicsEstimate {
   // The lever arm at which the terms' speed s = |v_B + w_B x l_B| was evaluated (the estimate of
   // the first converged solve; the final solve holds these features fixed).
   Eigen::Vector3d feature_lever_arm_B = Eigen::Vector3d::Zero();
+  // beta of the final solve: the yaw rate's share removed from the pitch-centre term's pitch rate
+  // (ModelConstants)
+  double pitch_rate_yaw_share = 0.0;
   std::array<VehicleTermSource, kVehicleTermCount> source{
       VehicleTermSource::kHeld, VehicleTermSource::kHeld, VehicleTermSource::kHeld};
 };

@@ -28,7 +28,7 @@ struct NhcSample {
 // point x_pc ahead of Vo (v_z(Vo) = x_pc w_y(V)).
 Eigen::Vector2d NhcResidual(const Eigen::Vector3d& e, const Eigen::Matrix3d& Rbar_VB,
                             const Eigen::Vector3d& l_B, const VehicleTerms& k,
-                            double drive_resistance_mps2, const NhcSample& sample);
+                            const ModelConstants& model, const NhcSample& sample);
 
 // The Jacobians at e = 0, l_B = lbar_B, k: with a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B
 // and c = Rbar_VB w_B,
@@ -43,7 +43,7 @@ struct NhcJacobians {
   Eigen::Matrix<double, 2, kVehicleTermCount> H3;
 };
 NhcJacobians NhcJacobiansAt(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
-                            const VehicleTerms& k, double drive_resistance_mps2,
+                            const VehicleTerms& k, const ModelConstants& model,
                             const NhcSample& sample);
 
 }  // namespace vfe

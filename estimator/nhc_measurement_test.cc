@@ -20,7 +20,7 @@ struct RandomPoint {
   Eigen::Matrix3d Rbar_VB;
   Eigen::Vector3d l_B;
   VehicleTerms k;
-  double a_r = 0.0;  // drive resistance, m/s^2
+  ModelConstants model;  // drive resistance (m/s^2) and the pitch rate's yaw share
   NhcSample sample;
 };
 
@@ -30,7 +30,7 @@ RandomPoint Draw(std::mt19937_64& rng) {
   p.Rbar_VB = Euler312(Eigen::Vector3d(u(rng), 3 * u(rng), 3 * u(rng)));
   p.l_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 2.0;
   p.k = VehicleTerms(0.01 * u(rng), 0.01 * u(rng), 2.0 * u(rng));
-  p.a_r = 0.3 * (1.0 + u(rng));
+  p.model = {0.3 * (1.0 + u(rng)), 0.1 * u(rng)};
   p.sample.v_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 15.0;
   p.sample.w_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.8;
   p.sample.a_x = 3.0 * u(rng);
@@ -56,13 +56,13 @@ TEST(NhcMeasurementTest, JacobiansMatchCentralDifferences) {
   const double h = 1e-6;
   for (int trial = 0; trial < 200; ++trial) {
     const RandomPoint p = Draw(rng);
-    const Jacobian J = FullJacobian(NhcJacobiansAt(p.Rbar_VB, p.l_B, p.k, p.a_r, p.sample));
+    const Jacobian J = FullJacobian(NhcJacobiansAt(p.Rbar_VB, p.l_B, p.k, p.model, p.sample));
     const Eigen::Vector3d e0 = Eigen::Vector3d::Zero();
     for (int k = 0; k < kParamDim; ++k) {
       const ParamVector d = ParamVector::Unit(k) * h;
       auto r = [&](double sign) {
         return NhcResidual(e0 + sign * d.head<3>(), p.Rbar_VB, p.l_B + sign * d.segment<3>(3),
-                           p.k + sign * d.tail<kVehicleTermCount>(), p.a_r, p.sample);
+                           p.k + sign * d.tail<kVehicleTermCount>(), p.model, p.sample);
       };
       const Eigen::Vector2d numeric = (r(1.0) - r(-1.0)) / (2 * h);
       // Central differences: truncation O(h^2 |r|) ~ 1e-10, rounding O(eps |r| / h) ~ 3e-8 for
@@ -101,9 +101,9 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   double cost = 0.0;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const NhcSample s = Unlagged(log[i], WindowAccel(log, i, half_window));
-    const Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, at.a_r, s));
+    const Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, at.model, s));
     const Eigen::Vector2d r =
-        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r, s);
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.model, s);
     H += J.transpose() * W * J;
     g += J.transpose() * W * r;
     cost += 0.5 * r.dot(W * r);
@@ -111,24 +111,26 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
     Jacobian J_expected = J;
     J_expected.col(0).setZero();
     const Eigen::Vector2d dr_da =
-        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r + 1.0, s) - r;
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k,
+                    {at.model.drive_resistance_mps2 + 1.0, at.model.pitch_rate_yaw_share}, s) -
+        r;
     h_a += J_expected.transpose() * W * dr_da;
   }
   SampleSet samples;
   ASSERT_TRUE(samples.Assign(log, 0.0, half_window, nullptr));
   const NormalEquations ne =
-      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.a_r, W, false);
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.model, W, false);
   // Same sums in a different order: relative agreement to ~1e-13 of their magnitude.
   EXPECT_LT((ne.H - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
   EXPECT_LT((ne.g - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
   EXPECT_NEAR(ne.cost, cost, 1e-12 * cost);
-  const ParamVector h_a_moment =
-      DriveResistanceCrossInformation(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.a_r, W);
+  const ParamVector h_a_moment = DriveResistanceCrossInformation(samples.SecondMoment(), at.Rbar_VB,
+                                                                 at.l_B, at.k, at.model, W);
   EXPECT_LT((h_a_moment - h_a).cwiseAbs().maxCoeff(), 1e-9 * h_a.cwiseAbs().maxCoeff());
 
   // The expected-information form differs only in the roll column: zero.
   const NormalEquations expected =
-      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.a_r, W, true);
+      BuildNormalEquations(samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.model, W, true);
   EXPECT_EQ(expected.H.row(0).cwiseAbs().maxCoeff(), 0.0);
   constexpr int kRest = kParamDim - 1;
   EXPECT_LT((expected.H.bottomRightCorner<kRest, kRest>() - H.bottomRightCorner<kRest, kRest>())
@@ -141,17 +143,17 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   // n_b / (n_b - p).
   const Eigen::MatrixXd basis = ParamMatrix::Identity().rightCols<kRest>();
   const ScoreCovariance hac =
-      HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, at.a_r, W, 0.0, basis);
+      HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, at.model, W, 0.0, basis);
   const std::size_t b = static_cast<std::size_t>(hac.batch_samples);
   ParamMatrix outer = ParamMatrix::Zero();
   ParamVector batch = ParamVector::Zero();
   int batches = 0;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const NhcSample s = Unlagged(log[i], WindowAccel(log, i, half_window));
-    Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, at.a_r, s));
+    Jacobian J = FullJacobian(NhcJacobiansAt(at.Rbar_VB, at.l_B, at.k, at.model, s));
     J.col(0).setZero();
     batch += J.transpose() * W *
-             NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r, s);
+             NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.model, s);
     if ((i + 1) % b == 0 || i + 1 == log.size()) {
       outer += batch * batch.transpose();
       batch.setZero();
@@ -180,9 +182,9 @@ TEST(NhcMeasurementTest, HacBatchesCorrelatedScores) {
   SampleSet samples;
   ASSERT_TRUE(samples.Assign(log, 1.0, 0.5, nullptr));
   const Eigen::MatrixXd basis = ParamMatrix::Identity().middleCols<2>(1);  // pitch, yaw
-  const ScoreCovariance hac =
-      HacScoreCovariance(samples, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
-                         VehicleTerms::Zero(), 0.0, Eigen::Matrix2d::Identity(), 0.0, basis);
+  const ScoreCovariance hac = HacScoreCovariance(
+      samples, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), VehicleTerms::Zero(),
+      ModelConstants{}, Eigen::Matrix2d::Identity(), 0.0, basis);
   EXPECT_GT(hac.batch_samples, 10);
   EXPECT_GT(hac.lag1_correlation, 0.9);
   // Yaw score -r_y a1 = -10 lateral: batch sums of ~50 equal values give ~50x sum s s^T.
@@ -209,7 +211,7 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
     const ImuSample& s = log[i];
     const double a_x = WindowAccel(log, i, half_window);
     const Eigen::Vector2d r =
-        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.a_r, Unlagged(s, a_x));
+        NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k, at.model, Unlagged(s, a_x));
     const double m = std::sqrt(r.dot(W * r));
     const double rho = m <= k ? 1.0 : k / m;
     const double v = s.v_B.norm();
@@ -219,7 +221,7 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
     n += rho;
   }
   const WeightedMoments m =
-      samples.HuberMoments(ResidualMap(at.Rbar_VB, at.l_B, at.k, at.a_r), W, k, false);
+      samples.HuberMoments(ResidualMap(at.Rbar_VB, at.l_B, at.k, at.model), W, k, false);
   EXPECT_LT((m.S - S).cwiseAbs().maxCoeff(), 1e-12 * S.cwiseAbs().maxCoeff());
   EXPECT_NEAR(m.n, n, 1e-12 * n);
 }

@@ -5,23 +5,23 @@
 namespace vfe {
 
 ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
-                           const VehicleTerms& k, double drive_resistance_mps2) {
+                           const VehicleTerms& k, const ModelConstants& model) {
   Eigen::Matrix<double, 3, 6> T;  // a = Rbar_VB (v_B + w_B x lbar_B) = T (v_B, w_B)
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
   ResidualMatrix Tyz = ResidualMatrix::Zero();
   Tyz.leftCols<6>() = T.bottomRows<2>();
-  // + K_y u_z(V), - K_z (s a_x + a_r a1), - x_pc w_y(V)
-  Tyz.block<1, 6>(1, 0) -= k[1] * drive_resistance_mps2 * T.row(0);
+  // + K_y u_z(V), - K_z (s a_x + a_r a1), - x_pc (w_y(V) - beta w_z(V))
+  Tyz.block<1, 6>(1, 0) -= k[1] * model.drive_resistance_mps2 * T.row(0);
   Tyz.block<1, 3>(0, 6) = k[0] * Rbar_VB.row(2);
   Tyz(1, 9) = -k[1];
-  Tyz.block<1, 3>(1, 3) -= k[2] * Rbar_VB.row(1);
+  Tyz.block<1, 3>(1, 3) -= k[2] * (Rbar_VB.row(1) - model.pitch_rate_yaw_share * Rbar_VB.row(2));
   return Tyz;
 }
 
 std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
     const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-    double drive_resistance_mps2, bool expected_roll) {
-  const double Ka = k[1] * drive_resistance_mps2;
+    const ModelConstants& model, bool expected_roll) {
+  const double Ka = k[1] * model.drive_resistance_mps2, beta = model.pitch_rate_yaw_share;
   Eigen::Matrix<double, 3, 6> T;
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
   std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> M;
@@ -34,7 +34,7 @@ std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
     M[m](0, 2) = -T(0, m);
     M[m](1, 1) = T(0, m) + Ka * T(2, m);
     M[m](1, 2) = -Ka * T(1, m);
-    M[m](1, 7) = -drive_resistance_mps2 * T(0, m);
+    M[m](1, 7) = -model.drive_resistance_mps2 * T(0, m);
     if (!expected_roll) {
       M[m](1, 0) = -T(1, m);
       M[m](0, 0) = T(2, m);
@@ -44,11 +44,12 @@ std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
       const Eigen::Matrix3d RE = Rbar_VB * Skew(Eigen::Vector3d::Unit(j));
       M[m].middleCols<3>(3) = RE.bottomRows<2>();
       M[m].block<1, 3>(1, 3) -= Ka * RE.row(0);
-      // The pitch-centre term -x_pc (euler312(e) c)_y, c = Rbar_VB w_B: d/de = x_pc [-c3, 0, c1],
-      // d/dx_pc = -c2.
+      // The pitch-centre term -x_pc ((euler312(e) c)_y - beta (euler312(e) c)_z), c = Rbar_VB w_B:
+      // d/de = x_pc [-c3 - beta c2, beta c1, c1], d/dx_pc = -(c2 - beta c3).
       M[m](1, 2) += k[2] * Rbar_VB(0, j);
-      if (!expected_roll) M[m](1, 0) -= k[2] * Rbar_VB(2, j);
-      M[m](1, 8) = -Rbar_VB(1, j);
+      M[m](1, 1) += k[2] * beta * Rbar_VB(0, j);
+      if (!expected_roll) M[m](1, 0) -= k[2] * (Rbar_VB(2, j) + beta * Rbar_VB(1, j));
+      M[m](1, 8) = -(Rbar_VB(1, j) - beta * Rbar_VB(2, j));
     }
   }
   // The slip term K_y (euler312(e) b)_z, b = Rbar_VB u_B: d/de = K_y [-b2, b1, 0] (the third row of
@@ -65,10 +66,10 @@ std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
 
 NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                     double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                                     const ModelConstants& model, const Eigen::Matrix2d& W,
                                      bool expected_roll) {
-  const auto M = JacobianCoefficients(Rbar_VB, lbar_B, k, drive_resistance_mps2, expected_roll);
-  const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, drive_resistance_mps2);
+  const auto M = JacobianCoefficients(Rbar_VB, lbar_B, k, model, expected_roll);
+  const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, model);
   NormalEquations ne;
   for (int m = 0; m < kDataDim; ++m) {
     Eigen::Matrix<double, 2, kParamDim> Q = Eigen::Matrix<double, 2, kParamDim>::Zero();
@@ -90,10 +91,9 @@ namespace {
 // the residual's sensitivity to a quantity the solve does not estimate.
 ParamVector CrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                              const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                             double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                             const ModelConstants& model, const Eigen::Matrix2d& W,
                              const std::array<Eigen::Vector2d, kDataDim>& c) {
-  const auto M =
-      JacobianCoefficients(Rbar_VB, lbar_B, k, drive_resistance_mps2, /*expected_roll=*/true);
+  const auto M = JacobianCoefficients(Rbar_VB, lbar_B, k, model, /*expected_roll=*/true);
   ParamVector h = ParamVector::Zero();
   for (int m = 0; m < kDataDim; ++m) {
     Eigen::Vector2d q = Eigen::Vector2d::Zero();  // sum_n S_mn c_n
@@ -107,24 +107,28 @@ ParamVector CrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
 
 ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                 double drive_resistance_mps2, const Eigen::Matrix2d& W) {
+                                 const ModelConstants& model, const Eigen::Matrix2d& W) {
   Eigen::Matrix<double, 1, 6> a1;  // a1 = row x of Rbar_VB (v_B + w_B x lbar_B), linear in z
   a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
   std::array<Eigen::Vector2d, kDataDim> roll;
   for (auto& r : roll) r.setZero();
-  for (int n = 0; n < 6; ++n) roll[n] = Eigen::Vector2d(k[1] * drive_resistance_mps2 * a1(n), 0.0);
+  const double beta = model.pitch_rate_yaw_share;
+  for (int n = 0; n < 6; ++n)
+    roll[n] = Eigen::Vector2d(k[1] * model.drive_resistance_mps2 * a1(n), 0.0);
   for (int j = 0; j < 3; ++j) {
-    roll[3 + j] += Eigen::Vector2d(k[2] * Rbar_VB(1, j), -k[2] * Rbar_VB(2, j));
+    // The pitch-centre term's own roll entry: beta follows the roll (a roll delta moves beta by
+    // delta), so w_y(V) - beta w_z(V) turns by -beta w_y(V) only, not by w_z(V).
+    roll[3 + j] += Eigen::Vector2d(k[2] * (Rbar_VB(1, j) - beta * Rbar_VB(2, j)),
+                                   -k[2] * beta * Rbar_VB(1, j));
     roll[6 + j] = Eigen::Vector2d(-k[0] * Rbar_VB(1, j), k[0] * Rbar_VB(2, j));
   }
   roll[9] = Eigen::Vector2d(k[1], 0.0);
-  return CrossInformation(S, Rbar_VB, lbar_B, k, drive_resistance_mps2, W, roll);
+  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, roll);
 }
 
 ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                             const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                            double drive_resistance_mps2,
-                                            const Eigen::Matrix2d& W) {
+                                            const ModelConstants& model, const Eigen::Matrix2d& W) {
   // d r_z / d a_r = -K_z a1, a1 = row x of Rbar_VB (v_B + w_B x lbar_B) the speed of Vo where the
   // NHC hold: linear in (v_B, w_B).
   Eigen::Matrix<double, 1, 6> a1;
@@ -132,7 +136,7 @@ ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Mat
   std::array<Eigen::Vector2d, kDataDim> c;
   for (auto& v : c) v.setZero();
   for (int n = 0; n < 6; ++n) c[n] = Eigen::Vector2d(0.0, -k[1] * a1(n));
-  return CrossInformation(S, Rbar_VB, lbar_B, k, drive_resistance_mps2, W, c);
+  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
 }
 
 Eigen::Matrix2d ResidualCovariance(double velocity_sigma_mps, double gyro_sigma_radps,

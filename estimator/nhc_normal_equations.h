@@ -35,7 +35,7 @@ struct NormalEquations {
 // Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z, x_pc)) with the drive
 // resistance a_r (m/s^2).
 ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
-                           const VehicleTerms& k, double drive_resistance_mps2);
+                           const VehicleTerms& k, const ModelConstants& model);
 
 // The Jacobian's coefficient matrices: J = sum_m z_m M_m (2 x kParamDim each). expected_roll: the
 // roll column at its expected value, zero (H1's roll column [a3, -a2] vanishes where the NHC hold,
@@ -43,12 +43,12 @@ ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d
 // carry no roll information or gradient).
 std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
     const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-    double drive_resistance_mps2, bool expected_roll);
+    const ModelConstants& model, bool expected_roll);
 
 // Normal equations from S = sum z z^T.
 NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                     double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                                     const ModelConstants& model, const Eigen::Matrix2d& W,
                                      bool expected_roll);
 
 // The residual's sensitivity to roll where the model holds: the full roll column [a3 - K_y b2,
@@ -60,14 +60,14 @@ NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& 
 // information through which a roll error moves the other parameters (consider analysis in Solve).
 ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                 double drive_resistance_mps2, const Eigen::Matrix2d& W);
+                                 const ModelConstants& model, const Eigen::Matrix2d& W);
 
 // The residual's sensitivity to the drive resistance a_r of the squat term: [0, -K_z a1] per
 // m/s^2. Returns sum J^T W J_a over (e, l_B, k), J with the expected (zero) roll column (consider
 // analysis in Solve: the resistance is a model constant with an uncertainty, not estimated).
 ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
                                             const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                            double drive_resistance_mps2, const Eigen::Matrix2d& W);
+                                            const ModelConstants& model, const Eigen::Matrix2d& W);
 
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =

@@ -253,6 +253,15 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   ComputeNoiseSums();
 }
 
+Eigen::Vector3d SampleSet::SumRates() const {
+  Eigen::Vector3d sum;
+  for (int j = 0; j < 3; ++j)
+    sum[j] =
+        Eigen::Map<const Eigen::ArrayXd>(columns_[3 + j].data(), static_cast<Eigen::Index>(size_))
+            .sum();
+  return sum;
+}
+
 void SampleSet::Keep(const std::vector<char>& keep) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < size_; ++i) {

@@ -30,6 +30,15 @@ inline constexpr int kVehicleTermCount = 3;
 // x = (e, l_B, k).
 inline constexpr int kParamDim = 6 + kVehicleTermCount;
 using VehicleTerms = Eigen::Matrix<double, kVehicleTermCount, 1>;
+// The constants of the measurement model in one linearisation (not parameters): the squat term's
+// drive resistance a_r (m/s^2) and beta, the share of the yaw rate removed from the pitch-centre
+// term's pitch rate, w_y(V) - beta w_z(V) (beta = sum w_y w_z / sum w_z^2 over the samples at the
+// current Rbar_VB: a roll error delta turns delta w_z into w_y(V) and the slip into the vertical,
+// both along w_z; removing w_z's share keeps x_pc, and the pitch it confounds, off them).
+struct ModelConstants {
+  double drive_resistance_mps2 = 0.0;
+  double pitch_rate_yaw_share = 0.0;
+};
 using Matrix10d = Eigen::Matrix<double, kDataDim, kDataDim>;
 using Vector10d = Eigen::Matrix<double, kDataDim, 1>;
 using ParamMatrix = Eigen::Matrix<double, kParamDim, kParamDim>;
@@ -87,6 +96,9 @@ class SampleSet {
 
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
   Matrix10d SecondMoment(Vector10d* sum_z = nullptr) const;
+
+  // sum w_B over the samples.
+  Eigen::Vector3d SumRates() const;
 
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
   // weighted moments.

@@ -20,7 +20,7 @@ constexpr int kMinBatches = 20;
 
 ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                   double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                                   const ModelConstants& model, const Eigen::Matrix2d& W,
                                    double huber_k, const Eigen::MatrixXd& basis) {
   const std::size_t n = samples.size();
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
@@ -31,11 +31,12 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
 
   // Per-sample scores J_i^T W r_i in structure-of-arrays form (nhc_normal_equations.h): with g =
   // W r, a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, Ka = K_z a_r, q =
-  // Rbar_VB^T (-Ka g_z, g_y, g_z): pitch g_z (a1 + Ka a3) + K_y g_y b1, yaw -g_y a1 + g_z (x_pc c1
-  // - Ka a2), lever arm (H2 + H2k)^T g = q x w_B, K_y g_y b3, K_z -g_z (s a_x + a_r a1), x_pc -g_z
-  // c2.
-  const double a_r = drive_resistance_mps2, Ka = k[1] * a_r;
-  const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, a_r);
+  // Rbar_VB^T (-Ka g_z, g_y, g_z), beta the pitch rate's yaw share: pitch g_z (a1 + Ka a3 + x_pc
+  // beta c1) + K_y g_y b1, yaw -g_y a1 + g_z (x_pc c1 - Ka a2), lever arm (H2 + H2k)^T g = q x w_B,
+  // K_y g_y b3, K_z -g_z (s a_x + a_r a1), x_pc -g_z (c2 - beta c3).
+  const double a_r = model.drive_resistance_mps2, Ka = k[1] * a_r,
+               beta = model.pitch_rate_yaw_share;
+  const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, model);
   Eigen::Matrix<double, 3, 6> T;
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
   // Entries 1.. are written for every (padded) sample below; roll's score is 0 (expected roll).
@@ -62,17 +63,18 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     const Lanes b3 = Rbar_VB(2, 0) * zl[6] + Rbar_VB(2, 1) * zl[7] + Rbar_VB(2, 2) * zl[8];
     const Lanes c1 = Rbar_VB(0, 0) * zl[3] + Rbar_VB(0, 1) * zl[4] + Rbar_VB(0, 2) * zl[5];
     const Lanes c2 = Rbar_VB(1, 0) * zl[3] + Rbar_VB(1, 1) * zl[4] + Rbar_VB(1, 2) * zl[5];
+    const Lanes c3 = Rbar_VB(2, 0) * zl[3] + Rbar_VB(2, 1) * zl[4] + Rbar_VB(2, 2) * zl[5];
     Lanes qB[3];
     for (int j = 0; j < 3; ++j)
       qB[j] = Rbar_VB(1, j) * gy + (Rbar_VB(2, j) - Ka * Rbar_VB(0, j)) * gz;
-    Lanes::Map(score[1].data() + i) = gz * (a1 + Ka * a3) + k[0] * gy * b1;
+    Lanes::Map(score[1].data() + i) = gz * (a1 + Ka * a3 + k[2] * beta * c1) + k[0] * gy * b1;
     Lanes::Map(score[2].data() + i) = -gy * a1 + gz * (k[2] * c1 - Ka * a2);
     Lanes::Map(score[3].data() + i) = qB[1] * zl[5] - qB[2] * zl[4];
     Lanes::Map(score[4].data() + i) = qB[2] * zl[3] - qB[0] * zl[5];
     Lanes::Map(score[5].data() + i) = qB[0] * zl[4] - qB[1] * zl[3];
     Lanes::Map(score[6].data() + i) = gy * b3;
     Lanes::Map(score[7].data() + i) = -gz * (zl[9] + a_r * a1);
-    Lanes::Map(score[8].data() + i) = -gz * c2;
+    Lanes::Map(score[8].data() + i) = -gz * (c2 - beta * c3);
   }
 
   // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded

@@ -32,7 +32,7 @@ struct ScoreCovariance {
 // above.
 ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                   double drive_resistance_mps2, const Eigen::Matrix2d& W,
+                                   const ModelConstants& model, const Eigen::Matrix2d& W,
                                    double huber_k, const Eigen::MatrixXd& basis);
 
 }  // namespace vfe
