@@ -55,7 +55,7 @@ ModelConstants Constants(const EstimatorOptions& options, const State& s) {
 // w_y(V) on w_z(V) over the samples at Rbar_VB, about their means (a steady yaw rate cannot tell a
 // roll error from the body's roll in a one-way turn, phi w_z: that stays in the regressor, and beta
 // is scaled by the centred share of sum w_z^2), with the roll prior as the prior of beta
-// (shrinkage: a drive with little yaw-rate variation keeps beta near 0) and at most 3 prior
+// (shrinkage: a drive with little yaw-rate variation keeps beta near 0) and at most 5 prior
 // sigmas.
 double PitchRateYawShare(const Matrix10d& S, const Eigen::Vector3d& sum_w_B, double n,
                          const Eigen::Matrix3d& Rbar_VB, double roll_sigma_rad) {
@@ -71,7 +71,7 @@ double PitchRateYawShare(const Matrix10d& S, const Eigen::Vector3d& sum_w_B, dou
   // measure: a turn mostly one way keeps only the centred share of beta.
   const double centred_share = C(2, 2) / (C(2, 2) + sum_w_V[2] * sum_w_V[2] / n);
   const double beta = centred_share * C(1, 2) / (C(2, 2) + prior);
-  const double bound = std::isinf(roll_sigma_rad) ? kInf : 3.0 * roll_sigma_rad;
+  const double bound = std::isinf(roll_sigma_rad) ? kInf : 5.0 * roll_sigma_rad;
   return std::clamp(beta, -bound, bound);
 }
 
