@@ -3,11 +3,13 @@
 //
 // Model (seed): v_V = R_VB * (v_B + w_B x l_B). The non-holonomic constraints say rows y and z of
 // v_V are zero, up to the vehicle-dynamics terms (docs/vehicle_terms_derivation.txt): rear-tyre
-// slip v_y(Vo) = -K_y s a_y with a_y = s w_z(V), and squat/dive pitch v_z(Vo) = K_z s a_x (s the
-// speed, a_x its smoothed rate of change). Parameters x = (e, l_B, K_y, K_z): e are small 3-1-2
-// Euler angles about the V axes with R_VB = euler312(e) * Rbar_VB, l_B is the lever arm p_BoVo_B.
-// Measurement: rows 2-3 of euler312(e) * Rbar_VB * (v_B + w_B x l_B) + [K_y s^2 w_z(V); -K_z s
-// a_x] = 0 + w. Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B): the seed's H1 = [[a3, 0,
+// slip v_y(Vo) = -K_y s a_y with a_y = s w_z(V), squat/dive pitch v_z(Vo) = K_z s (a_x + a_r) (s
+// the speed, a_x its smoothed rate of change, a_r the drive resistance) and the pitch centre
+// v_z(Vo) = x_pc (w_y(V) - beta w_z(V)) (beta the yaw rate's share that a roll error puts into the
+// pitch rate). Parameters x = (e, l_B, K_y, K_z, x_pc): e are small 3-1-2 Euler angles about the V
+// axes with R_VB = euler312(e) * Rbar_VB, l_B is the lever arm p_BoVo_B. Measurement: rows 2-3 of
+// euler312(e) * Rbar_VB * (v_B + w_B x l_B) minus the terms = 0 + w (nhc_measurement.h).
+// Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B): the seed's H1 = [[a3, 0,
 // -a1], [-a2, a1, 0]] and H2 = rows 2-3 of Rbar_VB [w_B x], plus the vehicle terms'
 // (nhc_measurement.h). Each Gauss-Newton step solves the stacked weighted least squares and applies
 // Rbar_VB <- euler312(e_hat) Rbar_VB, lbar_B <- l_hat_B, k <- k_hat.

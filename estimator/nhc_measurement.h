@@ -21,11 +21,12 @@ struct NhcSample {
 
 // Returns rows y, z of euler312(e) * Rbar_VB * (v_B + w_B x l_B) = v_V (seed, "Meas. model") plus
 // the vehicle-dynamics terms k = (K_y, K_z, x_pc): [K_y u_z(V); -K_z (s a_x + a_r v_x(V)) - x_pc
-// w_y(V)], with u_V = euler312(e) Rbar_VB u_B, w_V = euler312(e) Rbar_VB w_B and a_r the drive
-// resistance (m/s^2). Zero where the car slips sideways by v_y(Vo) = -K_y s a_y (a_y = s w_z(V),
+// (w_y(V) - beta w_z(V))], with u_V = euler312(e) Rbar_VB u_B, w_V = euler312(e) Rbar_VB w_B and
+// the model's constants (a_r the drive resistance, m/s^2; beta the pitch rate's yaw share,
+// ModelConstants). Zero where the car slips sideways by v_y(Vo) = -K_y s a_y (a_y = s w_z(V),
 // lagged by the tyres' relaxation), squats so that v_z(Vo) = K_z v (a_x + a_r) (the speed of the
-// resistance term taken as v_x(V), linear in v_B and w_B), and pitches at rate w_y(V) about a
-// point x_pc ahead of Vo (v_z(Vo) = x_pc w_y(V)).
+// resistance term taken as v_x(V), linear in v_B and w_B), and pitches about a point x_pc ahead
+// of Vo (v_z(Vo) = x_pc w_y(V), the pitch rate without the yaw rate's share beta).
 Eigen::Vector2d NhcResidual(const Eigen::Vector3d& e, const Eigen::Matrix3d& Rbar_VB,
                             const Eigen::Vector3d& l_B, const VehicleTerms& k,
                             const ModelConstants& model, const NhcSample& sample);

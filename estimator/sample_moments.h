@@ -6,7 +6,8 @@
 //   lbar_B the features were built with, u_B = s L[s w_B] the slip regressor (L the tyres'
 //   relaxation lag; s^2 w_B without it), a_x the smoothed rate of change of s,
 // 10 numbers. The seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics
-// terms K_y u_z(V), -K_z s a_x and -x_pc w_y(V), is Tyz z: linear in z, and so are the Jacobians.
+// terms K_y u_z(V), -K_z (s a_x + a_r v_x(V)) and -x_pc (w_y(V) - beta w_z(V)) (ModelConstants:
+// a_r, beta), is Tyz z: linear in z, and so are the Jacobians.
 // For weights that are the same for every sample, the stacked normal equations therefore depend on
 // the data only through the 10x10 second moment sum(z z^T) (nhc_normal_equations.h). Robust (Huber)
 // weights differ per sample, so each iteration rebuilds the weighted moment in one pass.

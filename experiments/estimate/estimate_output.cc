@@ -177,7 +177,7 @@ std::string FormatEstimateText(const EstimateRun& run) {
                   k < 2 ? ", " : "\n");
   out +=
       "\nVehicle dynamics (docs/vehicle_terms.md): v_y(Vo) = -K_y v a_y + h w_x(V), v_z(Vo) = "
-      "K_z v (a_x + a_r) + x_pc w_y(V)\n";
+      "K_z v (a_x + a_r) + x_pc (w_y(V) - beta w_z(V))\n";
   static const char* kTerm[kVehicleTermCount] = {
       "K_y (rear-tyre slip)      ", "K_z (squat/dive pitch)    ", "x_pc (pitch centre)       "};
   static const char* kUnit[kVehicleTermCount] = {"s^2/m", "s^2/m", "m    "};
