@@ -290,6 +290,7 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
       {"pitch_centre_x_std_m", NumberOrNull(s.vehicle.sigma[2])},
       {"roll_centre_height_m", s.vehicle.roll_centre_height_m},
       {"roll_centre_height_std_m", s.vehicle.roll_centre_height_sigma_m},
+      {"pitch_rate_yaw_share", s.vehicle.pitch_rate_yaw_share},
       {"estimated", s.vehicle.estimated},
       {"source",
        {VehicleTermSourceName(s.vehicle.source[0]), VehicleTermSourceName(s.vehicle.source[1]),
