@@ -34,6 +34,7 @@ constexpr const char* kNames[6] = {"roll",          "pitch",         "yaw",
 struct DesignArgs {
   std::string design, output_dir;
   std::int64_t verify_trials = 0;
+  int max_evaluations = 0;  // 0: the design file's search.max_evaluations
   int threads = 0;
 };
 
@@ -71,6 +72,7 @@ void Run(const DesignArgs& a) {
   } catch (const experiments::ConfigError& e) {
     throw UsageError(e.what());
   }
+  if (a.max_evaluations > 0) spec.max_evaluations = a.max_evaluations;
   if (a.threads > 0) omp_set_num_threads(a.threads);
   const auto start = std::chrono::steady_clock::now();
   const std::size_t templates = experiments::DesignTemplates(spec).size();
@@ -181,6 +183,11 @@ void AddDesignCommand(CLI::App& app) {
                   "run a Monte Carlo of the chosen plan with N trials (DIR/verify.h5) and add "
                   "predicted-versus-achieved")
       ->check(CLI::Range(static_cast<std::int64_t>(2), experiments::kMaxTrialsPerRun));
+  cmd->add_option("--max-evaluations", args->max_evaluations,
+                  "predictions per template (overrides search.max_evaluations; few: a quick, "
+                  "coarse design)")
+      ->check(CLI::PositiveNumber)
+      ->default_str("the design file's");
   cmd->add_option("--threads", args->threads, "OpenMP threads (templates in parallel)")
       ->check(CLI::PositiveNumber)
       ->default_str("all cores");
