@@ -727,35 +727,36 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   // Roll rests on its prior (the data's roll column is taken at zero), but where the vehicle terms
   // are non-zero a roll error moves the other parameters (RollCrossInformation): consider it.
-  Eigen::MatrixXd C_roll = C;
+  // Both consider terms use the noise-corrected moment (the estimating equations' information).
+  const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
+  const ModelConstants model = Constants(options, s);
+  Eigen::MatrixXd C_considered = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
-    const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
-    ParamVector h_roll =
-        RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W);
+    ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W);
     h_roll[0] = 0.0;
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_roll);  // per rad of roll error
     const double var_roll = C(0, 0);
     Eigen::VectorXd sens_others = sens;
     sens_others[0] = 0.0;
-    C_roll += var_roll * sens_others * sens_others.transpose();
-    for (Eigen::Index j = 1; j < p; ++j) C_roll(0, j) = C_roll(j, 0) = C(0, j) + var_roll * sens[j];
+    C_considered += var_roll * sens_others * sens_others.transpose();
+    for (Eigen::Index j = 1; j < p; ++j)
+      C_considered(0, j) = C_considered(j, 0) = C(0, j) + var_roll * sens[j];
   }
   // The drive resistance a_r of the squat term K_z s (a_x + a_r) is a model constant with an
   // uncertainty (VehicleDynamicsOptions): a resistance error moves the estimate by -A^-1 B^T h_a
   // per m/s^2; consider it (at K_z = 0, e.g. held there, it moves nothing).
   const double sigma_a = options.vehicle.drive_resistance_prior_sigma_mps2;
   if (sigma_a > 0.0) {
-    const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
     const ParamVector h_a =
-        DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W);
+        DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W);
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_a);
-    C_roll += sigma_a * sigma_a * sens * sens.transpose();
+    C_considered += sigma_a * sigma_a * sens * sens.transpose();
   }
   Eigen::MatrixXd T(kParamDim, p + h);
   T << B, U;
   Eigen::MatrixXd C_all = Eigen::MatrixXd::Zero(p + h, p + h);
   const Eigen::MatrixXd Sens = -A_inv * (B.transpose() * lin.fit.H * U);
-  C_all.topLeftCorner(p, p) = C_roll + Sens * P * Sens.transpose();
+  C_all.topLeftCorner(p, p) = C_considered + Sens * P * Sens.transpose();
   C_all.topRightCorner(p, h) = Sens * P;
   C_all.bottomLeftCorner(h, p) = P * Sens.transpose();
   C_all.bottomRightCorner(h, h) = P;
