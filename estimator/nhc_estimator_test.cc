@@ -316,5 +316,39 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   ExpectConsistent(c);
 }
 
+// A roll error delta (roll rests on its prior) turns delta w_z into the pitch-centre term's pitch
+// rate and delta K_y s^2 w_z of the slip into the vertical; on turns both ways the term would fit
+// x_pc to their ratio (-K_y s^2) whatever delta's sign, and pitch, which x_pc confounds through the
+// mean pitch rate, with it. With the yaw rate's share removed (ModelConstants' beta) the estimate
+// is the same at a nominal roll off by +-2 prior sigmas as at the true roll.
+TEST(NhcEstimatorTest, PitchCentreAndPitchDoNotFollowTheRollError) {
+  testing::KinematicDrive drive;
+  drive.K_y = 0.006;
+  drive.pitch_centre_x_m = 2.0;
+  drive.pitch_rate_amplitude_radps = 0.005;  // little pitching of its own: x_pc rests on it
+  drive.speed_amplitude_mps = 0.0;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.0}, 7);
+  EstimatorOptions options;
+  options.nominal_l_B = l_B;
+  const auto solve = [&](double roll_error_rad) {
+    options.nominal_R_VB = R1(roll_error_rad) * R_VB;
+    const EstimatorSummary s = Solve(options, log);
+    EXPECT_EQ(s.status, Status::kConverged) << s.message;
+    return s;
+  };
+  const EstimatorSummary at_truth = solve(0.0);
+  ASSERT_EQ(at_truth.vehicle.source[2], VehicleTermSource::kFromData);
+  for (const double delta : {2.0, -2.0}) {
+    const EstimatorSummary s = solve(delta * options.prior.roll_sigma_rad);
+    EXPECT_NEAR(s.vehicle.terms[2], at_truth.vehicle.terms[2], 0.5 * at_truth.vehicle.sigma[2])
+        << "x_pc at a roll error of " << delta << " prior sigmas";
+    const Eigen::Vector3d e = RotationErrorAngles(s.R_VB, R_VB),
+                          e0 = RotationErrorAngles(at_truth.R_VB, R_VB);
+    EXPECT_NEAR(e[1], e0[1], 0.5 * at_truth.sigma[1]) << "pitch at " << delta << " prior sigmas";
+  }
+}
+
 }  // namespace
 }  // namespace vfe
