@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -304,10 +305,16 @@ TEST_F(VfeGuards, MessagesQuotingABinaryFileEscapeItsBytes) {
 }
 
 // Peak resident memory (kB) of `vfe ARGS`, interrupted with SIGINT after `seconds` (the sweep then
-// finishes its trials in flight and closes the file).
+// finishes its trials in flight and closes the file). AddressSanitizer's quarantine of freed memory
+// (up to 256 MB) would make the peak grow with the work done in those seconds, which CPU contention
+// decides (CI measured 311 and 341 MB for equal runs); it is turned off for the measured run.
 long PeakMemoryKbOfInterruptedRun(const std::vector<std::string>& args, double seconds) {
   const pid_t pid = fork();
   if (pid == 0) {
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    const std::string options = std::string(asan ? std::string(asan) + ":" : "") +
+                                "quarantine_size_mb=0:thread_local_quarantine_size_kb=0";
+    setenv("ASAN_OPTIONS", options.c_str(), 1);
     std::vector<char*> argv;
     std::string binary = vfe::testing::VfeBinary();
     argv.push_back(binary.data());
