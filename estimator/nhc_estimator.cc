@@ -194,6 +194,15 @@ struct Linearisation {
   std::array<bool, 6> from_data{};
 };
 
+// basis with roll's direction among its columns (appended if roll is held).
+Eigen::MatrixXd WithRoll(const Eigen::MatrixXd& basis) {
+  for (Eigen::Index j = 0; j < basis.cols(); ++j)
+    if (std::abs(basis(0, j)) > 0.5) return basis;
+  Eigen::MatrixXd out(basis.rows(), basis.cols() + 1);
+  out << basis, ParamVector::Unit(0);
+  return out;
+}
+
 Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
                         const State& s, const Matrix10d& S, double n, const NoiseSums& sums,
                         double n_samples, const TermMask& held_terms) {
@@ -634,14 +643,28 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   if (it.status == Status::kConverged && options.vehicle.estimate) {
     const double n = static_cast<double>(samples.size());
     const WeightedMoments m = MomentsAt(options, samples, S_raw, s, false);
+    const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n, m.S);
     for (int t = 0; t < kVehicleTermCount; ++t) {
       const Linearisation lin =
           Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n, held_terms);
       const double prior_info = std::isinf(k_sigma[t]) ? 0.0 : 1.0 / (k_sigma[t] * k_sigma[t]);
+      // Roll free, without its prior, and its column where the model holds with the term at its
+      // prior mean: the NHC alone do not fix roll (CONVENTIONS fact 1), so information that
+      // separates a term only at the held roll is not the data's. At one speed the slip K_y and
+      // lever arm x are confounded; a roll error delta turns x's lateral velocity into the vertical
+      // by delta, where it separates them unless roll may move (3-sigma roll errors put K_y at 0
+      // "from data" and x 0.6 m off: docs/vehicle_terms_derivation.txt item 6).
+      VehicleTerms k_null = s.k;
+      k_null[t] = VehiclePriorMean(options)[t];
+      const ParamMatrix H_roll_free = WithExpectedRollInformation(
+          lin.fit.H, S_fit, s.R_VB, s.l_B, s.k, k_null, Constants(options, s), lin.W);
+      ParamMatrix H_prior_roll_free = lin.prior.H;
+      H_prior_roll_free.row(0).setZero();
+      H_prior_roll_free.col(0).setZero();
       summary.vehicle.source[t] =
           VehicleRegressorExcited(options, samples.noise_sums(), m.n / n, m.S, t)
-              ? ClassifyVehicleTerm(lin.fit.H, lin.prior.H, lin.basis, 6 + t, prior_info,
-                                    options.max_variance_inflation)
+              ? ClassifyVehicleTerm(H_roll_free, H_prior_roll_free, WithRoll(lin.basis), 6 + t,
+                                    prior_info, options.max_variance_inflation)
               : VehicleTermSource::kPriorNoExcitation;
       if (summary.vehicle.source[t] == VehicleTermSource::kFromData &&
           std::abs(s.k[t] - VehiclePriorMean(options)[t]) >

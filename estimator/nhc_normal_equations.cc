@@ -103,11 +103,12 @@ ParamVector CrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
   return h;
 }
 
-}  // namespace
-
-ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
-                                 const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                 const ModelConstants& model, const Eigen::Matrix2d& W) {
+// The roll column where the model holds, per data component (RollCrossInformation), with the terms
+// k.
+std::array<Eigen::Vector2d, kDataDim> ExpectedRollColumn(const Eigen::Matrix3d& Rbar_VB,
+                                                         const Eigen::Vector3d& lbar_B,
+                                                         const VehicleTerms& k,
+                                                         const ModelConstants& model) {
   Eigen::Matrix<double, 1, 6> a1;  // a1 = row x of Rbar_VB (v_B + w_B x lbar_B), linear in z
   a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
   std::array<Eigen::Vector2d, kDataDim> roll;
@@ -123,7 +124,33 @@ ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar
     roll[6 + j] = Eigen::Vector2d(-k[0] * Rbar_VB(1, j), k[0] * Rbar_VB(2, j));
   }
   roll[9] = Eigen::Vector2d(k[1], 0.0);
-  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, roll);
+  return roll;
+}
+
+}  // namespace
+
+ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+                                 const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                 const ModelConstants& model, const Eigen::Matrix2d& W) {
+  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W,
+                          ExpectedRollColumn(Rbar_VB, lbar_B, k, model));
+}
+
+ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const Matrix10d& S,
+                                        const Eigen::Matrix3d& Rbar_VB,
+                                        const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                        const VehicleTerms& k_roll, const ModelConstants& model,
+                                        const Eigen::Matrix2d& W) {
+  const auto c = ExpectedRollColumn(Rbar_VB, lbar_B, k_roll, model);
+  ParamMatrix out = H;
+  const ParamVector cross = CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
+  out.row(0) = cross.transpose();
+  out.col(0) = cross;
+  double roll_roll = 0.0;  // sum_mn S_mn c_m^T W c_n
+  for (int m = 0; m < kDataDim; ++m)
+    for (int n = 0; n < kDataDim; ++n) roll_roll += S(m, n) * c[m].dot(W * c[n]);
+  out(0, 0) = roll_roll;
+  return out;
 }
 
 ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,

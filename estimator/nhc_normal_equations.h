@@ -62,6 +62,16 @@ ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                  const ModelConstants& model, const Eigen::Matrix2d& W);
 
+// H (over (e, l_B, k), its roll column at the expected value zero) with roll's row and column
+// replaced by the information of the roll column where the model holds (RollCrossInformation),
+// that column taken with the terms k_roll: sum J^T W J_roll and sum J_roll^T W J_roll. For the
+// classification of the vehicle terms with roll free (Solve).
+ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const Matrix10d& S,
+                                        const Eigen::Matrix3d& Rbar_VB,
+                                        const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                        const VehicleTerms& k_roll, const ModelConstants& model,
+                                        const Eigen::Matrix2d& W);
+
 // The residual's sensitivity to the drive resistance a_r of the squat term: [0, -K_z a1] per
 // m/s^2. Returns sum J^T W J_a over (e, l_B, k), J with the expected (zero) roll column (consider
 // analysis in Solve: the resistance is a model constant with an uncertainty, not estimated).

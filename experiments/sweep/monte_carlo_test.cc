@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "estimator/observability.h"
 #include "estimator/rotation.h"
 #include "experiments/results/point_statistics.h"
 #include "experiments/results/whole_results_file.h"
@@ -267,6 +268,34 @@ TEST(MonteCarloTest, KinematicControlCaseIsConsistent) {
           .c_str(),
       p.nees_mean, p.nees_ci95_low, p.nees_ci95_high, s.trials_run / s.wall_s);
   std::remove(path.c_str());
+}
+
+// The car's figure-eight at one speed with every nominal roll 3 prior sigmas (6 deg) off: the
+// tyre slip K_y is confounded with the lever arm along V's x and must stay held at its prior. With
+// roll held at the nominal, the roll error's share of the lever arm's lateral velocity in the
+// vertical once separated them: K_y came out "from data" at 0 and x_V 0.6 m off with a sigma of
+// centimetres (NEES about 3200) in 55 of 60 such trials (estimator: ClassifyVehicleTerm with roll
+// free).
+TEST(MonteCarloTest, MujocoSlipStaysHeldAtANominalRollThreePriorSigmasOff) {
+  for (const char* roll_error : {"6", "-6"}) {
+    const Experiment e =
+        LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
+                       {"trials=10", "trials_per_drive=10",
+                        std::string("nominal.roll_error_deg={distribution=\"normal\", mean=") +
+                            roll_error + ", std=0.01}"});
+    const std::string path = TempPath(std::string("roll_off") + roll_error + ".h5");
+    ASSERT_TRUE(RunTrials(e, path, 0).complete);
+    for (const TrialRow& row : ReadResults(path).rows) {
+      SCOPED_TRACE("roll error " + std::string(roll_error) + " deg, trial " +
+                   std::to_string(row.trial_index));
+      EXPECT_NE(row.vehicle_terms_source[0], static_cast<std::int8_t>(VehicleTermSource::kFromData))
+          << "K_y " << row.vehicle_terms[0];
+      const Eigen::Matrix3d C_V =
+          row.R_VB_true * row.covariance.bottomRightCorner<3, 3>() * row.R_VB_true.transpose();
+      EXPECT_LT(std::abs(row.lever_arm_error_V.x()), 3.0 * std::sqrt(C_V(0, 0)));
+    }
+    std::remove(path.c_str());
+  }
 }
 
 // The MuJoCo case: a short figure-eight of the car. The NHC are violated (tyre slip, suspension),
