@@ -224,9 +224,27 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
       n * kExcitationFloorRadps * kExcitationFloorRadps);
   const ParamMatrix H_threshold =
       BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W, true).H;
-  lin.lever =
-      AnalyzeLeverArmExcitation(lin.fit.H.topLeftCorner<6, 6>(), H_threshold.topLeftCorner<6, 6>(),
-                                s.R_VB, options.max_variance_inflation);
+  // The lever arm's information net of the vehicle terms estimated alongside (Schur complement
+  // over them, with their priors): the pitch centre's regressor w_y(V) is the lever arm's x in the
+  // vertical, so where x_pc is free that share is not the lever arm's.
+  Matrix6d H_lever = lin.fit.H.topLeftCorner<6, 6>();
+  {
+    std::vector<int> free;
+    for (int t = 0; t < kVehicleTermCount; ++t)
+      if (!held_terms[t]) free.push_back(6 + t);
+    if (!free.empty()) {
+      const int f = static_cast<int>(free.size());
+      Eigen::MatrixXd H_kk(f, f), H_lk(6, f);
+      for (int a = 0; a < f; ++a) {
+        H_lk.col(a) = lin.fit.H.block<6, 1>(0, free[a]);
+        for (int b = 0; b < f; ++b)
+          H_kk(a, b) = lin.fit.H(free[a], free[b]) + lin.prior.H(free[a], free[b]);
+      }
+      H_lever -= H_lk * H_kk.ldlt().solve(H_lk.transpose());
+    }
+  }
+  lin.lever = AnalyzeLeverArmExcitation(H_lever, H_threshold.topLeftCorner<6, 6>(), s.R_VB,
+                                        options.max_variance_inflation);
 
   // Step directions: roll only if a prior holds it; pitch, yaw always; the lever-arm directions the
   // data determine, plus the others where a prior gives them information; the vehicle terms not

@@ -298,6 +298,26 @@ TEST(MonteCarloTest, MujocoSlipStaysHeldAtANominalRollThreePriorSigmasOff) {
   }
 }
 
+// A one-way circle at one speed on the bumpy road: the lateral channel cannot tell the lever arm's
+// x (x w_z, constant) from yaw (v yaw), and in the vertical the bumps' pitch rate is the pitch
+// centre's regressor as well as x's. The lever arm's excitation is analysed net of the terms
+// estimated alongside: x is not determined. Analysed without them the bumps "determined" x 1.4 m
+// off with a 0.46 m sigma and yaw 2.9 deg off with a 0.18 deg sigma (manoeuvres.toml, 100 trials).
+TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
+  const Experiment e =
+      LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
+                     {"trials=10", "trials_per_drive=10", "drive.duration_s=60",
+                      "drive.terrain=\"bumpy\"", "drive.manoeuvre.name=\"circle\""});
+  const std::string path = TempPath("bumpy_circle.h5");
+  ASSERT_TRUE(RunTrials(e, path, 0).complete);
+  for (const TrialRow& row : ReadResults(path).rows) {
+    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+    for (int i = 3; i < 6; ++i)
+      EXPECT_FALSE(row.determined[i]) << "trial " << row.trial_index << " " << kParameterNames[i];
+  }
+  std::remove(path.c_str());
+}
+
 // The MuJoCo case: a short figure-eight of the car. The NHC are violated (tyre slip, suspension),
 // so a bias is expected; it must be computed and stored, not hidden. The stored statistics are
 // checked against numpy's own computation from the stored trial errors.
