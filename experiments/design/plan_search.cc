@@ -371,8 +371,11 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
       }
       case BlockKind::kSlalom: {
         s.manoeuvre = sim::ManoeuvreKind::kSlalom;
-        s.wavelength_m = Lerp(20.0, 100.0, u[i++]);
-        // peak lateral acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v / lambda)^2
+        // peak lateral acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v /
+        // lambda)^2; the shortest wavelength lets the smallest amplitude (0.5 m) keep within the
+        // limit
+        const double lambda_lo = std::max(20.0, 2.0 * kPi * v * std::sqrt(0.5 / a_lat));
+        s.wavelength_m = Lerp(lambda_lo, std::max(lambda_lo, 100.0), u[i++]);
         const double a_max = a_lat * std::pow(s.wavelength_m / (2.0 * kPi * v), 2);
         const double lateral_room =
             (spec.area.road ? spec.area.lane_width_m : spec.area.width_m / 4.0);
@@ -427,13 +430,14 @@ std::vector<sim::DriveSegment> RoundedForDriver(std::vector<sim::DriveSegment> s
     return std::isnan(x) ? x : std::round(x / step) * step;
   };
   for (sim::DriveSegment& s : segments) {
-    // a cruise's speed down and its radius up: the lateral acceleration stays within the limit
-    const bool turn = !std::isnan(s.radius_m);
+    // a turning cruise's speed and amplitude down, its radius and wavelength up: the lateral
+    // acceleration stays within the limit
+    const bool turn = !std::isnan(s.radius_m) || !std::isnan(s.wavelength_m);
     s.speed_mps = turn ? std::floor(s.speed_mps * 10.0) / 10.0 : round(s.speed_mps, 0.1);
-    s.radius_m = turn ? std::ceil(s.radius_m * 10.0) / 10.0 : s.radius_m;
-    s.amplitude_m = round(s.amplitude_m, 0.1);
+    s.radius_m = std::ceil(s.radius_m * 10.0) / 10.0;
+    s.amplitude_m = std::floor(s.amplitude_m * 10.0) / 10.0;
     s.accel_mps2 = round(s.accel_mps2, 0.1);
-    s.wavelength_m = round(s.wavelength_m, 1.0);
+    s.wavelength_m = std::ceil(s.wavelength_m);
     if (!std::isnan(s.duration_s)) s.duration_s = std::ceil(s.duration_s - 1e-9);
   }
   return segments;

@@ -1,0 +1,63 @@
+#include "experiments/design/plan_search.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "experiments/design/design_spec.h"
+#include "experiments/testing/source_tree.h"
+#include "sim/manoeuvre_kind.h"
+
+namespace vfe::experiments {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Peak lateral acceleration of a cruise (m/s^2): v^2 / R on turns; A (2 pi v / lambda)^2 on a
+// slalom; 2 pi^2 A v^2 / lambda^2 on a lane change (a cosine step over half the wavelength).
+double PeakLateralAccel(const sim::DriveSegment& s) {
+  const double v = s.speed_mps;
+  switch (s.manoeuvre) {
+    case sim::ManoeuvreKind::kCircle:
+    case sim::ManoeuvreKind::kFigureEight:
+      return v * v / s.radius_m;
+    case sim::ManoeuvreKind::kSlalom:
+      return s.amplitude_m * std::pow(2.0 * kPi * v / s.wavelength_m, 2);
+    case sim::ManoeuvreKind::kLaneChange:
+      return 2.0 * kPi * kPi * s.amplitude_m * v * v / (s.wavelength_m * s.wavelength_m);
+    default:
+      return 0.0;
+  }
+}
+
+// Every plan the search can propose, rounded for the driver as `vfe design` writes it, keeps the
+// design's lateral-acceleration limit. (The slalom's amplitude floor of 0.5 m once went past it on
+// short wavelengths at speed: 11 m/s^2 at 15 m/s on 20 m against a 4 m/s^2 limit.)
+TEST(PlanSearch, EveryProposedCruiseKeepsTheLateralAccelerationLimit) {
+  const DesignSpec spec =
+      LoadDesignSpec(vfe::testing::SourceDir() + "/experiments/configs/design_default.toml");
+  const double limit = spec.limits.max_lateral_accel_mps2;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0;
+  for (const std::vector<BlockKind>& blocks : DesignTemplates(spec)) {
+    const int n = ParameterCount(blocks);
+    for (int draw = 0; draw < 200; ++draw) {
+      std::vector<double> u(static_cast<std::size_t>(n));
+      // the corners of the unit cube first (draws 0 and 1), then uniform draws
+      for (double& x : u) x = draw < 2 ? static_cast<double>(draw) : unit(rng);
+      for (const sim::DriveSegment& s : RoundedForDriver(TemplateSegments(spec, blocks, u))) {
+        EXPECT_LE(PeakLateralAccel(s), limit * (1.0 + 1e-9))
+            << sim::ManoeuvreName(s.manoeuvre) << " at " << s.speed_mps << " m/s, radius "
+            << s.radius_m << " m, amplitude " << s.amplitude_m << " m, wavelength "
+            << s.wavelength_m << " m";
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+}  // namespace
+}  // namespace vfe::experiments
