@@ -22,6 +22,8 @@ constexpr double kPi = M_PI;
 // Outside the lot by less than this counts as inside (the path is sampled every 0.5 s).
 constexpr double kAreaToleranceM = 0.5;
 constexpr double kMinBlockS = 5.0;
+constexpr double kMinSlalomAmplitudeM = 0.1;
+constexpr double kMaxWeaveHz = 1.0;   // slalom: at most one steering cycle a second
 constexpr double kEdgeMarginM = 2.0;  // kept free at the lot's edges
 constexpr int kShortenSteps = 8;
 
@@ -371,15 +373,20 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
       }
       case BlockKind::kSlalom: {
         s.manoeuvre = sim::ManoeuvreKind::kSlalom;
-        // peak lateral acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v /
-        // lambda)^2; the shortest wavelength lets the smallest amplitude (0.5 m) keep within the
-        // limit
-        const double lambda_lo = std::max(20.0, 2.0 * kPi * v * std::sqrt(0.5 / a_lat));
-        s.wavelength_m = Lerp(lambda_lo, std::max(lambda_lo, 100.0), u[i++]);
+        // Peak lateral acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v /
+        // lambda)^2. Wavelengths from the shortest a driver weaves (one a second) or the smallest
+        // amplitude keeps within the limit, to 100 m, on a log scale: short, small weaves (9-15 m,
+        // 0.1-0.2 m at 9-10 m/s) excite roll rate, and with it the lever arm's y, most.
+        const double lambda_lo =
+            std::max(v / kMaxWeaveHz, 2.0 * kPi * v * std::sqrt(kMinSlalomAmplitudeM / a_lat));
+        const double lambda_hi = std::max(lambda_lo, 100.0);
+        s.wavelength_m = lambda_lo * std::pow(lambda_hi / lambda_lo, u[i++]);
         const double a_max = a_lat * std::pow(s.wavelength_m / (2.0 * kPi * v), 2);
         const double lateral_room =
             (spec.area.road ? spec.area.lane_width_m : spec.area.width_m / 4.0);
-        s.amplitude_m = Lerp(0.5, std::max(0.5, std::min({a_max, lateral_room, 5.0})), u[i++]);
+        s.amplitude_m =
+            Lerp(kMinSlalomAmplitudeM,
+                 std::max(kMinSlalomAmplitudeM, std::min({a_max, lateral_room, 5.0})), u[i++]);
         const double d = Lerp(kMinBlockS, d_hi, u[i++]);
         s.count = std::max(2, static_cast<int>(std::lround(d * v / s.wavelength_m)));
         s.direction = turn++ % 2 == 0 ? 1 : -1;
