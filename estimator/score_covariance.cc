@@ -39,10 +39,10 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, model);
   Eigen::Matrix<double, 3, 6> T;
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
-  // Entries 1.. are written for every (padded) sample below; roll's score is 0 (expected roll).
+  // Entries 1.. are written for every (padded) sample below; roll's score is 0 (expected roll), so
+  // score[0] is never stored or read.
   UninitializedVector<double> score[kParamDim];
-  for (auto& c : score) c.resize(padded);
-  std::fill(score[0].begin(), score[0].end(), 0.0);
+  for (int a = 1; a < kParamDim; ++a) score[a].resize(padded);
   const double* z[kDataDim];
   for (int q = 0; q < kDataDim; ++q) z[q] = samples.column(q);
   const double tiny = huber_k * huber_k * 1e-300;
@@ -80,7 +80,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded
   // samples have z = 0 and so score 0.
   double num = 0.0, den = 0.0;
-  for (int a = 0; a < kParamDim; ++a) {
+  for (int a = 1; a < kParamDim; ++a) {  // roll's score, 0, has no autocorrelation
     if (basis.row(a).norm() < 1e-12) continue;
     const double* c = score[a].data();
     Lanes l0 = Lanes::Zero(), l1 = Lanes::Zero(), l_sum = Lanes::Zero();
@@ -110,19 +110,21 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   const std::size_t b = std::clamp<std::size_t>(
       static_cast<std::size_t>(std::lround(std::min(bandwidth, 1e15))), 1, max_batch);
 
-  // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them.
+  // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them. The
+  // components are summed side by side: each batch sum is a chain of dependent additions, and
+  // eight independent chains keep the adders busy where one column at a time waited on each add.
   std::size_t batches = n;
   if (b > 1) {
     batches = (n + b - 1) / b;
-    for (auto& c : score) {
-      for (std::size_t j = 0; j < batches; ++j) {
-        double acc = 0.0;
-        const std::size_t end = std::min(n, (j + 1) * b);
-        for (std::size_t i = j * b; i < end; ++i) acc += c[i];
-        c[j] = acc;
-      }
-      std::fill(c.begin() + static_cast<std::ptrdiff_t>(batches), c.end(), 0.0);
+    for (std::size_t j = 0; j < batches; ++j) {
+      double acc[kParamDim] = {};
+      const std::size_t end = std::min(n, (j + 1) * b);
+      for (std::size_t i = j * b; i < end; ++i)
+        for (int a = 1; a < kParamDim; ++a) acc[a] += score[a][i];
+      for (int a = 1; a < kParamDim; ++a) score[a][j] = acc[a];
     }
+    for (int a = 1; a < kParamDim; ++a)
+      std::fill(score[a].begin() + static_cast<std::ptrdiff_t>(batches), score[a].end(), 0.0);
   }
   const std::size_t rows = (batches + kLanes - 1) / kLanes * kLanes;
   Lanes acc[kParamDim][kParamDim];
@@ -130,7 +132,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     for (auto& a : row) a.setZero();
   for (std::size_t i = 0; i < rows; i += kLanes) {
     Lanes x[kParamDim];
-    for (int a = 0; a < kParamDim; ++a) x[a] = Lanes::Map(score[a].data() + i);
+    for (int a = 1; a < kParamDim; ++a) x[a] = Lanes::Map(score[a].data() + i);
     for (int a = 1; a < kParamDim; ++a)
       for (int c = a; c < kParamDim; ++c) acc[a][c] += x[a] * x[c];
   }
