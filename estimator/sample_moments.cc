@@ -151,6 +151,7 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
     L.window_dt[i] = L.t[hi] - L.t[lo];
   }
   log_index_.clear();  // a new log: every column is rebuilt
+  sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)
   Rebuild(lbar_B, drop);
   return true;
 }
@@ -182,11 +183,14 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     gain[0] = 1.0;
   }
   // The kept samples: moving and not dropped. Columns v_B, w_B are gathered only when they change.
+  // Branch-free: k advances past sample i only when it is kept.
   scratch_index_.resize(n_log);
   std::size_t k = 0;
-  for (std::size_t i = 0; i < n_log; ++i) {
-    scratch_index_[k] = i;
-    k += L.moving[i] && (drop.empty() || !drop[i]);
+  if (drop.empty()) {
+    for (std::size_t i = 0; i < n_log; ++i) scratch_index_[k] = i, k += L.moving[i] != 0;
+  } else {
+    for (std::size_t i = 0; i < n_log; ++i)
+      scratch_index_[k] = i, k += (L.moving[i] != 0) & (drop[i] == 0);
   }
   scratch_index_.resize(k);
   const bool same_samples = scratch_index_ == log_index_ && columns_[0].size() >= k;
@@ -203,6 +207,7 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
         for (std::size_t q = 0; q < k; ++q) to[q] = from[all ? q : idx[q]];
       }
     }
+    sum_w_B_ = SumColumns(3);
   }
   // u_B = s L[s w_B] (the lag runs over every sample, moving or not) and s a_x, written straight
   // into the columns when every sample is kept.
@@ -217,7 +222,16 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     s_a_x = full_[3].data();
   }
   const double* const sp = speed_.data();
+  const std::uint32_t* const lo = L.lo.data();
+  const std::uint32_t* const hi = L.hi.data();
+  const double* const window_dt = L.window_dt.data();
+  const auto speed_times_accel = [&](std::size_t i) {
+    const double dt = window_dt[i];
+    return dt > 0.0 ? sp[i] * ((sp[hi[i]] - sp[lo[i]]) / dt) : 0.0;
+  };
   if (lag) {
+    // One loop for the lag and s a_x: the lag's recursion waits on its own additions, and the
+    // independent s a_x (a division per sample) runs in those waits instead of a pass of its own.
     const double* const g = gain_.data();
     const double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
     double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s w_B]; g_0 = 1 starts it at s_0 w_0
@@ -229,17 +243,12 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
       u[0][i] = v * y0;
       u[1][i] = v * y1;
       u[2][i] = v * y2;
+      s_a_x[i] = speed_times_accel(i);
     }
   } else {
     for (int j = 0; j < 3; ++j)
       Eigen::Map<Eigen::ArrayXd>(u[j], n) = speed * speed * Column(L.w[j].data(), n);
-  }
-  const std::uint32_t* const lo = L.lo.data();
-  const std::uint32_t* const hi = L.hi.data();
-  const double* const window_dt = L.window_dt.data();
-  for (std::size_t i = 0; i < n_log; ++i) {
-    const double dt = window_dt[i];
-    s_a_x[i] = dt > 0.0 ? sp[i] * ((sp[hi[i]] - sp[lo[i]]) / dt) : 0.0;
+    for (std::size_t i = 0; i < n_log; ++i) s_a_x[i] = speed_times_accel(i);
   }
   if (!all) {
     for (int c = 0; c < 4; ++c) {
@@ -253,12 +262,12 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   ComputeNoiseSums();
 }
 
-Eigen::Vector3d SampleSet::SumRates() const {
+Eigen::Vector3d SampleSet::SumColumns(int first) const {
   Eigen::Vector3d sum;
   for (int j = 0; j < 3; ++j)
-    sum[j] =
-        Eigen::Map<const Eigen::ArrayXd>(columns_[3 + j].data(), static_cast<Eigen::Index>(size_))
-            .sum();
+    sum[j] = Eigen::Map<const Eigen::ArrayXd>(columns_[first + j].data(),
+                                              static_cast<Eigen::Index>(size_))
+                 .sum();
   return sum;
 }
 
@@ -277,6 +286,7 @@ void SampleSet::Keep(const std::vector<char>& keep) {
     c.resize(padded);
     std::fill(c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), 0.0);
   }
+  sum_w_B_ = SumColumns(3);
   ComputeNoiseSums();
 }
 

@@ -98,8 +98,9 @@ class SampleSet {
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
   Matrix10d SecondMoment(Vector10d* sum_z = nullptr) const;
 
-  // sum w_B over the samples.
-  Eigen::Vector3d SumRates() const;
+  // sum w_B over the samples (kept from when the samples last changed: feature rebuilds at the
+  // same samples do not change it).
+  const Eigen::Vector3d& SumRates() const { return sum_w_B_; }
 
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
   // weighted moments.
@@ -113,6 +114,8 @@ class SampleSet {
  private:
   // noise_sums_ over the kept samples.
   void ComputeNoiseSums();
+  // The sums of columns first .. first + 2 over the kept samples.
+  Eigen::Vector3d SumColumns(int first) const;
 
   // The whole log in structure-of-arrays form and what depends on its times only (Assign).
   struct LogColumns {
@@ -133,6 +136,7 @@ class SampleSet {
   UninitializedVector<double> columns_[kDataDim];
   UninitializedVector<std::size_t> log_index_, scratch_index_;
   NoiseSums noise_sums_;
+  Eigen::Vector3d sum_w_B_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vfe
