@@ -103,25 +103,34 @@ void SampleSet::ComputeNoiseSums() {
   }
 }
 
-bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
-                       std::string* error, const Eigen::Vector3d& lbar_B,
-                       const std::vector<char>& drop, double relaxation_length_m) {
-  const std::size_t n = log.size();
-  for (std::size_t i = 0; i < n; ++i) {
+namespace {
+
+// Names the first sample of the log that is not finite or whose time does not increase in *error
+// (the cold path of Assign, which checks all samples at once while copying them).
+void NameInvalidSample(const ImuLog& log, std::string* error) {
+  for (std::size_t i = 0; i < log.size(); ++i) {
     const ImuSample& s = log[i];
     if (!s.v_B.allFinite() || !s.w_B.allFinite() || !std::isfinite(s.t)) {
       if (error)
         *error =
             "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) + " s) is not finite";
-      return false;
+      return;
     }
     if (i > 0 && !(s.t > log[i - 1].t)) {
       if (error)
         *error = "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) +
                  " s): time does not increase";
-      return false;
+      return;
     }
   }
+}
+
+}  // namespace
+
+bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
+                       std::string* error, const Eigen::Vector3d& lbar_B,
+                       const std::vector<char>& drop, double relaxation_length_m) {
+  const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
   L.relaxation_length_m = relaxation_length_m;
@@ -132,23 +141,42 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   L.hi.resize(n);
   L.window_dt.resize(n);
   L.moving.resize(n);
+  // Raw pointers: the char stores of `moving` may alias anything, and would otherwise make every
+  // iteration reload the columns' data pointers.
+  double* const t = L.t.data();
+  double* const v[3] = {L.v[0].data(), L.v[1].data(), L.v[2].data()};
+  double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
+  double* const step_dt = L.step_dt.data();
+  char* const moving = L.moving.data();
+  // One pass over the log copies it and checks that every sample is finite with increasing time.
   const double min_speed2 = min_speed_mps * min_speed_mps;
+  bool valid = true;
   for (std::size_t i = 0; i < n; ++i) {
     const ImuSample& s = log[i];
-    L.t[i] = s.t;
-    for (int j = 0; j < 3; ++j) L.v[j][i] = s.v_B[j], L.w[j][i] = s.w_B[j];
-    L.step_dt[i] = i > 0 ? s.t - log[i - 1].t : 0.0;
-    L.moving[i] = s.v_B.squaredNorm() >= min_speed2;
+    valid = valid && s.v_B.allFinite() && s.w_B.allFinite() && std::isfinite(s.t) &&
+            (i == 0 || s.t > log[i - 1].t);
+    t[i] = s.t;
+    for (int j = 0; j < 3; ++j) v[j][i] = s.v_B[j], w[j][i] = s.w_B[j];
+    step_dt[i] = i > 0 ? s.t - log[i - 1].t : 0.0;
+    moving[i] = s.v_B.squaredNorm() >= min_speed2;
+  }
+  if (!valid) {
+    *this = SampleSet();
+    NameInvalidSample(log, error);
+    return false;
   }
   // The a_x window's ends: the first sample at or after t - h, the last at or before t + h.
+  std::uint32_t* const lo_of = L.lo.data();
+  std::uint32_t* const hi_of = L.hi.data();
+  double* const window_dt = L.window_dt.data();
   std::size_t lo = 0, hi = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    while (L.t[lo] < L.t[i] - accel_half_window_s) ++lo;
+    while (t[lo] < t[i] - accel_half_window_s) ++lo;
     if (hi < i) hi = i;
-    while (hi + 1 < n && L.t[hi + 1] <= L.t[i] + accel_half_window_s) ++hi;
-    L.lo[i] = static_cast<std::uint32_t>(lo);
-    L.hi[i] = static_cast<std::uint32_t>(hi);
-    L.window_dt[i] = L.t[hi] - L.t[lo];
+    while (hi + 1 < n && t[hi + 1] <= t[i] + accel_half_window_s) ++hi;
+    lo_of[i] = static_cast<std::uint32_t>(lo);
+    hi_of[i] = static_cast<std::uint32_t>(hi);
+    window_dt[i] = t[hi] - t[lo];
   }
   log_index_.clear();  // a new log: every column is rebuilt
   sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)

@@ -73,8 +73,8 @@ class SampleSet {
   // difference of s over the samples nearest t - half_window_s and t + half_window_s (all samples
   // of the log, moving or not; one-sided at the ends), and the slip regressor u_B = s L[s w_B]
   // with the tyres' relaxation length (> 0: lagged over every sample of the log; 0: s^2 w_B).
-  // Returns false and names the first non-finite sample, or the first whose time does not
-  // increase, in *error.
+  // Returns false, leaving the set empty, and names the first non-finite sample, or the first
+  // whose time does not increase, in *error.
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0);
