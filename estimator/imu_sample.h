@@ -15,4 +15,10 @@ struct ImuSample {
 
 using ImuLog = std::vector<ImuSample>;
 
+// Whether v_B and w_B are finite, in one comparison: x - x is 0 for a finite x and NaN otherwise,
+// and a NaN carries through the sum (Eigen's allFinite branches on every component).
+inline bool RatesAndVelocityFinite(const ImuSample& s) {
+  return (s.v_B - s.v_B).sum() + (s.w_B - s.w_B).sum() == 0.0;
+}
+
 }  // namespace vfe

@@ -548,13 +548,13 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     const double v_max2 = options.outliers.max_speed_mps * options.outliers.max_speed_mps;
     const double w_max2 = options.outliers.max_rate_radps * options.outliers.max_rate_radps;
     // Non-finite samples are bad input (SampleSet::Assign names them), not outliers.
-    // Component-wise first: |v| of a row of 1e308 overflows.
+    // Component-wise too: |v|^2 of a row of 1e308 overflows (to inf, which the component-wise test
+    // has flagged already). Branch-free: almost every sample is plausible.
     const auto implausible = [&](const ImuSample& sample) {
-      if (!sample.v_B.allFinite() || !sample.w_B.allFinite()) return false;
-      if (sample.v_B.cwiseAbs().maxCoeff() > options.outliers.max_speed_mps ||
-          sample.w_B.cwiseAbs().maxCoeff() > options.outliers.max_rate_radps)
-        return true;
-      return sample.v_B.squaredNorm() > v_max2 || sample.w_B.squaredNorm() > w_max2;
+      const bool large = (sample.v_B.cwiseAbs().maxCoeff() > options.outliers.max_speed_mps) |
+                         (sample.w_B.cwiseAbs().maxCoeff() > options.outliers.max_rate_radps) |
+                         (sample.v_B.squaredNorm() > v_max2) | (sample.w_B.squaredNorm() > w_max2);
+      return RatesAndVelocityFinite(sample) & large;
     };
     for (const ImuSample& sample : log) {
       if (implausible(sample)) rejected_times.push_back(sample.t);

@@ -153,8 +153,7 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   bool valid = true;
   for (std::size_t i = 0; i < n; ++i) {
     const ImuSample& s = log[i];
-    valid = valid && s.v_B.allFinite() && s.w_B.allFinite() && std::isfinite(s.t) &&
-            (i == 0 || s.t > log[i - 1].t);
+    valid &= RatesAndVelocityFinite(s) & std::isfinite(s.t) & (i == 0 || s.t > log[i - 1].t);
     t[i] = s.t;
     for (int j = 0; j < 3; ++j) v[j][i] = s.v_B[j], w[j][i] = s.w_B[j];
     step_dt[i] = i > 0 ? s.t - log[i - 1].t : 0.0;
