@@ -103,25 +103,34 @@ void SampleSet::ComputeNoiseSums() {
   }
 }
 
-bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
-                       std::string* error, const Eigen::Vector3d& lbar_B,
-                       const std::vector<char>& drop, double relaxation_length_m) {
-  const std::size_t n = log.size();
-  for (std::size_t i = 0; i < n; ++i) {
+namespace {
+
+// Names the first sample of the log that is not finite or whose time does not increase in *error
+// (the cold path of Assign, which checks all samples at once while copying them).
+void NameInvalidSample(const ImuLog& log, std::string* error) {
+  for (std::size_t i = 0; i < log.size(); ++i) {
     const ImuSample& s = log[i];
     if (!s.v_B.allFinite() || !s.w_B.allFinite() || !std::isfinite(s.t)) {
       if (error)
         *error =
             "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) + " s) is not finite";
-      return false;
+      return;
     }
     if (i > 0 && !(s.t > log[i - 1].t)) {
       if (error)
         *error = "sample " + std::to_string(i) + " (t = " + std::to_string(s.t) +
                  " s): time does not increase";
-      return false;
+      return;
     }
   }
+}
+
+}  // namespace
+
+bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
+                       std::string* error, const Eigen::Vector3d& lbar_B,
+                       const std::vector<char>& drop, double relaxation_length_m) {
+  const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
   L.relaxation_length_m = relaxation_length_m;
@@ -132,25 +141,44 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   L.hi.resize(n);
   L.window_dt.resize(n);
   L.moving.resize(n);
+  // Raw pointers: the char stores of `moving` may alias anything, and would otherwise make every
+  // iteration reload the columns' data pointers.
+  double* const t = L.t.data();
+  double* const v[3] = {L.v[0].data(), L.v[1].data(), L.v[2].data()};
+  double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
+  double* const step_dt = L.step_dt.data();
+  char* const moving = L.moving.data();
+  // One pass over the log copies it and checks that every sample is finite with increasing time.
   const double min_speed2 = min_speed_mps * min_speed_mps;
+  bool valid = true;
   for (std::size_t i = 0; i < n; ++i) {
     const ImuSample& s = log[i];
-    L.t[i] = s.t;
-    for (int j = 0; j < 3; ++j) L.v[j][i] = s.v_B[j], L.w[j][i] = s.w_B[j];
-    L.step_dt[i] = i > 0 ? s.t - log[i - 1].t : 0.0;
-    L.moving[i] = s.v_B.squaredNorm() >= min_speed2;
+    valid &= RatesAndVelocityFinite(s) & std::isfinite(s.t) & (i == 0 || s.t > log[i - 1].t);
+    t[i] = s.t;
+    for (int j = 0; j < 3; ++j) v[j][i] = s.v_B[j], w[j][i] = s.w_B[j];
+    step_dt[i] = i > 0 ? s.t - log[i - 1].t : 0.0;
+    moving[i] = s.v_B.squaredNorm() >= min_speed2;
+  }
+  if (!valid) {
+    *this = SampleSet();
+    NameInvalidSample(log, error);
+    return false;
   }
   // The a_x window's ends: the first sample at or after t - h, the last at or before t + h.
+  std::uint32_t* const lo_of = L.lo.data();
+  std::uint32_t* const hi_of = L.hi.data();
+  double* const window_dt = L.window_dt.data();
   std::size_t lo = 0, hi = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    while (L.t[lo] < L.t[i] - accel_half_window_s) ++lo;
+    while (t[lo] < t[i] - accel_half_window_s) ++lo;
     if (hi < i) hi = i;
-    while (hi + 1 < n && L.t[hi + 1] <= L.t[i] + accel_half_window_s) ++hi;
-    L.lo[i] = static_cast<std::uint32_t>(lo);
-    L.hi[i] = static_cast<std::uint32_t>(hi);
-    L.window_dt[i] = L.t[hi] - L.t[lo];
+    while (hi + 1 < n && t[hi + 1] <= t[i] + accel_half_window_s) ++hi;
+    lo_of[i] = static_cast<std::uint32_t>(lo);
+    hi_of[i] = static_cast<std::uint32_t>(hi);
+    window_dt[i] = t[hi] - t[lo];
   }
   log_index_.clear();  // a new log: every column is rebuilt
+  sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)
   Rebuild(lbar_B, drop);
   return true;
 }
@@ -182,11 +210,14 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     gain[0] = 1.0;
   }
   // The kept samples: moving and not dropped. Columns v_B, w_B are gathered only when they change.
+  // Branch-free: k advances past sample i only when it is kept.
   scratch_index_.resize(n_log);
   std::size_t k = 0;
-  for (std::size_t i = 0; i < n_log; ++i) {
-    scratch_index_[k] = i;
-    k += L.moving[i] && (drop.empty() || !drop[i]);
+  if (drop.empty()) {
+    for (std::size_t i = 0; i < n_log; ++i) scratch_index_[k] = i, k += L.moving[i] != 0;
+  } else {
+    for (std::size_t i = 0; i < n_log; ++i)
+      scratch_index_[k] = i, k += (L.moving[i] != 0) & (drop[i] == 0);
   }
   scratch_index_.resize(k);
   const bool same_samples = scratch_index_ == log_index_ && columns_[0].size() >= k;
@@ -203,6 +234,7 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
         for (std::size_t q = 0; q < k; ++q) to[q] = from[all ? q : idx[q]];
       }
     }
+    sum_w_B_ = SumColumns(3);
   }
   // u_B = s L[s w_B] (the lag runs over every sample, moving or not) and s a_x, written straight
   // into the columns when every sample is kept.
@@ -217,7 +249,16 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     s_a_x = full_[3].data();
   }
   const double* const sp = speed_.data();
+  const std::uint32_t* const lo = L.lo.data();
+  const std::uint32_t* const hi = L.hi.data();
+  const double* const window_dt = L.window_dt.data();
+  const auto speed_times_accel = [&](std::size_t i) {
+    const double dt = window_dt[i];
+    return dt > 0.0 ? sp[i] * ((sp[hi[i]] - sp[lo[i]]) / dt) : 0.0;
+  };
   if (lag) {
+    // One loop for the lag and s a_x: the lag's recursion waits on its own additions, and the
+    // independent s a_x (a division per sample) runs in those waits instead of a pass of its own.
     const double* const g = gain_.data();
     const double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
     double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s w_B]; g_0 = 1 starts it at s_0 w_0
@@ -229,17 +270,12 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
       u[0][i] = v * y0;
       u[1][i] = v * y1;
       u[2][i] = v * y2;
+      s_a_x[i] = speed_times_accel(i);
     }
   } else {
     for (int j = 0; j < 3; ++j)
       Eigen::Map<Eigen::ArrayXd>(u[j], n) = speed * speed * Column(L.w[j].data(), n);
-  }
-  const std::uint32_t* const lo = L.lo.data();
-  const std::uint32_t* const hi = L.hi.data();
-  const double* const window_dt = L.window_dt.data();
-  for (std::size_t i = 0; i < n_log; ++i) {
-    const double dt = window_dt[i];
-    s_a_x[i] = dt > 0.0 ? sp[i] * ((sp[hi[i]] - sp[lo[i]]) / dt) : 0.0;
+    for (std::size_t i = 0; i < n_log; ++i) s_a_x[i] = speed_times_accel(i);
   }
   if (!all) {
     for (int c = 0; c < 4; ++c) {
@@ -253,12 +289,12 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   ComputeNoiseSums();
 }
 
-Eigen::Vector3d SampleSet::SumRates() const {
+Eigen::Vector3d SampleSet::SumColumns(int first) const {
   Eigen::Vector3d sum;
   for (int j = 0; j < 3; ++j)
-    sum[j] =
-        Eigen::Map<const Eigen::ArrayXd>(columns_[3 + j].data(), static_cast<Eigen::Index>(size_))
-            .sum();
+    sum[j] = Eigen::Map<const Eigen::ArrayXd>(columns_[first + j].data(),
+                                              static_cast<Eigen::Index>(size_))
+                 .sum();
   return sum;
 }
 
@@ -277,6 +313,7 @@ void SampleSet::Keep(const std::vector<char>& keep) {
     c.resize(padded);
     std::fill(c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), 0.0);
   }
+  sum_w_B_ = SumColumns(3);
   ComputeNoiseSums();
 }
 

@@ -73,8 +73,8 @@ class SampleSet {
   // difference of s over the samples nearest t - half_window_s and t + half_window_s (all samples
   // of the log, moving or not; one-sided at the ends), and the slip regressor u_B = s L[s w_B]
   // with the tyres' relaxation length (> 0: lagged over every sample of the log; 0: s^2 w_B).
-  // Returns false and names the first non-finite sample, or the first whose time does not
-  // increase, in *error.
+  // Returns false, leaving the set empty, and names the first non-finite sample, or the first
+  // whose time does not increase, in *error.
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0);
@@ -98,8 +98,9 @@ class SampleSet {
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
   Matrix10d SecondMoment(Vector10d* sum_z = nullptr) const;
 
-  // sum w_B over the samples.
-  Eigen::Vector3d SumRates() const;
+  // sum w_B over the samples (kept from when the samples last changed: feature rebuilds at the
+  // same samples do not change it).
+  const Eigen::Vector3d& SumRates() const { return sum_w_B_; }
 
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
   // weighted moments.
@@ -113,6 +114,8 @@ class SampleSet {
  private:
   // noise_sums_ over the kept samples.
   void ComputeNoiseSums();
+  // The sums of columns first .. first + 2 over the kept samples.
+  Eigen::Vector3d SumColumns(int first) const;
 
   // The whole log in structure-of-arrays form and what depends on its times only (Assign).
   struct LogColumns {
@@ -133,6 +136,7 @@ class SampleSet {
   UninitializedVector<double> columns_[kDataDim];
   UninitializedVector<std::size_t> log_index_, scratch_index_;
   NoiseSums noise_sums_;
+  Eigen::Vector3d sum_w_B_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace vfe
