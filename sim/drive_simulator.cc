@@ -70,4 +70,12 @@ Drive SimulateDrive(const DriveConfig& config, std::uint64_t seed) {
   return SimulateMujocoDrive(config, seed);
 }
 
+bool DriveDependsOnSeed(const DriveConfig& config) {
+  if (ParseDriveBackend(config.backend) == DriveBackend::kKinematic) return false;
+  const bool rough = config.terrain == "bumpy" || config.terrain.rfind("iso-", 0) == 0;
+  const bool random = config.segments.empty() &&
+                      SingleManoeuvreKind(config.manoeuvre.name) == ManoeuvreKind::kRandom;
+  return rough || random;
+}
+
 }  // namespace vfe::sim

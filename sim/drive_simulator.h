@@ -14,4 +14,9 @@ namespace vfe::sim {
 // manoeuvre, road roughness).
 Drive SimulateDrive(const DriveConfig& config, std::uint64_t seed);
 
+// Whether SimulateDrive's drive depends on its seed: the MuJoCo car on a rough road (bumpy, ISO
+// 8608; the seed picks where on the road it drives) or a random manoeuvre. Drives of other configs
+// are identical for every seed.
+bool DriveDependsOnSeed(const DriveConfig& config);
+
 }  // namespace vfe::sim

@@ -52,3 +52,33 @@ def test_predict_agrees_with_the_monte_carlo_of_the_kinematic_control(tmp_path):
     assert curve["drive_time_s"][-1] == pytest.approx(point["drive_duration_s"])
     assert curve["sigma"][-1][1] == pytest.approx(point["reported_sigma"][1])  # the whole drive's pitch sigma
     assert curve["sigma"][0][1] > 2.0 * curve["sigma"][-1][1]  # a short prefix knows less
+
+
+def test_predict_holds_the_drive_to_drive_scatter_of_a_rough_road(tmp_path):
+    """On a rough road the drive's seed picks the stretch of road, so the systematic error moves from drive to drive
+    and the Monte Carlo's spread holds that scatter: the prediction solves the Monte Carlo's drives (the same 8 at
+    160 trials, 20 per drive) and adds their scatter. Without it the lever arm's predicted sigma was 0.15-0.3 of the
+    spread on the bumpy figure-eight. Pitch is left out: its noisy estimates scatter less over the drives than the
+    noise-free ones (predicted 1.2x the spread here, 0.3-0.5x on manoeuvres.toml's bumpy slalom and figure-eight;
+    docs/experiments.md)."""
+    h5, js = tmp_path / "mc.h5", tmp_path / "predict.json"
+    sets = ["--set", "drive.terrain=bumpy", "--set", "trials=160"]
+    _run(["sweep", str(REPO_DIR / "experiments" / "configs" / "default.toml"), "-o", str(h5)] + sets)
+    _run(["predict", str(REPO_DIR / "experiments" / "configs" / "default.toml"), "--json", str(js)] + sets)
+    point = json.loads(js.read_text())["points"][0]
+    assert point["drives"] == 8
+    with h5py.File(h5, "r") as f:
+        t = f["trials"]
+        usable = t["status"][:] == 0
+        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    assert errors.shape[0] >= 150
+    for k in (2, 3, 4, 5):
+        name = point["names"][k]
+        assert point["determined"][k], name
+        spread = errors[:, k].std(ddof=1)
+        se = spread / np.sqrt(len(errors))
+        sigma, drive_sigma = point["sigma"][k], point["drive_sigma"][k]
+        assert abs(sigma / spread - 1.0) < 0.20, f"{name}: predicted sigma {sigma:.4g}, Monte Carlo spread {spread:.4g}"
+        assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se, name
+        if k >= 3:  # the road's scatter dominates the lever arm's
+            assert drive_sigma > point["noise_sigma"][k], name

@@ -43,6 +43,8 @@ nlohmann::json PointJson(const experiments::PointPrediction& p) {
           {"sigma", VectorJson(p.sigma)},
           {"noise_sigma", VectorJson(p.noise_sigma)},
           {"roll_error_sigma", VectorJson(p.roll_error_sigma)},
+          {"drive_sigma", VectorJson(p.drive_sigma)},
+          {"drives", p.drives},
           {"reported_sigma", VectorJson(p.reported_sigma)},
           {"bias", VectorJson(p.bias)},
           {"rmse", VectorJson(p.rmse)},
@@ -63,8 +65,10 @@ std::string Cell(int k, double x) {
 
 void Print(const std::vector<experiments::PointPrediction>& points) {
   for (const experiments::PointPrediction& p : points) {
-    std::printf("\n%s: %.0f s drive, noise-free solve %s\n", p.label.c_str(), p.drive_duration_s,
-                StatusName(p.status));
+    std::printf(
+        "\n%s: %.0f s drive%s, noise-free solve %s\n", p.label.c_str(), p.drive_duration_s,
+        p.drives > 1 ? (" (" + std::to_string(p.drives) + " drives: a rough road)").c_str() : "",
+        StatusName(p.status));
     std::printf("  %-15s %10s %10s %10s\n", "", "sigma", "bias", "RMSE");
     for (int k = 0; k < 6; ++k) {
       const std::string name = std::string(kNamesV[k]) + (k < 3 ? " (deg)" : " (mm)");
@@ -113,7 +117,7 @@ void AddPredictCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "predict",
       "predict every sweep point's sigma, systematic bias and RMSE without Monte Carlo (one "
-      "noise-free drive per point, the estimator's own information)");
+      "noise-free drive per point, up to 8 on a rough road; the estimator's own information)");
   cmd->add_option("EXPERIMENT", args->experiment, "experiment TOML file")->required();
   cmd->add_option("--json", args->json_path,
                   "write {points: [{label, values, drive_duration_s, sigma, bias, rmse, "

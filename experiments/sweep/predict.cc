@@ -75,6 +75,14 @@ std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::siz
   return nodes;
 }
 
+int PredictionDrives(const Experiment& experiment, std::size_t point) {
+  const PointConfig& config = experiment.points[point].config;
+  if (!sim::DriveDependsOnSeed(config.drive)) return 1;
+  const std::int64_t drives =
+      (experiment.trials + config.trials_per_drive - 1) / config.trials_per_drive;
+  return static_cast<int>(std::clamp<std::int64_t>(drives, 1, kMaxPredictionDrives));
+}
+
 PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, double curve_step_s,
                              bool with_curve) {
   const SweepPoint& sp = experiment.points[point];
@@ -83,15 +91,19 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   out.label = sp.label;
   for (std::size_t a = 0; a < experiment.axes.size(); ++a)
     out.values.push_back(experiment.axes[a].texts[sp.axis_index[a]]);
-  // The Monte Carlo's first drive of the point (the same seed stream as vfe sweep), the IMU at the
-  // mean mounting (the errors in V's axes do not depend on where the IMU sits: the log is a rigid
+  // The Monte Carlo's drives of the point (the same seed stream as vfe sweep), the IMU at the mean
+  // mounting (the errors in V's axes do not depend on where the IMU sits: the log is a rigid
   // transformation of Vo's motion).
-  const sim::Drive drive = sim::SimulateDrive(
-      config.drive, sim::StreamSeed(experiment.seed, point, 0, sim::RandomPurpose::kDrive));
   sim::ImuErrorModel clean = config.imu;
   clean.enabled = false;
   const sim::Mounting truth = MeanMounting(config.mounting);
-  const ImuLog log = sim::MakeImuLog(drive, truth, clean, experiment.seed, point, 0);
+  const auto drive_log = [&](int g) {
+    const sim::Drive drive = sim::SimulateDrive(
+        config.drive, sim::StreamSeed(experiment.seed, point, static_cast<std::uint64_t>(g),
+                                      sim::RandomPurpose::kDrive));
+    return sim::MakeImuLog(drive, truth, clean, experiment.seed, point, 0);
+  };
+  const ImuLog log = drive_log(0);
   out.drive_duration_s = log.empty() ? 0.0 : log.back().t - log.front().t;
   EstimatorOptions options = ResolvedEstimatorOptions(config);
   options.noise_free_input = true;
@@ -105,24 +117,27 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   std::size_t centre = 0;
   for (std::size_t i = 1; i < nodes.size(); ++i)
     if (std::abs(nodes[i].roll_rad) < std::abs(nodes[centre].roll_rad)) centre = i;
+  const auto node_options = [&](const RollErrorNode& node) {
+    EstimatorOptions o = options;
+    if (config.nominal.mode != NominalMode::kNone)
+      o.nominal_R_VB =
+          Eigen::AngleAxisd(-node.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+          truth.R_VB;
+    return o;
+  };
   Vector6d mean = Vector6d::Zero();
   Matrix6d second = Matrix6d::Zero(), noise = Matrix6d::Zero();
   out.status = Status::kConverged;
   out.determined.fill(true);
-  EstimatorOptions centre_options = options;
+  const EstimatorOptions centre_options = node_options(nodes[centre]);
+  Vector6d centre_error = Vector6d::Zero();
   for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const RollErrorNode& node = nodes[i];
-    EstimatorOptions node_options = options;
-    if (config.nominal.mode != NominalMode::kNone)
-      node_options.nominal_R_VB =
-          Eigen::AngleAxisd(-node.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
-          truth.R_VB;
-    const NoiseFreeSolve d = SolveNoiseFree(node_options, log, truth);
+    const NoiseFreeSolve d = SolveNoiseFree(node_options(nodes[i]), log, truth);
     out.status = d.summary.status;
     if (!d.summary.IsSolutionUsable()) break;
-    mean += node.weight * d.error;
-    second += node.weight * d.error * d.error.transpose();
-    noise += node.weight * d.noise_covariance_V;
+    mean += nodes[i].weight * d.error;
+    second += nodes[i].weight * d.error * d.error.transpose();
+    noise += nodes[i].weight * d.noise_covariance_V;
     for (int j = 0; j < 6; ++j)
       out.determined[j] = out.determined[j] && d.summary.observability.determined[j];
     if (i == centre) {
@@ -131,23 +146,47 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
       if (P_ll.allFinite())
         out.reported_sigma.tail<3>() =
             (truth.R_VB * P_ll * truth.R_VB.transpose()).diagonal().cwiseSqrt();
-      centre_options = node_options;
+      centre_error = d.error;
     }
+  }
+  // Where the drive depends on its seed (a rough road: where on it the car drives), the bias moves
+  // from drive to drive, and the Monte Carlo's spread holds that scatter: the other drives are
+  // solved at the centre roll node, their mean shifts the bias and their covariance adds to the
+  // predicted one (on the bumpy figure-eight it was 5-8 times the noise's sigma).
+  out.drives = PredictionDrives(experiment, point);
+  Vector6d drive_mean = centre_error;
+  Matrix6d drive_second = centre_error * centre_error.transpose();
+  for (int g = 1; g < out.drives && out.status == Status::kConverged; ++g) {
+    const NoiseFreeSolve d = SolveNoiseFree(centre_options, drive_log(g), truth);
+    out.status = d.summary.status;
+    if (!d.summary.IsSolutionUsable()) break;
+    drive_mean += d.error;
+    drive_second += d.error * d.error.transpose();
+    for (int j = 0; j < 6; ++j)
+      out.determined[j] = out.determined[j] && d.summary.observability.determined[j];
   }
   out.sigma.setConstant(kInf);
   out.noise_sigma.setConstant(kInf);
   out.roll_error_sigma.setConstant(kInf);
+  out.drive_sigma.setConstant(kInf);
   out.bias.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (out.status != Status::kConverged) {
     out.determined.fill(false);
     out.rmse.setConstant(kInf);
     return out;
   }
-  out.bias = mean;
+  Matrix6d drive_scatter = Matrix6d::Zero();
+  if (out.drives > 1) {
+    const double n = out.drives;
+    drive_mean /= n;
+    drive_scatter = (drive_second - n * drive_mean * drive_mean.transpose()) / (n - 1.0);
+  }
+  out.bias = mean + (drive_mean - centre_error);
   const Matrix6d scatter = second - mean * mean.transpose();
-  out.covariance = noise + scatter;
+  out.covariance = noise + scatter + drive_scatter;
   out.noise_sigma = noise.diagonal().cwiseSqrt();
   out.roll_error_sigma = scatter.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.drive_sigma = drive_scatter.diagonal().cwiseMax(0.0).cwiseSqrt();
   out.sigma = out.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   for (int j = 0; j < 6; ++j) {
     if (!out.determined[j]) out.sigma[j] = kInf;

@@ -6,7 +6,10 @@
 // expectation over the roll error is the systematic bias (NHC violations the model does not
 // capture, and what a held roll error does through them); the predicted sigma adds the covariance
 // the sensor noise alone gives (EstimatorSummary::noise_covariance) and the errors' scatter over
-// the roll error. Angles are rotations about V's axes, the lever arm is along V's axes.
+// the roll error. Where the drive depends on its seed (sim::DriveDependsOnSeed: a rough road), the
+// Monte Carlo's next drives too (PredictionDrives), solved at the centre roll node: their mean
+// shifts the bias, their scatter adds to sigma. Angles are rotations about V's axes, the lever arm
+// is along V's axes.
 #pragma once
 
 #include <array>
@@ -30,10 +33,13 @@ struct PointPrediction {
   // roll, pitch, yaw about V's axes (rad); lever arm x, y, z along V's axes (m). sigma +inf and
   // rmse +inf where not determined.
   Vector6d sigma = Vector6d::Zero();
-  // sigma's two parts: sigma^2 = noise_sigma^2 + roll_error_sigma^2. noise_sigma: the sensor
-  // noise's (RMS over the roll errors); roll_error_sigma: the errors' scatter over the roll error.
+  // sigma's parts: sigma^2 = noise_sigma^2 + roll_error_sigma^2 + drive_sigma^2. noise_sigma: the
+  // sensor noise's (RMS over the roll errors); roll_error_sigma: the errors' scatter over the roll
+  // error; drive_sigma: their scatter over the `drives` drives (0 with one).
   Vector6d noise_sigma = Vector6d::Zero();
   Vector6d roll_error_sigma = Vector6d::Zero();
+  Vector6d drive_sigma = Vector6d::Zero();
+  int drives = 1;
   // The sigma the estimator itself reports at the roll error's centre node (priors and held
   // vehicle terms considered, as vfe estimate and the Monte Carlo's /trials/sigma); sigma_vs_time
   // is its curve.
@@ -74,6 +80,13 @@ struct RollErrorNode {
   double weight = 1.0;
 };
 std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::size_t point);
+
+// The drives a prediction solves: 1 where the drive does not depend on its seed, else the Monte
+// Carlo's drive count for the point (trials / trials_per_drive, rounded up), at most
+// kMaxPredictionDrives (8 drives estimate the scatter's variance within about +-50 %, chi-square
+// with 7 degrees of freedom, at 8 simulations instead of the Monte Carlo's 10-30).
+inline constexpr int kMaxPredictionDrives = 8;
+int PredictionDrives(const Experiment& experiment, std::size_t point);
 
 // Predicts every point (in parallel over points with OpenMP; the result does not depend on the
 // thread count). curve_step_s: the prefix step of sigma_vs_time (<= 0: DefaultConvergenceStep).
