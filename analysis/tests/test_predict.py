@@ -82,3 +82,28 @@ def test_predict_holds_the_drive_to_drive_scatter_of_a_rough_road(tmp_path):
         assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se, name
         if k >= 3:  # the road's scatter dominates the lever arm's
             assert drive_sigma > point["noise_sigma"][k], name
+
+
+def test_predict_agrees_with_the_monte_carlo_of_the_default_experiment(tmp_path):
+    """The shipped default experiment (MuJoCo car, flat figure-eight, 300 trials): every determined parameter's
+    predicted sigma within 10 % of the Monte Carlo spread and its predicted bias within 3 standard errors (measured
+    2026-12-21: sigma / spread 0.92-1.01, bias differences -1.1 to +2.1 SE)."""
+    h5, js = tmp_path / "mc.h5", tmp_path / "predict.json"
+    default = str(REPO_DIR / "experiments" / "configs" / "default.toml")
+    _run(["sweep", default, "-o", str(h5)])
+    _run(["predict", default, "--json", str(js)])
+    point = json.loads(js.read_text())["points"][0]
+    with h5py.File(h5, "r") as f:
+        t = f["trials"]
+        usable = t["status"][:] == 0
+        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    assert errors.shape[0] >= 295
+    for k in range(1, 6):
+        name = point["names"][k]
+        assert point["determined"][k], name
+        spread = errors[:, k].std(ddof=1)
+        se = spread / np.sqrt(len(errors))
+        sigma = point["sigma"][k]
+        assert abs(sigma / spread - 1.0) < 0.10, f"{name}: predicted sigma {sigma:.4g}, Monte Carlo spread {spread:.4g}"
+        assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se, \
+            f"{name}: predicted bias {point['bias'][k]:.4g}, Monte Carlo {errors[:, k].mean():.4g} +- {se:.2g}"
