@@ -72,10 +72,9 @@ Drive SimulateDrive(const DriveConfig& config, std::uint64_t seed) {
 
 bool DriveDependsOnSeed(const DriveConfig& config) {
   if (ParseDriveBackend(config.backend) == DriveBackend::kKinematic) return false;
-  const bool rough = config.terrain == "bumpy" || config.terrain.rfind("iso-", 0) == 0;
   const bool random = config.segments.empty() &&
                       SingleManoeuvreKind(config.manoeuvre.name) == ManoeuvreKind::kRandom;
-  return rough || random;
+  return IsRoughTerrain(config.terrain) || random;
 }
 
 }  // namespace vfe::sim

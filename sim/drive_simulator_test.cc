@@ -119,6 +119,28 @@ TEST(DriveSimulatorTest, IdenticalSeedsGiveIdenticalDrives) {
   }
 }
 
+// DriveDependsOnSeed (what vfe predict solves several drives for) says what the simulator does:
+// two seeds give different drives exactly where it says so.
+TEST(DriveSimulatorTest, DriveDependsOnSeedSaysWhetherSeedsGiveDifferentDrives) {
+  std::vector<DriveConfig> configs;
+  for (const char* terrain : {"flat", "banked", "grade", "bumpy", "iso-a", "iso-c"})
+    configs.push_back(ShortDrive("figure-eight", terrain, 4.0));
+  configs.push_back(ShortDrive("random", "flat", 4.0));
+  DriveConfig kinematic = ShortDrive("random", "bumpy", 4.0);
+  kinematic.backend = "kinematic";
+  configs.push_back(kinematic);
+  for (const DriveConfig& c : configs) {
+    const Drive a = SimulateDrive(c, 42), b = SimulateDrive(c, 43);
+    ASSERT_EQ(a.states.size(), b.states.size()) << c.terrain;
+    double max_diff = 0.0;
+    for (std::size_t i = 0; i < a.states.size(); ++i)
+      max_diff = std::max({max_diff, (a.states[i].v_V - b.states[i].v_V).cwiseAbs().maxCoeff(),
+                           (a.states[i].w_V - b.states[i].w_V).cwiseAbs().maxCoeff()});
+    EXPECT_EQ(max_diff > 0.0, DriveDependsOnSeed(c))
+        << c.backend << " " << c.manoeuvre.name << " on " << c.terrain << ": " << max_diff;
+  }
+}
+
 // One shared mjModel, one mjData per call: drives run concurrently give the same results as run
 // alone.
 TEST(DriveSimulatorTest, ConcurrentDrivesMatchSerialOnes) {

@@ -74,6 +74,11 @@ bool IsKnownTerrain(const std::string& name) {
          name == "iso-a" || name == "iso-b" || name == "iso-c" || name == "iso-d";
 }
 
+bool IsRoughTerrain(const std::string& name) {
+  return name == "bumpy" || name == "iso-a" || name == "iso-b" || name == "iso-c" ||
+         name == "iso-d";
+}
+
 void TiltRoad(mjModel* m, const RoadSlope& slope) {
   const int geom = mj_name2id(m, mjOBJ_GEOM, "road");
   if (slope.IsLevel() || geom < 0 || m->geom_type[geom] != mjGEOM_PLANE) return;

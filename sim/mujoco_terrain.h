@@ -22,6 +22,9 @@ double BumpyRoadHeightAndSlope(double x, double y, double* dh_dx, double* dh_dy)
 
 // Names accepted for DriveConfig::terrain, and whether a name is one of them.
 bool IsKnownTerrain(const std::string& name);
+// Whether the terrain carries a roughness (bumpy, ISO 8608 classes): where on it a drive runs,
+// and so the drive, depends on the drive's seed.
+bool IsRoughTerrain(const std::string& name);
 
 // Adds a drive's grade and crossfall (sim/road_slope.h) to a freshly compiled model's road: a plane
 // geom `road` is turned (and shifted in height) so that it is the plane z = z_terrain + s_x x + s_y
