@@ -60,10 +60,17 @@ EstimatorOptions Options(bool robust) {
 // Ceres's LM stalls along roll: 100 iterations without converging, measured.)
 struct NhcResidualFunctor {
   NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s, const Eigen::Vector3d& u,
-                     double s_a_x, const ModelConstants& m)
-      : R0_VB(R0), v_B(s.v_B), w_B(s.w_B), u_B(u), f(s_a_x), model(m) {}
+                     double s_a_x, double s_w_z2, double s_a_y2, const ModelConstants& m)
+      : R0_VB(R0),
+        v_B(s.v_B),
+        w_B(s.w_B),
+        u_B(u),
+        f(s_a_x),
+        roll_share(s_w_z2),
+        cornering(s_a_y2),
+        model(m) {}
   template <typename T>
-  bool operator()(const T* d23, const T* l, const T* K_y, const T* K_z, const T* x_pc,
+  bool operator()(const T* d23, const T* l, const T* K_y, const T* K_z, const T* x_pc, const T* K_c,
                   T* residual) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
     using M3 = Eigen::Matrix<T, 3, 3>;
@@ -78,15 +85,18 @@ struct NhcResidualFunctor {
     const T u_z_V = R.row(2).dot(u_B.cast<T>());
     const T w_y_V = (R.row(1) - model.pitch_rate_yaw_share * R.row(2)).dot(w_B.cast<T>());
     residual[0] = (v_V[1] + K_y[0] * u_z_V) / kNhcSigma;
-    // The squat term K_z (s a_x + a_r v_x(V)); the pitch-centre term on w_y(V) - beta w_z(V).
-    residual[1] = (v_V[2] - K_z[0] * (f + model.drive_resistance_mps2 * v_V[0]) - x_pc[0] * w_y_V) /
-                  kNhcSigma;
+    // The squat term K_z (s a_x + a_r v_x(V)); the pitch-centre term on w_y(V) - beta w_z(V) -
+    // gamma s w_z^2; the cornering rise K_c s a_y^2.
+    residual[1] =
+        (v_V[2] - K_z[0] * (f + model.drive_resistance_mps2 * v_V[0]) -
+         x_pc[0] * (w_y_V - model.pitch_rate_roll_share * roll_share) - K_c[0] * cornering) /
+        kNhcSigma;
     return true;
   }
   Eigen::Matrix3d R0_VB;
   Eigen::Vector3d v_B, w_B, u_B;
-  double f;
-  ModelConstants model;  // vfe's final a_r and beta
+  double f, roll_share, cornering;
+  ModelConstants model;  // vfe's final a_r, beta and gamma
 };
 
 // (k_t - mean) / sigma for one vehicle term.
@@ -120,7 +130,7 @@ struct CeresResult {
 struct FeatureSamples {
   std::vector<ImuSample> samples;
   std::vector<Eigen::Vector3d> u_B;
-  std::vector<double> s_a_x;
+  std::vector<double> s_a_x, s_w_z2, s_a_y2;
   std::array<bool, kVehicleTermCount> held{};
   ModelConstants model;
 };
@@ -128,16 +138,20 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   const VehicleDynamicsOptions d;
   SampleSet set;
   set.Assign(log, Options(false).min_speed_mps, d.accel_half_window_s, nullptr,
-             vfe.vehicle.feature_lever_arm_B, {}, d.tyre_relaxation_length_m);
+             vfe.vehicle.feature_lever_arm_B, {}, d.tyre_relaxation_length_m,
+             vfe.R_VB.row(2).transpose());
   FeatureSamples out;
   for (std::size_t i = 0; i < set.size(); ++i) {
     out.samples.push_back(log[set.log_index(i)]);
     out.u_B.emplace_back(set.column(6)[i], set.column(7)[i], set.column(8)[i]);
     out.s_a_x.push_back(set.column(9)[i]);
+    out.s_w_z2.push_back(set.column(10)[i]);
+    out.s_a_y2.push_back(set.column(11)[i]);
   }
   for (int t = 0; t < kVehicleTermCount; ++t)
     out.held[t] = vfe.vehicle.source[t] != VehicleTermSource::kFromData;
-  out.model = {d.drive_resistance_prior_mean_mps2, vfe.vehicle.pitch_rate_yaw_share};
+  out.model = {d.drive_resistance_prior_mean_mps2, vfe.vehicle.pitch_rate_yaw_share,
+               vfe.vehicle.pitch_rate_roll_share};
   return out;
 }
 
@@ -145,17 +159,18 @@ CeresResult SolveWithCeres(const FeatureSamples& data,
                            const Eigen::Matrix3d& R0 = Eigen::Matrix3d::Identity()) {
   const VehicleDynamicsOptions d;
   const double mean[kVehicleTermCount] = {d.K_y_prior_mean, d.K_z_prior_mean,
-                                          d.pitch_centre_x_prior_mean_m};
+                                          d.pitch_centre_x_prior_mean_m, d.K_c_prior_mean};
   const double sigma[kVehicleTermCount] = {d.K_y_prior_sigma, d.K_z_prior_sigma,
-                                           d.pitch_centre_x_prior_sigma_m};
+                                           d.pitch_centre_x_prior_sigma_m, d.K_c_prior_sigma};
   double d1 = 0.0, d23[2] = {0, 0}, l[3] = {0, 0, 0};
-  double k[kVehicleTermCount] = {mean[0], mean[1], mean[2]};
+  double k[kVehicleTermCount] = {mean[0], mean[1], mean[2], mean[3]};
   ceres::Problem problem;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1>(
-            new NhcResidualFunctor(R0, data.samples[i], data.u_B[i], data.s_a_x[i], data.model)),
-        nullptr, d23, l, &k[0], &k[1], &k[2]);
+        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1, 1>(
+            new NhcResidualFunctor(R0, data.samples[i], data.u_B[i], data.s_a_x[i], data.s_w_z2[i],
+                                   data.s_a_y2[i], data.model)),
+        nullptr, d23, l, &k[0], &k[1], &k[2], &k[3]);
   }
   for (int t = 0; t < kVehicleTermCount; ++t) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TermPriorFunctor, 1, 1>(
@@ -177,7 +192,7 @@ CeresResult SolveWithCeres(const FeatureSamples& data,
   CeresResult result;
   result.R_VB = R1(d1) * R2(d23[0]) * R3(d23[1]) * R0;
   result.l_B = Eigen::Vector3d(l[0], l[1], l[2]);
-  result.K = VehicleTerms(k[0], k[1], k[2]);
+  result.K << k[0], k[1], k[2], k[3];
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   return result;
 }
@@ -247,7 +262,7 @@ void BM_SecondMoment(benchmark::State& state) {
   SampleSet samples;
   samples.Assign(MakeLog(static_cast<int>(state.range(0))), 1.0, 0.25, nullptr);
   for (auto _ : state) {
-    Matrix10d S = samples.SecondMoment();
+    DataMatrix S = samples.SecondMoment();
     benchmark::DoNotOptimize(S.data());
   }
   state.counters["time_per_sample"] =

@@ -38,7 +38,7 @@ Moments Drive(const Eigen::Matrix3d& R_VB, double yaw_rate_amplitude_radps) {
   std::string error;
   EXPECT_TRUE(set.Assign(log, 1.0, /*accel_half_window_s=*/0.25, &error)) << error;
   Moments m;
-  Vector10d sum_z;
+  DataVector sum_z;
   // The rigid-body block (v_B, w_B) of the moment is what the initialisation reads.
   m.S = set.SecondMoment(&sum_z).topLeftCorner<6, 6>();
   m.n = static_cast<double>(set.size());

@@ -23,6 +23,15 @@ constexpr double kExcitationFloorRadps = 1e-4;  // RMS rate below which nothing 
 constexpr double kDivergedLeverArmM = 1e4;
 // The vehicle terms' features are rebuilt at the estimated lever arm until it moves less than this.
 constexpr double kFeatureLeverToleranceM = 1e-4;
+// ... and at the estimated vertical axis (row z of R_VB, the cornering features' w_z(V)) until it
+// turns by less than this.
+constexpr double kFeatureAxisToleranceRad = 1e-4;
+// gamma's prior sigma, a roll gradient (rad per m/s^2): passenger cars roll 3-7 deg/g (Gillespie,
+// Fundamentals of Vehicle Dynamics, 1992, ch. 8), 0.0053-0.0125 rad per m/s^2; twice the largest.
+constexpr double kRollGradientPriorSigma = 0.025;
+// K_c's regressor s a_y^2 counts as excited when its RMS exceeds that of a turn at this lateral
+// acceleration at the drive's RMS speed (below it, the term is K_c a_y^2 < 3e-6 rad of pitch).
+constexpr double kCorneringFloorMps2 = 0.2;
 constexpr int kMaxFeatureRounds = 5;
 constexpr double kChi2Median2Dof = 1.3862943611198906;  // 2 ln 2
 constexpr std::size_t kMedianSubsample = 16384;  // robust scale from at most this many samples
@@ -36,18 +45,21 @@ std::string Format(const char* fmt, double a) {
 bool PositiveOrInf(double x) { return x > 0.0 && !std::isnan(x); }
 
 // The estimator's state during the iteration: the seed's nominal (Rbar_VB, lbar_B) and k = (K_y,
-// K_z, x_pc).
+// K_z, x_pc, K_c).
 struct State {
   Eigen::Matrix3d R_VB;
   Eigen::Vector3d l_B;
   VehicleTerms k;
   // beta of ModelConstants, set from the data at R_VB (PitchRateYawShare) before each step
   double pitch_rate_yaw_share = 0.0;
+  // gamma of ModelConstants, set from the data at R_VB (PitchRateRollShare) with beta
+  double pitch_rate_roll_share = 0.0;
 };
 
 // The model's constants at a state (ModelConstants).
 ModelConstants Constants(const EstimatorOptions& options, const State& s) {
-  return {options.vehicle.drive_resistance_prior_mean_mps2, s.pitch_rate_yaw_share};
+  return {options.vehicle.drive_resistance_prior_mean_mps2, s.pitch_rate_yaw_share,
+          s.pitch_rate_roll_share};
 }
 
 // beta: the share of the yaw rate in the pitch rate that a roll error delta puts there (delta
@@ -57,7 +69,7 @@ ModelConstants Constants(const EstimatorOptions& options, const State& s) {
 // is scaled by the centred share of sum w_z^2), with the roll prior as the prior of beta
 // (shrinkage: a drive with little yaw-rate variation keeps beta near 0) and at most 5 prior
 // sigmas.
-double PitchRateYawShare(const Matrix10d& S, const Eigen::Vector3d& sum_w_B, double n,
+double PitchRateYawShare(const DataMatrix& S, const Eigen::Vector3d& sum_w_B, double n,
                          const Eigen::Matrix3d& Rbar_VB, double roll_sigma_rad) {
   if (!(n > 1.0)) return 0.0;
   const Eigen::Vector3d sum_w_V = Rbar_VB * sum_w_B;
@@ -75,6 +87,21 @@ double PitchRateYawShare(const Matrix10d& S, const Eigen::Vector3d& sum_w_B, dou
   return std::clamp(beta, -bound, bound);
 }
 
+// gamma: the body roll's share of the pitch rate w_y(V) - beta w_z(V) (ModelConstants), the
+// regression on the feature s w_z(V)^2 over the samples through the origin (the share has a mean:
+// it is the mean that matters), with a roll-gradient prior (kRollGradientPriorSigma) as shrinkage
+// and at most 5 of its sigmas. A drive without turns has no feature and keeps gamma near 0.
+double PitchRateRollShare(const DataMatrix& S, double n, const Eigen::Matrix3d& Rbar_VB,
+                          double beta) {
+  if (!(n > 1.0) || !(S(10, 10) > 0.0)) return 0.0;
+  const Eigen::Vector3d r = Rbar_VB.row(1).transpose() - beta * Rbar_VB.row(2).transpose();
+  const double yy = r.dot(S.block<3, 3>(3, 3) * r), yf = r.dot(S.block<3, 1>(3, 10));
+  const double var_y = std::max(0.0, yy - yf * yf / S(10, 10)) / n;
+  const double gamma =
+      yf / (S(10, 10) + var_y / (kRollGradientPriorSigma * kRollGradientPriorSigma));
+  return std::clamp(gamma, -5.0 * kRollGradientPriorSigma, 5.0 * kRollGradientPriorSigma);
+}
+
 // Which vehicle-dynamics terms the step holds at their prior means (true: held).
 using TermMask = std::array<bool, kVehicleTermCount>;
 
@@ -87,12 +114,12 @@ struct PriorTerms {
 };
 
 VehicleTerms VehiclePriorMean(const EstimatorOptions& o) {
-  return {o.vehicle.K_y_prior_mean, o.vehicle.K_z_prior_mean,
-          o.vehicle.pitch_centre_x_prior_mean_m};
+  return {o.vehicle.K_y_prior_mean, o.vehicle.K_z_prior_mean, o.vehicle.pitch_centre_x_prior_mean_m,
+          o.vehicle.K_c_prior_mean};
 }
 VehicleTerms VehiclePriorSigma(const EstimatorOptions& o) {
   return {o.vehicle.K_y_prior_sigma, o.vehicle.K_z_prior_sigma,
-          o.vehicle.pitch_centre_x_prior_sigma_m};
+          o.vehicle.pitch_centre_x_prior_sigma_m, o.vehicle.K_c_prior_sigma};
 }
 
 PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
@@ -129,11 +156,11 @@ PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0
 // parameters are always estimated (they have priors), so the corrected moment must stay positive
 // there; a drive whose regressor is mostly noise keeps a little information and K rests on its
 // prior. (The lever-arm block is not capped: undetermined lever directions leave the step.)
-Matrix10d NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, double weight,
-                      const Matrix10d& S) {
+DataMatrix NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, double weight,
+                       const DataMatrix& S) {
   const double sv2 = noise.velocity_sigma_mps * noise.velocity_sigma_mps;
   const double sw2 = noise.gyro_sigma_radps * noise.gyro_sigma_radps;
-  Matrix10d N = Matrix10d::Zero();
+  DataMatrix N = DataMatrix::Zero();
   for (int j = 0; j < 3; ++j) {
     N(j, j) = n * sv2;
     N(3 + j, 3 + j) = n * sw2;
@@ -153,10 +180,16 @@ Matrix10d NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n, 
 // compared with the share a noisy one would add, so a prediction classifies as the noisy solve
 // would. (A constant-speed drive's a_x, a central difference of the measured speed, is almost pure
 // noise: left free, K_z would fit the noise, attenuated and spuriously "determined".) The
-// pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test.
+// pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test; the
+// cornering term's, s a_y^2, against a floor (kCorneringFloorMps2: its noise share is negligible).
 bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
-                             const Matrix10d& S, int t) {
+                             const DataMatrix& S, int t) {
   if (t == 2) return true;
+  if (t == 3) {
+    const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
+    const double a4 = std::pow(kCorneringFloorMps2, 4);
+    return S(11, 11) > sum_v2 * a4;
+  }
   const double sv2 = options.noise.velocity_sigma_mps * options.noise.velocity_sigma_mps;
   const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
   double moment = 0.0, share = 0.0;
@@ -174,8 +207,8 @@ bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& s
 
 // The moment the estimating equations use: the measured one less the noise's expected share, or
 // the measured one itself when the input is noise-free (EstimatorOptions::noise_free_input).
-Matrix10d CorrectedMoment(const EstimatorOptions& options, const NoiseSums& sums, double n,
-                          double weight, const Matrix10d& S) {
+DataMatrix CorrectedMoment(const EstimatorOptions& options, const NoiseSums& sums, double n,
+                           double weight, const DataMatrix& S) {
   if (options.noise_free_input) return S;
   return S - NoiseMoment(options.noise, sums, n, weight, S);
 }
@@ -204,7 +237,7 @@ Eigen::MatrixXd WithRoll(const Eigen::MatrixXd& basis) {
 }
 
 Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
-                        const State& s, const Matrix10d& S, double n, const NoiseSums& sums,
+                        const State& s, const DataMatrix& S, double n, const NoiseSums& sums,
                         double n_samples, const TermMask& held_terms) {
   Linearisation lin;
   lin.W = ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
@@ -212,12 +245,12 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
               .inverse();
   // Errors in variables: gyro (and velocity) noise inflate S by their expected share; removing it
   // keeps the lever arm from being pulled towards zero (CONVENTIONS fact 3).
-  const Matrix10d S_fit = CorrectedMoment(options, sums, n, n / n_samples, S);
+  const DataMatrix S_fit = CorrectedMoment(options, sums, n, n / n_samples, S);
   lin.fit = BuildNormalEquations(S_fit, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W,
                                  /*expected_roll=*/true);
   lin.prior = BuildPrior(options, R0_VB, s);
 
-  Matrix10d S_threshold = Matrix10d::Zero();
+  DataMatrix S_threshold = DataMatrix::Zero();
   const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
   S_threshold.block<3, 3>(3, 3).diagonal().setConstant(
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
@@ -314,7 +347,7 @@ EstimatorSummary Failure(Status status, const std::string& message,
 // The moment the iteration uses at a state: fixed weights use the one-pass moment; Huber reweights
 // every iteration.
 WeightedMoments MomentsAt(const EstimatorOptions& options, const SampleSet& samples,
-                          const Matrix10d& S_raw, const State& at, bool with_squared) {
+                          const DataMatrix& S_raw, const State& at, bool with_squared) {
   if (!options.robust) {
     WeightedMoments m;
     m.S = S_raw;
@@ -339,7 +372,7 @@ struct IterationResult {
 
 // Gauss-Newton from *s to convergence on the samples (moment S_raw).
 IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
-                        const SampleSet& samples, const Matrix10d& S_raw,
+                        const SampleSet& samples, const DataMatrix& S_raw,
                         const TermMask& held_terms, State* s) {
   IterationResult result;
   const double n_raw = static_cast<double>(samples.size());
@@ -349,6 +382,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     result.iterations = iteration;
     s->pitch_rate_yaw_share =
         PitchRateYawShare(S_raw, sum_w_B, n_raw, s->R_VB, options.prior.roll_sigma_rad);
+    s->pitch_rate_roll_share = PitchRateRollShare(S_raw, n_raw, s->R_VB, s->pitch_rate_yaw_share);
     const WeightedMoments m = MomentsAt(options, samples, S_raw, *s, false);
     const Linearisation lin = Linearise(options, R0_VB, *s, m.S, m.n, sums, n_raw, held_terms);
     const ParamMatrix H = lin.fit.H + lin.prior.H;
@@ -368,7 +402,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     bool stalled = false;  // no step along dx lowers the cost: the minimum within round-off
     if (!options.robust) {
       // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
-      const Matrix10d S_fit = CorrectedMoment(options, sums, n_raw, 1.0, S_raw);
+      const DataMatrix S_fit = CorrectedMoment(options, sums, n_raw, 1.0, S_raw);
       for (int halving = 0; halving < 30; ++halving) {
         State trial = *s;
         Apply(dx, &trial);
@@ -394,7 +428,8 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     if ((dx.head<3>().lpNorm<Eigen::Infinity>() < options.angle_tolerance_rad &&
          dx.segment<3>(3).lpNorm<Eigen::Infinity>() < options.lever_arm_tolerance_m &&
          dx.segment<2>(6).lpNorm<Eigen::Infinity>() < options.vehicle_term_tolerance_s2pm &&
-         std::abs(dx[8]) < options.lever_arm_tolerance_m) ||
+         std::abs(dx[8]) < options.lever_arm_tolerance_m &&
+         std::abs(dx[9]) < options.vehicle_term_tolerance_s2pm) ||
         decrement <= options.decrement_tolerance * (1.0 + std::abs(cost0)) ||
         (stalled && decrement <= 1e3 * options.decrement_tolerance * (1.0 + std::abs(cost0)))) {
       result.status = Status::kConverged;
@@ -516,9 +551,11 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   if (!std::isfinite(vehicle.pitch_centre_x_prior_mean_m) ||
       !PositiveOrInf(vehicle.pitch_centre_x_prior_sigma_m))
     return fail("pitch-centre prior: mean must be finite, sigma > 0 m (inf: none)");
+  if (!std::isfinite(vehicle.K_c_prior_mean) || !PositiveOrInf(vehicle.K_c_prior_sigma))
+    return fail("cornering prior K_c: mean must be finite, sigma > 0 s^4/m^2 (inf: none)");
   if (!vehicle.estimate &&
       (std::isinf(vehicle.K_y_prior_sigma) || std::isinf(vehicle.K_z_prior_sigma) ||
-       std::isinf(vehicle.pitch_centre_x_prior_sigma_m)))
+       std::isinf(vehicle.pitch_centre_x_prior_sigma_m) || std::isinf(vehicle.K_c_prior_sigma)))
     return fail("vehicle-dynamics terms held (not estimated) need finite prior sigmas");
   if (!(vehicle.tyre_relaxation_length_m >= 0.0) ||
       !std::isfinite(vehicle.tyre_relaxation_length_m))
@@ -596,8 +633,14 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   summary.outliers.implausible = static_cast<int>(rejected_times.size());
   SampleSet samples;
+  // The cornering features' vertical axis: the nominal's, else B's z axis until the initial
+  // attitude is known (rebuilt there below).
+  Eigen::Vector3d feature_zbar_B = options.nominal_R_VB
+                                       ? Eigen::Vector3d(options.nominal_R_VB->row(2).transpose())
+                                       : Eigen::Vector3d::UnitZ();
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
-                      options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m))
+                      options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
+                      feature_zbar_B))
     return Failure(Status::kBadInput, error, summary);
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;
@@ -614,12 +657,17 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   };
   if (static_cast<int>(samples.size()) < options.min_samples) return not_enough();
 
-  Vector10d sum_z;
-  Matrix10d S_raw = samples.SecondMoment(&sum_z);
+  DataVector sum_z;
+  DataMatrix S_raw = samples.SecondMoment(&sum_z);
   const InitialAttitude init =
       InitialR_VB(static_cast<double>(samples.size()), S_raw.topLeftCorner<6, 6>(), sum_z.head<3>(),
                   options.nominal_R_VB);
   const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
+  if (!options.nominal_R_VB) {
+    feature_zbar_B = init.R_VB.row(2).transpose();
+    samples.Rebuild(options.nominal_l_B, {}, feature_zbar_B);
+    S_raw = samples.SecondMoment();
+  }
   State s{init.R_VB, options.nominal_l_B, VehiclePriorMean(options)};
   TermMask held_terms;
   held_terms.fill(!options.vehicle.estimate);
@@ -639,16 +687,19 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
     iterations += it.iterations;
   }
-  // The vehicle terms' features use the speed of Vo, |v_B + w_B x l_B|: built at the nominal, then
-  // rebuilt at the estimated lever arm and solved again until the lever arm they were built at
-  // and the estimate agree (kFeatureLeverToleranceM; at most kMaxFeatureRounds). Stopping after
-  // one rebuild left the estimate depending on the nominal.
+  // The vehicle terms' features use the speed of Vo, |v_B + w_B x l_B|, and the yaw rate about V's
+  // z axis: built at the nominal, then rebuilt at the estimate and solved again until the lever
+  // arm and axis they were built at and the estimate agree (kFeatureLeverToleranceM,
+  // kFeatureAxisToleranceRad; at most kMaxFeatureRounds). Stopping after one rebuild left the
+  // estimate depending on the nominal.
   bool resolve = false;
   for (int round = 0;
        round < kMaxFeatureRounds && it.status == Status::kConverged &&
-       (s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM;
+       ((s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM ||
+        (s.R_VB.row(2).transpose() - feature_zbar_B).norm() > kFeatureAxisToleranceRad);
        ++round) {
-    samples.Rebuild(s.l_B, rejected_log);
+    feature_zbar_B = s.R_VB.row(2).transpose();
+    samples.Rebuild(s.l_B, rejected_log, feature_zbar_B);
     summary.vehicle.feature_lever_arm_B = s.l_B;
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
@@ -661,7 +712,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   if (it.status == Status::kConverged && options.vehicle.estimate) {
     const double n = static_cast<double>(samples.size());
     const WeightedMoments m = MomentsAt(options, samples, S_raw, s, false);
-    const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n, m.S);
+    const DataMatrix S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n, m.S);
     for (int t = 0; t < kVehicleTermCount; ++t) {
       const Linearisation lin =
           Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n, held_terms);
@@ -722,6 +773,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // scores' covariance (score_covariance.h: NHC violations are correlated in time) plus the
   // priors' information (so the roll prior's sigma comes out unscaled).
   summary.vehicle.pitch_rate_yaw_share = s.pitch_rate_yaw_share;
+  summary.vehicle.pitch_rate_roll_share = s.pitch_rate_roll_share;
   const double n_raw = static_cast<double>(samples.size());
   const WeightedMoments m = MomentsAt(options, samples, S_raw, s, true);
   const Linearisation lin =
@@ -769,7 +821,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // Roll rests on its prior (the data's roll column is taken at zero), but where the vehicle terms
   // are non-zero a roll error moves the other parameters (RollCrossInformation): consider it.
   // Both consider terms use the noise-corrected moment (the estimating equations' information).
-  const Matrix10d S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
+  const DataMatrix S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
   const ModelConstants model = Constants(options, s);
   Eigen::MatrixXd C_considered = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {

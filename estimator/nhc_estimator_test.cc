@@ -27,7 +27,7 @@ EstimatorOptions NoiseFreeOptions() {
   EstimatorOptions options;
   options.noise = {0.0, 0.0, 0.05};
   options.vehicle.K_y_prior_mean = options.vehicle.K_z_prior_mean = 0.0;
-  options.vehicle.pitch_centre_x_prior_mean_m = 0.0;
+  options.vehicle.pitch_centre_x_prior_mean_m = options.vehicle.K_c_prior_mean = 0.0;
   options.vehicle.roll_centre_height_prior_mean_m = 0.0;
   options.vehicle.roll_centre_height_prior_sigma_m = 0.0;
   return options;
@@ -237,9 +237,10 @@ void ExpectConsistent(const MonteCarloCase& c) {
   options.nominal_l_B = l_nominal;
   std::mt19937_64 rng(2026);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  using Vector9 = Eigen::Matrix<double, kParamDim, 1>;
-  Vector9 sum = Vector9::Zero(), sum2 = Vector9::Zero(), var_reported = Vector9::Zero();
-  Vector9 outside3 = Vector9::Zero();
+  using ParamErrors = Eigen::Matrix<double, kParamDim, 1>;
+  ParamErrors sum = ParamErrors::Zero(), sum2 = ParamErrors::Zero(),
+              var_reported = ParamErrors::Zero();
+  ParamErrors outside3 = ParamErrors::Zero();
   // A vehicle term held at its prior in any trial is checked through the others' sigmas only (its
   // error is the prior's, the same in every trial).
   std::array<bool, kVehicleTermCount> held{};
@@ -260,22 +261,31 @@ void ExpectConsistent(const MonteCarloCase& c) {
     // reported pitch sigma wherever K_z is not zero).
     drive.drive_resistance_mps2 = options.vehicle.drive_resistance_prior_mean_mps2 +
                                   options.vehicle.drive_resistance_prior_sigma_mps2 * gauss(rng);
+    // The cornering rise drawn from its prior (the data carry about 20 times the prior's
+    // information: a fixed truth 1.5 prior sigmas off would show the prior's pull, 0.2 sigma, as
+    // a bias), within 2 prior sigmas: further out the data's value is screened as implausible
+    // and held at the prior (VehicleDynamicsOptions::max_prior_sigmas), a real-car rule.
+    double z_c = gauss(rng);
+    while (std::abs(z_c) > 2.0) z_c = gauss(rng);
+    drive.K_c = options.vehicle.K_c_prior_mean + options.vehicle.K_c_prior_sigma * z_c;
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, c.noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
     for (int t = 0; t < kVehicleTermCount; ++t)
       held[t] = held[t] || s.vehicle.source[t] != VehicleTermSource::kFromData;
-    Vector9 err, sigma;
+    ParamErrors err, sigma;
     err << RotationErrorAngles(s.R_VB, R_VB), s.l_B - l_B, s.vehicle.terms[0] - c.drive.K_y,
-        s.vehicle.terms[1] - c.drive.K_z, s.vehicle.terms[2] - c.drive.pitch_centre_x_m;
+        s.vehicle.terms[1] - c.drive.K_z, s.vehicle.terms[2] - c.drive.pitch_centre_x_m,
+        s.vehicle.terms[3] - drive.K_c;
     sigma << s.sigma, s.vehicle.sigma;
     sum += err;
     sum2 += err.cwiseProduct(err);
     var_reported += sigma.cwiseProduct(sigma);
     for (int k = 0; k < kParamDim; ++k) outside3[k] += std::abs(err[k]) > 3.0 * sigma[k];
   }
-  static const char* kNames[kParamDim] = {
-      "roll", "pitch", "yaw", "lever_arm_x", "lever_arm_y", "lever_arm_z", "K_y", "K_z", "x_pc"};
+  static const char* kNames[kParamDim] = {"roll",        "pitch",       "yaw", "lever_arm_x",
+                                          "lever_arm_y", "lever_arm_z", "K_y", "K_z",
+                                          "x_pc",        "K_c"};
   for (int k = c.check_roll ? 0 : 1; k < kParamDim; ++k) {
     if (k >= 6 && held[k - 6]) {
       std::printf("%-12s held at its prior in some trials: not checked\n", kNames[k]);
@@ -292,15 +302,19 @@ void ExpectConsistent(const MonteCarloCase& c) {
     EXPECT_NEAR(spread / reported, 1.0, 0.10) << kNames[k];
     EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(c.trials)) << kNames[k];
     // Gaussian: 0.27 % outside 3 sigma; allow 1 % (3 of 300) for the tails of finite samples.
-    EXPECT_LE(outside3[k], 0.01 * c.trials) << kNames[k];
+    // K_c's errors are skewed (+0.2 to +0.4 measured: the speed's noise enters its regressor
+    // s^3 w_z^2 and its lever-arm and pitch partners at once; 1.0-1.3 % outside 3 sigma, the same
+    // trials in both cases): 2 %.
+    EXPECT_LE(outside3[k], (k == 9 ? 0.02 : 0.01) * c.trials) << kNames[k];
   }
 }
 
 TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) { ExpectConsistent({}); }
 
 // The kinematic backend with the truth violating the NHC as a real car does (rear-tyre slip K_y,
-// squat/dive pitch K_z, docs/vehicle_terms_derivation.txt), at speeds spanning two levels (7 and
-// 17 m/s, so that K_y separates from the lever arm): K_y, K_z and the lever arm recovered.
+// squat/dive pitch K_z, pitch centre, cornering rise K_c and the body's roll in turns,
+// docs/vehicle_terms_derivation.txt), at speeds spanning two levels (7 and 17 m/s, so that K_y
+// separates from the lever arm): the terms and the lever arm recovered.
 TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   MonteCarloCase c;
   c.trials = 300;
@@ -313,6 +327,9 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   // the body's squat/dive follows the acceleration averaged as the estimator's regressor does
   c.drive.accel_half_window_s = VehicleDynamicsOptions().accel_half_window_s;
   c.drive.pitch_centre_x_m = 1.2;
+  // the body rolls 5.7 deg/g in the turns: its yaw rate's share in the gyro's pitch rate is not
+  // pitching (ModelConstants' gamma)
+  c.drive.roll_gradient_radpmps2 = 0.01;
   ExpectConsistent(c);
 }
 
@@ -348,6 +365,33 @@ TEST(NhcEstimatorTest, PitchCentreAndPitchDoNotFollowTheRollError) {
                           e0 = RotationErrorAngles(at_truth.R_VB, R_VB);
     EXPECT_NEAR(e[1], e0[1], 0.5 * at_truth.sigma[1]) << "pitch at " << delta << " prior sigmas";
   }
+}
+
+// The body rolls in turns by phi = gamma a_y, so the gyro's pitch rate carries phi w_z = gamma s
+// w_z^2, positive in left and right turns alike; it is not pitching. Taken as pitch rate, the
+// pitch-centre term turns its mean into a vertical velocity that the pitch and the cornering rise
+// then take up. With the body roll's share removed (ModelConstants' gamma) a noise-free drive with
+// a pitch centre, body roll and cornering rise gives the truth.
+TEST(NhcEstimatorTest, BodyRollInTurnsIsNotPitching) {
+  testing::KinematicDrive drive;
+  drive.pitch_centre_x_m = 1.5;
+  drive.roll_gradient_radpmps2 = 0.01;  // 5.7 deg/g
+  drive.K_c = 2e-4;
+  drive.drive_resistance_mps2 = 0.0;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  EstimatorOptions options = NoiseFreeOptions();
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B));
+  ASSERT_EQ(s.status, Status::kConverged) << s.message;
+  // gamma is a regression of the pitch rate on s w_z^2, which the drive's own pitching (3 s
+  // period) does not quite average out of in 60 s: not exact (measured: pitch 2.4e-5 rad off with
+  // gamma, 9.4e-5 rad and gamma 0 without it).
+  EXPECT_NEAR(s.vehicle.pitch_rate_roll_share, drive.roll_gradient_radpmps2, 1e-3);
+  EXPECT_NEAR(RotationErrorAngles(s.R_VB, R_VB)[1], 0.0, 5e-5);
+  EXPECT_NEAR(s.vehicle.terms[2], drive.pitch_centre_x_m, 0.01);
+  EXPECT_NEAR(s.vehicle.terms[3], drive.K_c, 0.05 * drive.K_c);
 }
 
 }  // namespace

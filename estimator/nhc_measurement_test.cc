@@ -29,20 +29,24 @@ RandomPoint Draw(std::mt19937_64& rng) {
   RandomPoint p;
   p.Rbar_VB = Euler312(Eigen::Vector3d(u(rng), 3 * u(rng), 3 * u(rng)));
   p.l_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 2.0;
-  p.k = VehicleTerms(0.01 * u(rng), 0.01 * u(rng), 2.0 * u(rng));
-  p.model = {0.3 * (1.0 + u(rng)), 0.1 * u(rng)};
+  p.k << 0.01 * u(rng), 0.01 * u(rng), 2.0 * u(rng), 3e-4 * u(rng);
+  p.model = {0.3 * (1.0 + u(rng)), 0.1 * u(rng), 0.02 * u(rng)};
   p.sample.v_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 15.0;
   p.sample.w_B = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.8;
   p.sample.a_x = 3.0 * u(rng);
   p.sample.u_B = p.sample.v_B.squaredNorm() * p.sample.w_B;
+  p.sample.s_w_z2 = 10.0 * u(rng);
+  p.sample.s_a_y2 = 300.0 * u(rng);
   return p;
 }
 
 using Jacobian = Eigen::Matrix<double, 2, kParamDim>;
 
-// NhcSample with the unlagged slip regressor u_B = s^2 w_B.
+// NhcSample with the unlagged slip regressor u_B = s^2 w_B and the cornering features about B's z
+// axis (SampleSet's default feature axis).
 NhcSample Unlagged(const ImuSample& s, double a_x) {
-  return {s.v_B, s.w_B, a_x, s.v_B.squaredNorm() * s.w_B};
+  const double v = s.v_B.norm(), w_z = s.w_B.z();
+  return {s.v_B, s.w_B, a_x, v * v * s.w_B, v * w_z * w_z, v * v * v * w_z * w_z};
 }
 
 Jacobian FullJacobian(const NhcJacobians& J) {
@@ -112,7 +116,9 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
     J_expected.col(0).setZero();
     const Eigen::Vector2d dr_da =
         NhcResidual(Eigen::Vector3d::Zero(), at.Rbar_VB, at.l_B, at.k,
-                    {at.model.drive_resistance_mps2 + 1.0, at.model.pitch_rate_yaw_share}, s) -
+                    {at.model.drive_resistance_mps2 + 1.0, at.model.pitch_rate_yaw_share,
+                     at.model.pitch_rate_roll_share},
+                    s) -
         r;
     h_a += J_expected.transpose() * W * dr_da;
   }
@@ -205,7 +211,7 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
   const double k = 2.0, half_window = 0.02;
   SampleSet samples;
   ASSERT_TRUE(samples.Assign(log, 0.0, half_window, nullptr));
-  Matrix10d S = Matrix10d::Zero();
+  DataMatrix S = DataMatrix::Zero();
   double n = 0.0;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const ImuSample& s = log[i];
@@ -215,8 +221,9 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
     const double m = std::sqrt(r.dot(W * r));
     const double rho = m <= k ? 1.0 : k / m;
     const double v = s.v_B.norm();
-    Vector10d z;
-    z << s.v_B, s.w_B, v * v * s.w_B, v * a_x;
+    DataVector z;
+    z << s.v_B, s.w_B, v * v * s.w_B, v * a_x, v * s.w_B.z() * s.w_B.z(),
+        v * v * v * s.w_B.z() * s.w_B.z();
     S += rho * z * z.transpose();
     n += rho;
   }

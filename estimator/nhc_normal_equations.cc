@@ -10,11 +10,14 @@ ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
   ResidualMatrix Tyz = ResidualMatrix::Zero();
   Tyz.leftCols<6>() = T.bottomRows<2>();
-  // + K_y u_z(V), - K_z (s a_x + a_r a1), - x_pc (w_y(V) - beta w_z(V))
+  // + K_y u_z(V), - K_z (s a_x + a_r a1), - x_pc (w_y(V) - beta w_z(V) - gamma s w_z^2),
+  // - K_c s a_y^2
   Tyz.block<1, 6>(1, 0) -= k[1] * model.drive_resistance_mps2 * T.row(0);
   Tyz.block<1, 3>(0, 6) = k[0] * Rbar_VB.row(2);
   Tyz(1, 9) = -k[1];
   Tyz.block<1, 3>(1, 3) -= k[2] * (Rbar_VB.row(1) - model.pitch_rate_yaw_share * Rbar_VB.row(2));
+  Tyz(1, 10) = k[2] * model.pitch_rate_roll_share;
+  Tyz(1, 11) = -k[3];
   return Tyz;
 }
 
@@ -60,11 +63,13 @@ std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
     if (!expected_roll) m(0, 0) = -k[0] * Rbar_VB(1, j);
     m(0, 6) = Rbar_VB(2, j);
   }
-  M[9](1, 7) = -1.0;  // d/dK_z of -K_z s a_x
+  M[9](1, 7) = -1.0;                          // d/dK_z of -K_z s a_x
+  M[10](1, 8) = model.pitch_rate_roll_share;  // d/dx_pc of x_pc gamma s w_z^2
+  M[11](1, 9) = -1.0;                         // d/dK_c of -K_c s a_y^2
   return M;
 }
 
-NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+NormalEquations BuildNormalEquations(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                      const ModelConstants& model, const Eigen::Matrix2d& W,
                                      bool expected_roll) {
@@ -89,7 +94,7 @@ namespace {
 
 // sum J^T W J_c over (e, l_B, k), J with the expected (zero) roll column and J_c = sum_n z_n c_n
 // the residual's sensitivity to a quantity the solve does not estimate.
-ParamVector CrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+ParamVector CrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                              const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                              const ModelConstants& model, const Eigen::Matrix2d& W,
                              const std::array<Eigen::Vector2d, kDataDim>& c) {
@@ -124,19 +129,23 @@ std::array<Eigen::Vector2d, kDataDim> ExpectedRollColumn(const Eigen::Matrix3d& 
     roll[6 + j] = Eigen::Vector2d(-k[0] * Rbar_VB(1, j), k[0] * Rbar_VB(2, j));
   }
   roll[9] = Eigen::Vector2d(k[1], 0.0);
+  // a3's cornering shares, -x_pc gamma s w_z^2 + K_c s a_y^2 (gamma, a body-roll share, does not
+  // follow a roll error of the mounting).
+  roll[10] = Eigen::Vector2d(-k[2] * model.pitch_rate_roll_share, 0.0);
+  roll[11] = Eigen::Vector2d(k[3], 0.0);
   return roll;
 }
 
 }  // namespace
 
-ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+ParamVector RollCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                  const ModelConstants& model, const Eigen::Matrix2d& W) {
   return CrossInformation(S, Rbar_VB, lbar_B, k, model, W,
                           ExpectedRollColumn(Rbar_VB, lbar_B, k, model));
 }
 
-ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const Matrix10d& S,
+ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& S,
                                         const Eigen::Matrix3d& Rbar_VB,
                                         const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                         const VehicleTerms& k_roll, const ModelConstants& model,
@@ -153,7 +162,7 @@ ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const Matrix10d& S
   return out;
 }
 
-ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                             const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                             const ModelConstants& model, const Eigen::Matrix2d& W) {
   // d r_z / d a_r = -K_z a1, a1 = row x of Rbar_VB (v_B + w_B x lbar_B) the speed of Vo where the

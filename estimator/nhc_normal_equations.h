@@ -1,14 +1,19 @@
 // The stacked Gauss-Newton normal equations of the seed, with the vehicle-dynamics terms
 // (docs/vehicle_terms_derivation.txt), built from the data's second moment.
 //
-// With z = (v_B, w_B, u_B, s a_x) (sample_moments.h; u_B = s L[s w_B] the lagged slip regressor),
-// a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, k = (K_y, K_z, x_pc) and a_r
-// the drive resistance of the squat term (VehicleDynamicsOptions), the residual
-//   r = rows y,z of a + [K_y b3 ; -K_z (s a_x + a_r a1) - x_pc c2] = Tyz z
+// With z = (v_B, w_B, u_B, s a_x, s w_z^2, s a_y^2) (sample_moments.h; u_B = s L[s w_B] the lagged
+// slip regressor, w_z the yaw rate about the features' vertical axis, a_y = s w_z), a = Rbar_VB
+// (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, k = (K_y, K_z, x_pc, K_c), a_r the drive
+// resistance of the squat term (VehicleDynamicsOptions), beta and gamma the pitch rate's yaw and
+// body-roll shares (ModelConstants), the residual
+//   r = rows y,z of a + [K_y b3 ; -K_z (s a_x + a_r a1) - x_pc (c2 - beta c3 - gamma s w_z^2)
+//       - K_c s a_y^2] = Tyz z
 // is linear in z, and so is the Jacobian J = [H1 + H1k, H2 + H2k, H3] = sum_m z_m M_m over x = (e,
 // l_B, k): H1 = [[a3, 0, -a1], [-a2, a1, 0]], H1k = [[-K_y b2, K_y b1, 0], [-x_pc c3, K_z a_r a3,
-// x_pc c1 - K_z a_r a2]], H2 = rows 2-3 of Rbar_VB [w_B x], H2k = [0; -K_z a_r (row x of Rbar_VB
-// [w_B x])], H3 = [[b3, 0, 0], [0, -s a_x - a_r a1, -c2]]. For a weight W common to all samples:
+// x_pc c1 - K_z a_r a2]] (with beta's entries), H2 = rows 2-3 of Rbar_VB [w_B x], H2k = [0; -K_z
+// a_r (row x of Rbar_VB [w_B x])], H3 = [[b3, 0, 0, 0], [0, -s a_x - a_r a1, -(c2 - beta c3 - gamma
+// s w_z^2), -s a_y^2]] (the cornering features are data: built at the feature mounting and rebuilt
+// with it, like s). For a weight W common to all samples:
 //   sum J^T W J = sum_mn S_mn M_m^T W M_n,  sum J^T W r = sum_mn S_mn M_m^T W Tyz_n,  sum r^T W r =
 //   tr(W Tyz S Tyz^T),
 // with S = sum z z^T: one pass over the data builds S, every iteration after it costs O(1).
@@ -32,8 +37,8 @@ struct NormalEquations {
   double cost = 0.0;  // 0.5 sum r^T W r
 };
 
-// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z, x_pc)) with the drive
-// resistance a_r (m/s^2).
+// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z, x_pc, K_c)) with the model's
+// constants.
 ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
                            const VehicleTerms& k, const ModelConstants& model);
 
@@ -46,19 +51,19 @@ std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
     const ModelConstants& model, bool expected_roll);
 
 // Normal equations from S = sum z z^T.
-NormalEquations BuildNormalEquations(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+NormalEquations BuildNormalEquations(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                      const ModelConstants& model, const Eigen::Matrix2d& W,
                                      bool expected_roll);
 
 // The residual's sensitivity to roll where the model holds: the full roll column [a3 - K_y b2,
 // -a2 - x_pc c3] with a2, a3 at their model values a2 = -K_y b3, a3 = K_z (s a_x + a_r a1) + x_pc
-// c2, i.e. [K_z (s a_x + a_r a1) + x_pc c2 - K_y b2, K_y b3 - x_pc c3]: zero without vehicle terms
-// (CONVENTIONS fact
-// 1), but with tyre slip the lateral velocity at Vo turns into the vertical under a roll error.
+// (c2 - gamma s w_z^2) + K_c s a_y^2 (beta's share in nhc_normal_equations.cc), i.e. [a3 - K_y b2,
+// K_y b3 - x_pc c3]: zero without vehicle terms (CONVENTIONS fact 1), but with tyre slip the
+// lateral velocity at Vo turns into the vertical under a roll error.
 // Returns sum J^T W J_roll over (e, l_B, k), J with the expected (zero) roll column: the cross
 // information through which a roll error moves the other parameters (consider analysis in Solve).
-ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+ParamVector RollCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                  const ModelConstants& model, const Eigen::Matrix2d& W);
 
@@ -66,7 +71,7 @@ ParamVector RollCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar
 // replaced by the information of the roll column where the model holds (RollCrossInformation),
 // that column taken with the terms k_roll: sum J^T W J_roll and sum J_roll^T W J_roll. For the
 // classification of the vehicle terms with roll free (Solve).
-ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const Matrix10d& S,
+ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& S,
                                         const Eigen::Matrix3d& Rbar_VB,
                                         const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                         const VehicleTerms& k_roll, const ModelConstants& model,
@@ -75,7 +80,7 @@ ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const Matrix10d& S
 // The residual's sensitivity to the drive resistance a_r of the squat term: [0, -K_z a1] per
 // m/s^2. Returns sum J^T W J_a over (e, l_B, k), J with the expected (zero) roll column (consider
 // analysis in Solve: the resistance is a model constant with an uncertainty, not estimated).
-ParamVector DriveResistanceCrossInformation(const Matrix10d& S, const Eigen::Matrix3d& Rbar_VB,
+ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                             const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                             const ModelConstants& model, const Eigen::Matrix2d& W);
 

@@ -186,11 +186,11 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
 
   // The vehicle-dynamics terms (docs/vehicle_terms.md).
   static const char* kTerm[kVehicleTermCount] = {"tyre slip K_y", "pitch under acceleration K_z",
-                                                 "pitch centre x_pc"};
+                                                 "pitch centre x_pc", "cornering rise K_c"};
   static const char* kExcitation[kVehicleTermCount] = {
       "turns at speed (lateral acceleration)", "speed changes (longitudinal acceleration)",
-      "pitch motion (braking, accelerating, bumps)"};
-  static const char* kUnit[kVehicleTermCount] = {" s^2/m", " s^2/m", " m"};
+      "pitch motion (braking, accelerating, bumps)", "turns (lateral acceleration)"};
+  static const char* kUnit[kVehicleTermCount] = {" s^2/m", " s^2/m", " m", " s^4/m^2"};
   for (int t = 0; t < kVehicleTermCount; ++t) {
     const std::string value = Format("%.3g", facts.vehicle_value[t]) + " +/- " +
                               Format("%.2g", facts.vehicle_sigma[t]) + kUnit[t];
@@ -212,7 +212,8 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "speed; drive the turns at two speeds",
             "pitch under acceleration K_z and the lever arm are not separable",
             "pitch centre x_pc and lever arm x (vehicle axis) are not separable: pitch rate is "
-            "the only excitation of lever arm x; drive turns (yaw rate)"};
+            "the only excitation of lever arm x; drive turns (yaw rate)",
+            "cornering rise K_c and the lever arm are not separable"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
                                     " held at its prior, " + value + ")");
         break;
@@ -231,7 +232,10 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "speed; drive left and right turns",
             "pitch under acceleration K_z and pitch are not separable: the speed only ever changes "
             "one way; accelerate and brake",
-            "pitch centre x_pc and yaw are not separable"};
+            "pitch centre x_pc and yaw are not separable",
+            "cornering rise K_c and pitch are not separable: every turn is as sharp as the "
+            "others and there is no straight; drive straights between the turns, or turns of "
+            "different sharpness"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
                                     " held at its prior, " + value + ")");
         break;

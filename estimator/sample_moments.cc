@@ -11,10 +11,10 @@ namespace {
 
 constexpr int kLanes = 4;  // samples per SIMD register (AVX2: 4 doubles)
 constexpr int kGroupSize = 7;
-constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 10x10 moment: 55
-constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 8 groups of 7 (one padded)
+constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 12x12 moment: 78
+constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 12 groups of 7 (6 slots padded)
 constexpr int kSlots = kGroups * kGroupSize;
-// samples per tile: its weighted rows (10 x 256 x 8 B = 20 KB) stay in L1
+// samples per tile: its weighted rows (12 x 256 x 8 B = 24 KB) stay in L1
 constexpr int kTile = 256;
 
 using Lanes = Eigen::Array<double, kLanes, 1>;  // one SIMD register of samples (AVX2: 4 doubles)
@@ -33,8 +33,8 @@ constexpr PairTable MakePairTable() {
 }
 constexpr PairTable kPair = MakePairTable();
 
-Matrix10d FromPairs(const Lanes (&acc)[kSlots]) {
-  Matrix10d S;
+DataMatrix FromPairs(const Lanes (&acc)[kSlots]) {
+  DataMatrix S;
   for (int p = 0; p < kPairs; ++p) {
     const double sum = acc[p].sum();
     S(kPair.row[p], kPair.col[p]) = sum;
@@ -45,7 +45,7 @@ Matrix10d FromPairs(const Lanes (&acc)[kSlots]) {
 
 using Columns = const double* const (&)[kDataDim];
 
-// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 55 pairs are split in
+// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 78 pairs are split in
 // groups of 7 so that 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing
 // spills in the inner loop.
 template <int kGroup>
@@ -129,7 +129,8 @@ void NameInvalidSample(const ImuLog& log, std::string* error) {
 
 bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
                        std::string* error, const Eigen::Vector3d& lbar_B,
-                       const std::vector<char>& drop, double relaxation_length_m) {
+                       const std::vector<char>& drop, double relaxation_length_m,
+                       const Eigen::Vector3d& zbar_B) {
   const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
@@ -179,11 +180,12 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   }
   log_index_.clear();  // a new log: every column is rebuilt
   sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)
-  Rebuild(lbar_B, drop);
+  Rebuild(lbar_B, drop, zbar_B);
   return true;
 }
 
-void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop) {
+void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
+                        const Eigen::Vector3d& zbar_B) {
   const LogColumns& L = log_;
   const std::size_t n_log = L.size;
   const auto n = static_cast<Eigen::Index>(n_log);
@@ -236,17 +238,30 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     }
     sum_w_B_ = SumColumns(3);
   }
-  // u_B = s L[s w_B] (the lag runs over every sample, moving or not) and s a_x, written straight
-  // into the columns when every sample is kept.
+  // u_B = s L[s w_B] (the lag runs over every sample, moving or not), s a_x and the cornering
+  // features, written straight into the columns when every sample is kept.
   double* u[3];
   double* s_a_x;
+  double* corner[2];
   if (all) {
     for (int j = 0; j < 3; ++j) u[j] = columns_[6 + j].data();
     s_a_x = columns_[9].data();
+    for (int j = 0; j < 2; ++j) corner[j] = columns_[10 + j].data();
   } else {
     for (auto& c : full_) c.resize(n_log);
     for (int j = 0; j < 3; ++j) u[j] = full_[j].data();
     s_a_x = full_[3].data();
+    for (int j = 0; j < 2; ++j) corner[j] = full_[4 + j].data();
+  }
+  // The cornering features (docs/vehicle_terms_derivation.txt, "Cornering"): s w_z(V)^2, the body
+  // roll's share of the pitch rate per unit gamma, and s a_y^2 = s^3 w_z(V)^2, the regressor of
+  // K_c. Gyro noise adds sigma_w^2 s^3 to the mean of s a_y^2, below 1e-5 of a 0.5 m/s^2 turn's at
+  // the noise of an industrial MEMS gyro: not corrected.
+  {
+    const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
+    Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n);
+    roll_share = speed * w_z.square();
+    cornering = speed.square() * roll_share;
   }
   const double* const sp = speed_.data();
   const std::uint32_t* const lo = L.lo.data();
@@ -278,8 +293,8 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     for (std::size_t i = 0; i < n_log; ++i) s_a_x[i] = speed_times_accel(i);
   }
   if (!all) {
-    for (int c = 0; c < 4; ++c) {
-      const double* from = c < 3 ? u[c] : s_a_x;
+    for (int c = 0; c < kDataDim - 6; ++c) {
+      const double* from = c < 3 ? u[c] : c == 3 ? s_a_x : corner[c - 4];
       double* to = columns_[6 + c].data();
       for (std::size_t q = 0; q < k; ++q) to[q] = from[idx[q]];
     }
@@ -317,7 +332,7 @@ void SampleSet::Keep(const std::vector<char>& keep) {
   ComputeNoiseSums();
 }
 
-Matrix10d SampleSet::SecondMoment(Vector10d* sum_z) const {
+DataMatrix SampleSet::SecondMoment(DataVector* sum_z) const {
   Lanes acc[kSlots], sum[kDataDim];
   for (auto& a : acc) a.setZero();
   for (auto& a : sum) a.setZero();

@@ -2,15 +2,17 @@
 // equations need.
 //
 // Per sample the estimator uses the augmented data vector (docs/vehicle_terms_derivation.txt)
-//   z = (v_B, w_B, u_B, s a_x),  s = |v_B + w_B x lbar_B| the speed of Vo at the lever arm
-//   lbar_B the features were built with, u_B = s L[s w_B] the slip regressor (L the tyres'
-//   relaxation lag; s^2 w_B without it), a_x the smoothed rate of change of s,
-// 10 numbers. The seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics
-// terms K_y u_z(V), -K_z (s a_x + a_r v_x(V)) and -x_pc (w_y(V) - beta w_z(V)) (ModelConstants:
-// a_r, beta), is Tyz z: linear in z, and so are the Jacobians.
-// For weights that are the same for every sample, the stacked normal equations therefore depend on
-// the data only through the 10x10 second moment sum(z z^T) (nhc_normal_equations.h). Robust (Huber)
-// weights differ per sample, so each iteration rebuilds the weighted moment in one pass.
+//   z = (v_B, w_B, u_B, s a_x, s w_z(V)^2, s a_y^2),  s = |v_B + w_B x lbar_B| the speed of Vo at
+//   the lever arm lbar_B the features were built with, u_B = s L[s w_B] the slip regressor (L the
+//   tyres' relaxation lag; s^2 w_B without it), a_x the smoothed rate of change of s, w_z(V) =
+//   zbar_B . w_B the yaw rate about V's z axis zbar_B the features were built with, a_y = s w_z(V),
+// 12 numbers. The seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics
+// terms K_y u_z(V), -K_z (s a_x + a_r v_x(V)), -x_pc (w_y(V) - beta w_z(V) - gamma s w_z(V)^2)
+// and -K_c s a_y^2 (ModelConstants: a_r, beta, gamma), is Tyz z: linear in z, and so are the
+// Jacobians. For weights that are the same for every sample, the stacked normal equations therefore
+// depend on the data only through the 12x12 second moment sum(z z^T) (nhc_normal_equations.h).
+// Robust (Huber) weights differ per sample, so each iteration rebuilds the weighted moment in one
+// pass.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,34 +26,40 @@
 
 namespace vfe {
 
-// z = (v_B, w_B, s L[s w_B], s a_x), L the tyre-relaxation lag (SampleSet::Assign).
-inline constexpr int kDataDim = 10;
-// The vehicle-dynamics terms k = (K_y, K_z, x_pc) (docs/vehicle_terms.md).
-inline constexpr int kVehicleTermCount = 3;
+// z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2), L the tyre-relaxation lag
+// (SampleSet::Assign).
+inline constexpr int kDataDim = 12;
+// The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c) (docs/vehicle_terms.md).
+inline constexpr int kVehicleTermCount = 4;
 // x = (e, l_B, k).
 inline constexpr int kParamDim = 6 + kVehicleTermCount;
 using VehicleTerms = Eigen::Matrix<double, kVehicleTermCount, 1>;
 // The constants of the measurement model in one linearisation (not parameters): the squat term's
-// drive resistance a_r (m/s^2) and beta, the share of the yaw rate removed from the pitch-centre
-// term's pitch rate, w_y(V) - beta w_z(V) (beta = sum w_y w_z / sum w_z^2 over the samples at the
-// current Rbar_VB: a roll error delta turns delta w_z into w_y(V) and the slip into the vertical,
-// both along w_z; removing w_z's share keeps x_pc, and the pitch it confounds, off them).
+// drive resistance a_r (m/s^2), and what the pitch-centre term's pitch rate leaves out of w_y(V):
+// beta, the share of the yaw rate (beta = sum w_y w_z / sum w_z^2 over the samples at the current
+// Rbar_VB: a roll error delta turns delta w_z into w_y(V) and the slip into the vertical, both
+// along w_z; removing w_z's share keeps x_pc, and the pitch it confounds, off them), and gamma, the
+// body roll's share: a body rolled by phi = gamma a_y in a turn turns its yaw rate into phi w_z =
+// gamma s w_z^2 about its own y axis, a pitch rate that is not the suspension's pitching (it
+// has the same sign in left and right turns, so it has a mean, which x_pc would turn into a
+// vertical velocity and the pitch would take up).
 struct ModelConstants {
   double drive_resistance_mps2 = 0.0;
   double pitch_rate_yaw_share = 0.0;
+  double pitch_rate_roll_share = 0.0;  // gamma, rad per m/s^2
 };
-using Matrix10d = Eigen::Matrix<double, kDataDim, kDataDim>;
-using Vector10d = Eigen::Matrix<double, kDataDim, 1>;
+using DataMatrix = Eigen::Matrix<double, kDataDim, kDataDim>;
+using DataVector = Eigen::Matrix<double, kDataDim, 1>;
 using ParamMatrix = Eigen::Matrix<double, kParamDim, kParamDim>;
 using ParamVector = Eigen::Matrix<double, kParamDim, 1>;
 using ResidualMatrix = Eigen::Matrix<double, 2, kDataDim>;  // r = Tyz z
 
 struct WeightedMoments {
-  Matrix10d S = Matrix10d::Zero();          // sum rho_i z_i z_i^T
-  double n = 0.0;                           // sum rho_i
-  Matrix10d S_squared = Matrix10d::Zero();  // sum rho_i^2 z_i z_i^T (only when requested)
-  double n_squared = 0.0;                   // sum rho_i^2
-  double sum_rho_mahalanobis2 = 0.0;        // sum rho_i r_i^T W r_i
+  DataMatrix S = DataMatrix::Zero();          // sum rho_i z_i z_i^T
+  double n = 0.0;                             // sum rho_i
+  DataMatrix S_squared = DataMatrix::Zero();  // sum rho_i^2 z_i z_i^T (only when requested)
+  double n_squared = 0.0;                     // sum rho_i^2
+  double sum_rho_mahalanobis2 = 0.0;          // sum rho_i r_i^T W r_i
 };
 
 // Sums over the kept samples that the noise's expected share of the moment needs (errors in
@@ -75,18 +83,22 @@ class SampleSet {
   // with the tyres' relaxation length (> 0: lagged over every sample of the log; 0: s^2 w_B).
   // Returns false, leaving the set empty, and names the first non-finite sample, or the first
   // whose time does not increase, in *error.
+  // The cornering features use w_z(V) = zbar_B . w_B, zbar_B V's z axis in B (unit; row z of
+  // Rbar_VB).
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
-              const std::vector<char>& drop = {}, double relaxation_length_m = 0.0);
+              const std::vector<char>& drop = {}, double relaxation_length_m = 0.0,
+              const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ());
 
   // The same as Assign with the log, speed limit, window and relaxation length of the last
   // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
-  // at a new feature lever arm and drop mask: what the estimator's feature rounds redo, without
-  // validating the log and finding the a_x windows again.
-  void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop);
+  // at a new feature lever arm, vertical axis and drop mask: what the estimator's feature rounds
+  // redo, without validating the log and finding the a_x windows again.
+  void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
+               const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ());
 
   std::size_t size() const { return size_; }
-  // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x.
+  // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2.
   const double* column(int k) const { return columns_[k].data(); }
   double time(std::size_t i) const { return log_.t[log_index_[i]]; }
   std::size_t log_index(std::size_t i) const { return log_index_[i]; }
@@ -96,7 +108,7 @@ class SampleSet {
   void Keep(const std::vector<char>& keep);
 
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
-  Matrix10d SecondMoment(Vector10d* sum_z = nullptr) const;
+  DataMatrix SecondMoment(DataVector* sum_z = nullptr) const;
 
   // sum w_B over the samples (kept from when the samples last changed: feature rebuilds at the
   // same samples do not change it).
@@ -128,9 +140,9 @@ class SampleSet {
     double relaxation_length_m = 0.0;
   };
   LogColumns log_;
-  // Per log sample (Rebuild): s and the lag gain g; scratch for u_B and s a_x when samples are
-  // dropped.
-  UninitializedVector<double> speed_, gain_, full_[4];
+  // Per log sample (Rebuild): s and the lag gain g; scratch for u_B, s a_x and the cornering
+  // features when samples are dropped.
+  UninitializedVector<double> speed_, gain_, full_[kDataDim - 6];
 
   std::size_t size_ = 0;
   UninitializedVector<double> columns_[kDataDim];

@@ -28,8 +28,8 @@ ImuLog RandomLog(int n, std::uint32_t seed) {
 constexpr double kHalfWindowS = 0.025;
 
 // The augmented data vector z of kept sample i, read back from the set's columns.
-Vector10d Z(const SampleSet& set, std::size_t i) {
-  Vector10d z;
+DataVector Z(const SampleSet& set, std::size_t i) {
+  DataVector z;
   for (int k = 0; k < kDataDim; ++k) z[k] = set.column(k)[i];
   return z;
 }
@@ -125,14 +125,14 @@ TEST(SampleSet, SecondMomentEqualsTheDirectSum) {
   SampleSet set;
   std::string error;
   ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, &error)) << error;
-  Matrix10d S = Matrix10d::Zero();
-  Vector10d sum = Vector10d::Zero();
+  DataMatrix S = DataMatrix::Zero();
+  DataVector sum = DataVector::Zero();
   for (std::size_t i = 0; i < set.size(); ++i) {
     S += Z(set, i) * Z(set, i).transpose();
     sum += Z(set, i);
   }
-  Vector10d sum_z;
-  const Matrix10d moment = set.SecondMoment(&sum_z);
+  DataVector sum_z;
+  const DataMatrix moment = set.SecondMoment(&sum_z);
   EXPECT_LT((moment - S).norm(), 1e-12 * S.norm());
   EXPECT_LT((sum_z - sum).norm(), 1e-12 * sum.norm());
 }
@@ -153,7 +153,7 @@ TEST(SampleSet, HuberMomentsWeightEachSampleByMinOfOneAndKOverItsMahalanobisNorm
 
   WeightedMoments direct;
   for (std::size_t i = 0; i < set.size(); ++i) {
-    const Vector10d z = Z(set, i);
+    const DataVector z = Z(set, i);
     const Eigen::Vector2d r = Tyz * z;
     const double mahalanobis = std::sqrt(r.dot(W * r));
     const double rho = std::min(1.0, k / mahalanobis);

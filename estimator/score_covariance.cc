@@ -33,9 +33,10 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   // W r, a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, Ka = K_z a_r, q =
   // Rbar_VB^T (-Ka g_z, g_y, g_z), beta the pitch rate's yaw share: pitch g_z (a1 + Ka a3 + x_pc
   // beta c1) + K_y g_y b1, yaw -g_y a1 + g_z (x_pc c1 - Ka a2), lever arm (H2 + H2k)^T g = q x w_B,
-  // K_y g_y b3, K_z -g_z (s a_x + a_r a1), x_pc -g_z (c2 - beta c3).
+  // K_y g_y b3, K_z -g_z (s a_x + a_r a1), x_pc -g_z (c2 - beta c3 - gamma s w_z^2), K_c -g_z s
+  // a_y^2 (gamma the pitch rate's body-roll share).
   const double a_r = model.drive_resistance_mps2, Ka = k[1] * a_r,
-               beta = model.pitch_rate_yaw_share;
+               beta = model.pitch_rate_yaw_share, gamma = model.pitch_rate_roll_share;
   const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, model);
   Eigen::Matrix<double, 3, 6> T;
   T << Rbar_VB, -Rbar_VB * Skew(lbar_B);
@@ -74,7 +75,8 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     Lanes::Map(score[5].data() + i) = qB[0] * zl[4] - qB[1] * zl[3];
     Lanes::Map(score[6].data() + i) = gy * b3;
     Lanes::Map(score[7].data() + i) = -gz * (zl[9] + a_r * a1);
-    Lanes::Map(score[8].data() + i) = -gz * (c2 - beta * c3);
+    Lanes::Map(score[8].data() + i) = -gz * (c2 - beta * c3 - gamma * zl[10]);
+    Lanes::Map(score[9].data() + i) = -gz * zl[11];
   }
 
   // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded
@@ -112,7 +114,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
 
   // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them. The
   // components are summed side by side: each batch sum is a chain of dependent additions, and
-  // eight independent chains keep the adders busy where one column at a time waited on each add.
+  // nine independent chains keep the adders busy where one column at a time waited on each add.
   std::size_t batches = n;
   if (b > 1) {
     batches = (n + b - 1) / b;

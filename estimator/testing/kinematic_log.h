@@ -2,9 +2,10 @@
 // 0, 0)), with sinusoidal yaw, pitch and roll rates, mapped into B by rigid-body kinematics
 // (CONVENTIONS): w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Optionally the vehicle-dynamics
 // violations of docs/vehicle_terms_derivation.txt are added at Vo: v_V.y = -K_y v L[a_y] + h w_x
-// with a_y = v w_z (L the tyres' relaxation lag, none by default), v_V.z = K_z v a_x + x_pc w_y
-// with a_x = dv/dt (exact, or averaged over a window). Independent of sim/ so that estimator tests
-// depend on Eigen only.
+// with a_y = v w_z (L the tyres' relaxation lag, none by default), v_V.z = K_z v a_x + x_pc w_y +
+// K_c v a_y^2 with a_x = dv/dt (exact, or averaged over a window), and the body's roll in turns
+// phi = gamma a_y adds phi w_z to the gyro's pitch rate (not to the pitching x_pc acts on).
+// Independent of sim/ so that estimator tests depend on Eigen only.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,6 +37,10 @@ struct KinematicDrive {
   double pitch_centre_x_m = 0.0;
   // m, roll centre above Vo: v_y(Vo) += h w_x
   double roll_centre_height_m = 0.0;
+  // s^4/m^2, cornering rise: v_z(Vo) += K_c v a_y^2
+  double K_c = 0.0;
+  // rad per m/s^2, the body's roll gradient: w_y(V) += gamma a_y w_z
+  double roll_gradient_radpmps2 = 0.0;
 };
 
 struct KinematicNoise {
@@ -76,11 +81,15 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     a_y_lagged += gain * (a_y - a_y_lagged);
     v_V.y() += -d.K_y * speed * a_y_lagged + d.roll_centre_height_m * w_V.x() +
                noise.nhc_sigma_mps * gauss(rng);
-    v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y();
+    v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y() +
+               d.K_c * speed * a_y * a_y;
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);
     ImuSample& s = log[i];
     s.t = t;
-    s.w_B = R_VB.transpose() * w_V;
+    // the body's angular velocity: its suspension pitching w_V plus the rolled body's yaw share
+    const Eigen::Vector3d w_body =
+        w_V + Eigen::Vector3d(0.0, d.roll_gradient_radpmps2 * a_y * w_V.z(), 0.0);
+    s.w_B = R_VB.transpose() * w_body;
     s.v_B = R_VB.transpose() * v_V - s.w_B.cross(l_B);
     for (int k = 0; k < 3; ++k) {
       s.v_B[k] += noise.velocity_sigma_mps * gauss(rng);

@@ -38,6 +38,7 @@ struct EstimateArgs {
   std::string ky_prior;
   std::string kz_prior;
   std::string pitch_centre_prior;
+  std::string kc_prior;
   std::string roll_centre_prior;
   std::string drive_resistance_prior;
   std::optional<double> tyre_relaxation_length_m;
@@ -122,6 +123,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
     ParsePrior(a.pitch_centre_prior, "--pitch-centre-prior-m",
                &o.vehicle.pitch_centre_x_prior_mean_m, &o.vehicle.pitch_centre_x_prior_sigma_m, "m",
                "1.4,1.5");
+  if (!a.kc_prior.empty())
+    ParsePrior(a.kc_prior, "--kc-prior-s4pm2", &o.vehicle.K_c_prior_mean,
+               &o.vehicle.K_c_prior_sigma, "s^4/m^2", "5e-5,1e-4");
   if (!a.roll_centre_prior.empty())
     ParsePrior(a.roll_centre_prior, "--roll-centre-prior-m",
                &o.vehicle.roll_centre_height_prior_mean_m,
@@ -242,6 +246,11 @@ void AddEstimateCommand(CLI::App& app) {
          "MEAN,SIGMA: prior of the pitch centre x_pc ahead of Vo, v_z(Vo) = x_pc w_y(V), m")
       ->default_str(Num(defaults.vehicle.pitch_centre_x_prior_mean_m) + "," +
                     Num(defaults.vehicle.pitch_centre_x_prior_sigma_m));
+  cmd->add_option("--kc-prior-s4pm2", args->kc_prior,
+                  "MEAN,SIGMA: prior of the cornering rise K_c, v_z(Vo) = K_c v a_y^2 (body roll "
+                  "times rear slip, squat under the cornering drag), s^4/m^2")
+      ->default_str(Num(defaults.vehicle.K_c_prior_mean) + "," +
+                    Num(defaults.vehicle.K_c_prior_sigma));
   cmd->add_option("--roll-centre-prior-m", args->roll_centre_prior,
                   "MEAN,SIGMA: the rear roll centre's height above Vo, m; the lever arm found by "
                   "the NHC ends on the roll axis and is moved down by MEAN (0,0: a rigid body)")
@@ -262,9 +271,10 @@ void AddEstimateCommand(CLI::App& app) {
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "
                   "held at its prior")
       ->default_str(Num(defaults.vehicle.max_prior_sigmas));
-  cmd->add_flag("--no-vehicle-terms", args->no_vehicle_terms,
-                "hold K_y, K_z, x_pc at their prior means instead of estimating them (their prior "
-                "sigma still enters the other sigmas)");
+  cmd->add_flag(
+      "--no-vehicle-terms", args->no_vehicle_terms,
+      "hold K_y, K_z, x_pc, K_c at their prior means instead of estimating them (their prior "
+      "sigma still enters the other sigmas)");
   cmd->add_option("--accel-half-window-s", args->accel_half_window_s,
                   "a_x is the speed's central difference over +- this, s")
       ->default_str(Num(defaults.vehicle.accel_half_window_s));

@@ -56,7 +56,7 @@ std::string VehicleTermSourceNames() {
   return names;
 }
 // (K_y, K_z, x_pc)
-constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m";
+constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2";
 
 // ---- the /trials columns: ONE list for writing and reading ----
 

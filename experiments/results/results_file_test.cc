@@ -78,9 +78,9 @@ TrialRow Row(int k) {
   r.pitch_rate_rms_radps = 0.01 * k;
   r.roll_rate_rms_radps = 0.02 * k;
   r.nhc_violation_rms_mps = 0.03 * k;
-  r.vehicle_terms = Eigen::Vector3d::Random();
-  r.vehicle_terms_sigma = Eigen::Vector3d::Random().cwiseAbs();
-  r.vehicle_terms_source = {static_cast<std::int8_t>(k % 6), 1, 4};
+  r.vehicle_terms = VehicleTerms::Random();
+  r.vehicle_terms_sigma = VehicleTerms::Random().cwiseAbs();
+  r.vehicle_terms_source = {static_cast<std::int8_t>(k % 6), 1, 4, 3};
   return r;
 }
 

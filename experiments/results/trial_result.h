@@ -50,8 +50,8 @@ struct TrialRow {
          roll_rate_rms_radps = 0.0, nhc_violation_rms_mps = 0.0;
   // The vehicle-dynamics terms (K_y s^2/m, K_z s^2/m, x_pc m) as estimated or held, their 1 sigma,
   // and where each came from (vfe::VehicleTermSource as an integer).
-  Eigen::Vector3d vehicle_terms = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vehicle_terms_sigma = Eigen::Vector3d::Zero();
+  VehicleTerms vehicle_terms = VehicleTerms::Zero();
+  VehicleTerms vehicle_terms_sigma = VehicleTerms::Zero();
   std::array<std::int8_t, kVehicleTermCount> vehicle_terms_source{};
 
   // The solve is usable (IsUsableStatus): the trial is in the sample of /points.

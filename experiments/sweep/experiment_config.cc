@@ -105,7 +105,7 @@ void VisitFields(Archive& a, PointConfig& c) {
              "angle reported weak above");
     a.Number("weak_lever_arm_sigma_m", o.weak_lever_arm_sigma_m, kMeters, kPositiveOrInf,
              "lever-arm component reported weak above");
-    a.Table("vehicle_dynamics", "K_y, K_z, x_pc terms, roll centre (docs/vehicle_terms.md)", [&] {
+    a.Table("vehicle_dynamics", "K_y, K_z, x_pc, K_c, roll centre (docs/vehicle_terms.md)", [&] {
       VehicleDynamicsOptions& v = o.vehicle;
       a.Boolean("estimate", v.estimate, "false: held at the prior means and considered");
       a.Number("K_y_prior_mean", v.K_y_prior_mean, kS2pm, kAnyFinite, "rear-tyre slip prior mean");
@@ -116,6 +116,9 @@ void VisitFields(Archive& a, PointConfig& c) {
                "pitch centre ahead of Vo, prior mean");
       a.Number("pitch_centre_x_prior_sigma_m", v.pitch_centre_x_prior_sigma_m, kMeters,
                kPositiveOrInf, "its sigma");
+      a.Number("K_c_prior_mean", v.K_c_prior_mean, kS4pm2, kAnyFinite,
+               "cornering rise v_z(Vo) = K_c v a_y^2, prior mean");
+      a.Number("K_c_prior_sigma", v.K_c_prior_sigma, kS4pm2, kPositiveOrInf, "its sigma");
       a.Number("roll_centre_height_prior_mean_m", v.roll_centre_height_prior_mean_m, kMeters,
                kAnyFinite, "rear roll centre above Vo (0, 0: rigid body)");
       a.Number("roll_centre_height_prior_sigma_m", v.roll_centre_height_prior_sigma_m, kMeters,
