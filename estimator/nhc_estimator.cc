@@ -33,6 +33,12 @@ constexpr double kRollGradientPriorSigma = 0.025;
 // acceleration at the drive's RMS speed (below it, the term is K_c a_y^2 < 3e-6 rad of pitch).
 constexpr double kCorneringFloorMps2 = 0.2;
 constexpr int kMaxFeatureRounds = 5;
+// A stalled step (ten halvings without lowering the cost) whose full Gauss-Newton step is shorter
+// than this many sigmas, sqrt(dx^T H dx) = sqrt(2 decrement), converges: the estimate is that close
+// to the model's minimum. (With the cornering rise, nearly a pitch on drives whose turns are all
+// alike, 4 of the default experiment's 300 solves stalled 0.005-0.022 sigma from it at the
+// relative test's 1e-6 of the cost.)
+constexpr double kStalledStepSigmas = 0.05;
 constexpr double kChi2Median2Dof = 1.3862943611198906;  // 2 ln 2
 constexpr std::size_t kMedianSubsample = 16384;  // robust scale from at most this many samples
 
@@ -431,7 +437,8 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
          std::abs(dx[8]) < options.lever_arm_tolerance_m &&
          std::abs(dx[9]) < options.vehicle_term_tolerance_s2pm) ||
         decrement <= options.decrement_tolerance * (1.0 + std::abs(cost0)) ||
-        (stalled && decrement <= 1e3 * options.decrement_tolerance * (1.0 + std::abs(cost0)))) {
+        (stalled && (decrement <= 1e3 * options.decrement_tolerance * (1.0 + std::abs(cost0)) ||
+                     decrement <= 0.5 * kStalledStepSigmas * kStalledStepSigmas))) {
       result.status = Status::kConverged;
       return result;
     }

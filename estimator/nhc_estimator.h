@@ -163,7 +163,8 @@ struct EstimatorOptions {
   // decrement_tolerance * (1 + |cost|). Needed because the weights follow the lever arm (the
   // iteration then converges linearly) and a direction held by a weak prior never gets an absolute
   // step below 1e-12. A step that needs ten halvings to lower the cost (the model no longer
-  // predicts the cost, flat at its minimum within round-off) converges at 1000 times that.
+  // predicts the cost, flat at its minimum within round-off) converges at 1000 times that, or when
+  // the full step is shorter than 0.05 sigma (sqrt(2 decrement)).
   double angle_tolerance_rad = 1e-12;
   double lever_arm_tolerance_m = 1e-12;
   double vehicle_term_tolerance_s2pm = 1e-12;
