@@ -111,7 +111,7 @@ double PitchRateRollShare(const DataMatrix& S, double n, const Eigen::Matrix3d& 
 // Which vehicle-dynamics terms the step holds at their prior means (true: held).
 using TermMask = std::array<bool, kVehicleTermCount>;
 
-// Prior information and gradient in the coordinates (e, l_B, K_y, K_z, x_pc) at the state (see
+// Prior information and gradient in the coordinates (e, l_B, K_y, K_z, x_pc, K_c) at the state (see
 // Prior and VehicleDynamicsOptions in the header).
 struct PriorTerms {
   ParamMatrix H = ParamMatrix::Zero();

@@ -49,7 +49,7 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
                                              const Eigen::Matrix3d& R_VB,
                                              double max_variance_inflation);
 
-// Whether the data determine a vehicle-dynamics term (K_y, K_z, x_pc; docs/vehicle_terms.md).
+// Whether the data determine a vehicle-dynamics term (K_y, K_z, x_pc, K_c; docs/vehicle_terms.md).
 enum class VehicleTermSource {
   kFromData,            // the data's information exceeds the prior's, not confounded
   kPriorNoExcitation,   // too little excitation (turns at speed / longitudinal acceleration)
@@ -66,15 +66,15 @@ enum class VehicleTermSource {
 const char* VehicleTermSourceName(VehicleTermSource source);
 inline constexpr int kVehicleTermSourceCount = 6;
 
-// k = 6 (K_y), 7 (K_z) or 8 (x_pc) of the parameters (e, l_B, K_y, K_z, x_pc). H_data: the data's
-// expected information; H_prior: the priors' information (k's own is not used: prior_information =
-// 1 / sigma_prior^2 is the yardstick); basis: the estimated directions (kParamDim x p, orthonormal,
-// k among them). The term is from the data when the Schur complement of its information over the
-// other estimated directions exceeds the prior's information and keeps more than 1 /
-// max_variance_inflation of its information alone; otherwise the cause is too little excitation
-// (its information alone is below the prior's), else the first confounding found: with the lever
-// arm (the Schur complement without the lever-arm directions passes both tests), else with the
-// angles.
+// k = 6 (K_y), 7 (K_z), 8 (x_pc) or 9 (K_c) of the parameters (e, l_B, K_y, K_z, x_pc, K_c).
+// H_data: the data's expected information; H_prior: the priors' information (k's own is not used:
+// prior_information = 1 / sigma_prior^2 is the yardstick); basis: the estimated directions
+// (kParamDim x p, orthonormal, k among them). The term is from the data when the Schur complement
+// of its information over the other estimated directions exceeds the prior's information and keeps
+// more than 1 / max_variance_inflation of its information alone; otherwise the cause is too little
+// excitation (its information alone is below the prior's), else the first confounding found: with
+// the lever arm (the Schur complement without the lever-arm directions passes both tests), else
+// with the angles.
 VehicleTermSource ClassifyVehicleTerm(const ParamMatrix& H_data, const ParamMatrix& H_prior,
                                       const Eigen::MatrixXd& basis, int k, double prior_information,
                                       double max_variance_inflation);

@@ -196,11 +196,12 @@ std::string FormatEstimateText(const EstimateRun& run) {
                                                      : "held at its prior");
   }
   out += Format(
-      "  h (roll centre above Vo)  %9.5f m      +/- %.3g m (prior; lever arm moved down by it)\n",
+      "  h (roll centre above Vo)  %9.5f m        +/- %.3g m (prior; lever arm moved down by it)\n",
       s.vehicle.roll_centre_height_m, s.vehicle.roll_centre_height_sigma_m);
-  out += Format("  a_r (drive resistance)    %9.5f m/s^2  +/- %.3g m/s^2 (prior; not estimated)\n",
-                run.options.vehicle.drive_resistance_prior_mean_mps2,
-                run.options.vehicle.drive_resistance_prior_sigma_mps2);
+  out +=
+      Format("  a_r (drive resistance)    %9.5f m/s^2    +/- %.3g m/s^2 (prior; not estimated)\n",
+             run.options.vehicle.drive_resistance_prior_mean_mps2,
+             run.options.vehicle.drive_resistance_prior_sigma_mps2);
   out += "\nR_VB (maps IMU components to vehicle components, x_V = R_VB x_B):\n";
   for (int i = 0; i < 3; ++i) {
     out += Format("  [%10.7f %10.7f %10.7f]\n", s.R_VB(i, 0), s.R_VB(i, 1), s.R_VB(i, 2));

@@ -55,7 +55,7 @@ std::string VehicleTermSourceNames() {
              std::string(VehicleTermSourceName(static_cast<VehicleTermSource>(code)));
   return names;
 }
-// (K_y, K_z, x_pc)
+// (K_y, K_z, x_pc, K_c)
 constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2";
 
 // ---- the /trials columns: ONE list for writing and reading ----
