@@ -45,18 +45,6 @@ std::string Cell(int k, double x) {
   return text;
 }
 
-// The closest candidate when none is feasible: the smallest worst RMSE / target inside the area.
-int Closest(const experiments::DesignResult& r) {
-  int best = -1;
-  for (std::size_t t = 0; t < r.templates.size(); ++t) {
-    const experiments::Candidate& c = r.templates[t].best;
-    if (!c.valid) continue;
-    if (best < 0 || c.worst_ratio < r.templates[static_cast<std::size_t>(best)].best.worst_ratio)
-      best = static_cast<int>(t);
-  }
-  return best;
-}
-
 void Run(const DesignArgs& a) {
   std::error_code ec;
   if (fs::exists(a.output_dir, ec) && !fs::is_directory(a.output_dir, ec))
@@ -86,12 +74,12 @@ void Run(const DesignArgs& a) {
   std::fprintf(stderr, "vfe design: %s: %zu templates, up to %d predictions each (%s)\n",
                a.design.c_str(), templates, spec.max_evaluations,
                spec.time_budget_s > 0.0 ? "best plan within the budget" : "shortest plan");
-  const experiments::DesignResult result = experiments::RunDesign(spec, [&](int done, int total) {
+  experiments::DesignResult result = experiments::RunDesign(spec, [&](int done, int total) {
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, "vfe design: %d/%d templates searched (%.0f s)\n", done, total, s);
   });
-  const int index = result.chosen >= 0 ? result.chosen : Closest(result);
+  const int index = result.chosen >= 0 ? result.chosen : experiments::ClosestTemplate(result);
   if (index < 0)
     throw UsageError(a.design + ": no template gave a plan the estimator could solve: " +
                      result.templates.front().best.error);
@@ -99,6 +87,8 @@ void Run(const DesignArgs& a) {
   const experiments::Candidate rounded =
       experiments::EvaluatePlan(spec, experiments::RoundedForDriver(chosen.segments));
   if (rounded.Feasible(spec) || !chosen.Feasible(spec)) chosen = rounded;
+  // The plan rounded for the driver may reach every target where the search's best did not.
+  if (chosen.Feasible(spec)) result.unreachable.clear();
   const experiments::PointPrediction with_curve =
       experiments::PredictPoint(experiments::PlanExperiment(spec, chosen.segments), 0, 0.0, true);
   const std::vector<Vector6d> shares = experiments::SegmentInformationShares(spec, chosen.segments);

@@ -297,6 +297,17 @@ const char* BlockName(BlockKind kind) {
   return "";
 }
 
+int ClosestTemplate(const DesignResult& r) {
+  int best = -1;
+  for (std::size_t t = 0; t < r.templates.size(); ++t) {
+    const Candidate& c = r.templates[t].best;
+    if (!c.valid) continue;
+    if (best < 0 || c.worst_ratio < r.templates[static_cast<std::size_t>(best)].best.worst_ratio)
+      best = static_cast<int>(t);
+  }
+  return best;
+}
+
 bool Candidate::Feasible(const DesignSpec& spec) const {
   if (!valid || area_excess_m > kAreaToleranceM) return false;
   return spec.time_budget_s > 0.0 ? duration_s <= spec.time_budget_s + 1e-6 : worst_ratio <= 1.0;
@@ -554,6 +565,17 @@ DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int
                     kNames[k], spec.target[k] * scale, unit, spec.prediction_margin,
                     spec.max_duration_s, best_rmse * scale, unit);
     }
+    result.unreachable.push_back(text);
+  }
+  if (result.unreachable.empty()) {
+    // Every target is reached by some template's best plan, but not all by one.
+    const int closest = ClosestTemplate(result);
+    char text[256];
+    std::snprintf(
+        text, sizeof text,
+        "no single plan reaches every target: each is reached by some plan tried, not "
+        "all by one (the closest plan's largest RMSE / target is %.3g)",
+        closest >= 0 ? result.templates[static_cast<std::size_t>(closest)].best.worst_ratio : kInf);
     result.unreachable.push_back(text);
   }
   return result;

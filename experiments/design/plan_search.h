@@ -51,6 +51,9 @@ struct DesignResult {
   std::vector<std::string> unreachable;
 };
 
+// The valid template whose best plan has the smallest largest RMSE / target (-1: none valid).
+int ClosestTemplate(const DesignResult& r);
+
 // The templates the spec's allowed manoeuvres and area allow, in a fixed order.
 std::vector<std::vector<BlockKind>> DesignTemplates(const DesignSpec& spec);
 
