@@ -30,7 +30,8 @@ constexpr double kFeatureAxisToleranceRad = 1e-4;
 // Fundamentals of Vehicle Dynamics, 1992, ch. 8), 0.0053-0.0125 rad per m/s^2; twice the largest.
 constexpr double kRollGradientPriorSigma = 0.025;
 // K_c's regressor s a_y^2 counts as excited when its RMS exceeds that of a turn at this lateral
-// acceleration at the drive's RMS speed (below it, the term is K_c a_y^2 < 3e-6 rad of pitch).
+// acceleration at the drive's RMS speed (below it, the term at the prior's sigma is K_c a_y^2 <
+// 4e-6 rad of pitch).
 constexpr double kCorneringFloorMps2 = 0.2;
 constexpr int kMaxFeatureRounds = 5;
 // A stalled step (ten halvings without lowering the cost) whose full Gauss-Newton step is shorter
