@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -118,6 +119,26 @@ TEST(SampleSet, VehicleTermFeaturesAreSpeedSquaredRateAndSpeedTimesAcceleration)
         (log[i + 2].v_B.norm() - log[i - 2].v_B.norm()) / (log[i + 2].t - log[i - 2].t);
     EXPECT_NEAR(set.column(9)[i], s_i * a_x, 1e-9 * std::abs(s_i * a_x) + 1e-12) << i;
   }
+}
+
+// The cornering features about the given vertical axis zbar_B: s w_z^2 and s^3 w_z^2, w_z = zbar_B
+// . w_B, s the speed of Vo at the feature lever arm; a Rebuild at another axis is an Assign there.
+TEST(SampleSet, CorneringFeaturesAreAboutTheFeatureAxis) {
+  const ImuLog log = RandomLog(301, 7);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  const Eigen::Vector3d z1 = Eigen::Vector3d(0.1, -0.2, 1.0).normalized(),
+                        z2 = Eigen::Vector3d(0.0, 1.0, 0.1).normalized();
+  SampleSet set, fresh;
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, nullptr, l_B, {}, 0.0, z1));
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const double s_i = (log[i].v_B + log[i].w_B.cross(l_B)).norm(), w_z = z1.dot(log[i].w_B);
+    EXPECT_NEAR(set.column(10)[i], s_i * w_z * w_z, 1e-12 * (1.0 + s_i)) << i;
+    EXPECT_NEAR(set.column(11)[i], s_i * s_i * s_i * w_z * w_z, 1e-12 * (1.0 + s_i * s_i * s_i))
+        << i;
+  }
+  set.Rebuild(l_B, {}, z2);
+  ASSERT_TRUE(fresh.Assign(log, 0.0, kHalfWindowS, nullptr, l_B, {}, 0.0, z2));
+  ExpectSameSet(set, fresh);
 }
 
 TEST(SampleSet, SecondMomentEqualsTheDirectSum) {
