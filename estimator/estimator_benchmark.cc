@@ -1,12 +1,12 @@
 // Benchmarks of the NHC solve against Ceres on the same least-squares problem (issue 2).
 //
 // The problem: noisy kinematic drive with rear-tyre slip and squat/dive pitch in the truth, N
-// samples; the default model (vehicle terms K_y, K_z, x_pc, K_c with their priors, the slip
+// samples; the default model (vehicle terms K_y, K_z, x_pc, K_c, K_d with their priors, the slip
 // regressor lagged by the tyres' relaxation, outlier screen, HAC covariance); weights fixed and
 // isotropic (velocity and gyro sigma declared 0, NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and
 // Ceres minimise the identical cost
 //   sum_i |rows y,z of R_VB (v_B + w_B x l_B) + [K_y u_z,i(V); -K_z (s_i a_x,i + a_r v_x,i(V)) -
-//   x_pc (w_y,i(V) - gamma s_i w_z,i^2) - K_c s_i a_y,i^2]|^2
+//   x_pc (w_y,i(V) - gamma s_i w_z,i^2) - K_c s_i a_y,i^2 - K_d s_i w_z,i^2]|^2
 //   / sigma^2 + (d1 / sigma_roll)^2 + sum_t ((k_t - k_t,prior) / sigma_t)^2,
 // with the features u_B,i, s_i a_x,i, s_i w_z,i^2, s_i a_y,i^2 those vfe's final solve holds (at
 // its feature lever arm and axis) and the terms vfe holds at their prior means held constant in
@@ -67,12 +67,12 @@ struct NhcResidualFunctor {
         w_B(s.w_B),
         u_B(u),
         f(s_a_x),
-        roll_share(s_w_z2),
+        s_w_z2_(s_w_z2),
         cornering(s_a_y2),
         model(m) {}
   template <typename T>
   bool operator()(const T* d23, const T* l, const T* K_y, const T* K_z, const T* x_pc, const T* K_c,
-                  T* residual) const {
+                  const T* K_d, T* residual) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
     using M3 = Eigen::Matrix<T, 3, 3>;
     const V3 l_B(l[0], l[1], l[2]);
@@ -87,16 +87,16 @@ struct NhcResidualFunctor {
     const T w_y_V = (R.row(1) - model.pitch_rate_yaw_share * R.row(2)).dot(w_B.cast<T>());
     residual[0] = (v_V[1] + K_y[0] * u_z_V) / kNhcSigma;
     // The squat term K_z (s a_x + a_r v_x(V)); the pitch-centre term on w_y(V) - beta w_z(V) -
-    // gamma s w_z^2; the cornering rise K_c s a_y^2.
-    residual[1] =
-        (v_V[2] - K_z[0] * (f + model.drive_resistance_mps2 * v_V[0]) -
-         x_pc[0] * (w_y_V - model.pitch_rate_roll_share * roll_share) - K_c[0] * cornering) /
-        kNhcSigma;
+    // gamma s w_z^2; the cornering rise K_c s a_y^2 and dive K_d s w_z^2.
+    residual[1] = (v_V[2] - K_z[0] * (f + model.drive_resistance_mps2 * v_V[0]) -
+                   x_pc[0] * (w_y_V - model.pitch_rate_roll_share * s_w_z2_) - K_c[0] * cornering -
+                   K_d[0] * s_w_z2_) /
+                  kNhcSigma;
     return true;
   }
   Eigen::Matrix3d R0_VB;
   Eigen::Vector3d v_B, w_B, u_B;
-  double f, roll_share, cornering;
+  double f, s_w_z2_, cornering;
   ModelConstants model;  // vfe's final a_r, beta and gamma
 };
 
@@ -160,18 +160,20 @@ CeresResult SolveWithCeres(const FeatureSamples& data,
                            const Eigen::Matrix3d& R0 = Eigen::Matrix3d::Identity()) {
   const VehicleDynamicsOptions d;
   const double mean[kVehicleTermCount] = {d.K_y_prior_mean, d.K_z_prior_mean,
-                                          d.pitch_centre_x_prior_mean_m, d.K_c_prior_mean};
+                                          d.pitch_centre_x_prior_mean_m, d.K_c_prior_mean,
+                                          d.K_d_prior_mean_m};
   const double sigma[kVehicleTermCount] = {d.K_y_prior_sigma, d.K_z_prior_sigma,
-                                           d.pitch_centre_x_prior_sigma_m, d.K_c_prior_sigma};
+                                           d.pitch_centre_x_prior_sigma_m, d.K_c_prior_sigma,
+                                           d.K_d_prior_sigma_m};
   double d1 = 0.0, d23[2] = {0, 0}, l[3] = {0, 0, 0};
-  double k[kVehicleTermCount] = {mean[0], mean[1], mean[2], mean[3]};
+  double k[kVehicleTermCount] = {mean[0], mean[1], mean[2], mean[3], mean[4]};
   ceres::Problem problem;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1, 1>(
+        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1, 1, 1>(
             new NhcResidualFunctor(R0, data.samples[i], data.u_B[i], data.s_a_x[i], data.s_w_z2[i],
                                    data.s_a_y2[i], data.model)),
-        nullptr, d23, l, &k[0], &k[1], &k[2], &k[3]);
+        nullptr, d23, l, &k[0], &k[1], &k[2], &k[3], &k[4]);
   }
   for (int t = 0; t < kVehicleTermCount; ++t) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TermPriorFunctor, 1, 1>(
@@ -193,7 +195,7 @@ CeresResult SolveWithCeres(const FeatureSamples& data,
   CeresResult result;
   result.R_VB = R1(d1) * R2(d23[0]) * R3(d23[1]) * R0;
   result.l_B = Eigen::Vector3d(l[0], l[1], l[2]);
-  result.K << k[0], k[1], k[2], k[3];
+  result.K << k[0], k[1], k[2], k[3], k[4];
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   return result;
 }

@@ -29,9 +29,9 @@ constexpr double kFeatureAxisToleranceRad = 1e-4;
 // gamma's prior sigma, a roll gradient (rad per m/s^2): passenger cars roll 3-7 deg/g (Gillespie,
 // Fundamentals of Vehicle Dynamics, 1992, ch. 8), 0.0053-0.0125 rad per m/s^2; twice the largest.
 constexpr double kRollGradientPriorSigma = 0.025;
-// K_c's regressor s a_y^2 counts as excited when its RMS exceeds that of a turn at this lateral
-// acceleration at the drive's RMS speed (below it, the term at the prior's sigma is K_c a_y^2 <
-// 4e-6 rad of pitch).
+// K_c's regressor s a_y^2 (and K_d's s w_z^2, excited by the same turns) counts as excited when its
+// RMS exceeds that of a turn at this lateral acceleration at the drive's RMS speed (below it, the
+// term at the prior's sigma is K_c a_y^2 < 4e-6 rad of pitch).
 constexpr double kCorneringFloorMps2 = 0.2;
 constexpr int kMaxFeatureRounds = 5;
 // A stalled step (ten halvings without lowering the cost) whose full Gauss-Newton step is shorter
@@ -122,11 +122,12 @@ struct PriorTerms {
 
 VehicleTerms VehiclePriorMean(const EstimatorOptions& o) {
   return {o.vehicle.K_y_prior_mean, o.vehicle.K_z_prior_mean, o.vehicle.pitch_centre_x_prior_mean_m,
-          o.vehicle.K_c_prior_mean};
+          o.vehicle.K_c_prior_mean, o.vehicle.K_d_prior_mean_m};
 }
 VehicleTerms VehiclePriorSigma(const EstimatorOptions& o) {
   return {o.vehicle.K_y_prior_sigma, o.vehicle.K_z_prior_sigma,
-          o.vehicle.pitch_centre_x_prior_sigma_m, o.vehicle.K_c_prior_sigma};
+          o.vehicle.pitch_centre_x_prior_sigma_m, o.vehicle.K_c_prior_sigma,
+          o.vehicle.K_d_prior_sigma_m};
 }
 
 PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
@@ -192,10 +193,10 @@ DataMatrix NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n,
 bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
                              const DataMatrix& S, int t) {
   if (t == 2) return true;
-  if (t == 3) {
+  if (t >= 3) {
     const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
     const double a4 = std::pow(kCorneringFloorMps2, 4);
-    return S(11, 11) > sum_v2 * a4;
+    return S(11, 11) > sum_v2 * a4;  // K_d's s w_z^2 is excited by the same turns
   }
   const double sv2 = options.noise.velocity_sigma_mps * options.noise.velocity_sigma_mps;
   const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
@@ -561,9 +562,12 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("pitch-centre prior: mean must be finite, sigma > 0 m (inf: none)");
   if (!std::isfinite(vehicle.K_c_prior_mean) || !PositiveOrInf(vehicle.K_c_prior_sigma))
     return fail("cornering prior K_c: mean must be finite, sigma > 0 s^4/m^2 (inf: none)");
+  if (!std::isfinite(vehicle.K_d_prior_mean_m) || !PositiveOrInf(vehicle.K_d_prior_sigma_m))
+    return fail("cornering prior K_d: mean must be finite, sigma > 0 m (inf: none)");
   if (!vehicle.estimate &&
       (std::isinf(vehicle.K_y_prior_sigma) || std::isinf(vehicle.K_z_prior_sigma) ||
-       std::isinf(vehicle.pitch_centre_x_prior_sigma_m) || std::isinf(vehicle.K_c_prior_sigma)))
+       std::isinf(vehicle.pitch_centre_x_prior_sigma_m) || std::isinf(vehicle.K_c_prior_sigma) ||
+       std::isinf(vehicle.K_d_prior_sigma_m)))
     return fail("vehicle-dynamics terms held (not estimated) need finite prior sigmas");
   if (!(vehicle.tyre_relaxation_length_m >= 0.0) ||
       !std::isfinite(vehicle.tyre_relaxation_length_m))

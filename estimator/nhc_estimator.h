@@ -6,12 +6,12 @@
 // slip v_y(Vo) = -K_y s a_y with a_y = s w_z(V), squat/dive pitch v_z(Vo) = K_z s (a_x + a_r) (s
 // the speed, a_x its smoothed rate of change, a_r the drive resistance), the pitch centre v_z(Vo) =
 // x_pc (w_y(V) - beta w_z(V) - gamma s w_z(V)^2) (beta the yaw rate's share that a roll error puts
-// into the pitch rate, gamma the body roll's) and the cornering rise v_z(Vo) = K_c s a_y^2.
-// Parameters x = (e, l_B, K_y, K_z, x_pc, K_c): e are small 3-1-2 Euler angles about the V
-// axes with R_VB = euler312(e) * Rbar_VB, l_B is the lever arm p_BoVo_B. Measurement: rows 2-3 of
-// euler312(e) * Rbar_VB * (v_B + w_B x l_B) minus the terms = 0 + w (nhc_measurement.h).
-// Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B): the seed's H1 = [[a3, 0,
-// -a1], [-a2, a1, 0]] and H2 = rows 2-3 of Rbar_VB [w_B x], plus the vehicle terms'
+// into the pitch rate, gamma the body roll's), the cornering rise v_z(Vo) = K_c s a_y^2 and the
+// cornering dive v_z(Vo) = K_d s w_z(V)^2. Parameters x = (e, l_B, K_y, K_z, x_pc, K_c, K_d): e are
+// small 3-1-2 Euler angles about the V axes with R_VB = euler312(e) * Rbar_VB, l_B is the lever arm
+// p_BoVo_B. Measurement: rows 2-3 of euler312(e) * Rbar_VB * (v_B + w_B x l_B) minus the terms = 0
+// + w (nhc_measurement.h). Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B): the seed's H1
+// = [[a3, 0, -a1], [-a2, a1, 0]] and H2 = rows 2-3 of Rbar_VB [w_B x], plus the vehicle terms'
 // (nhc_measurement.h). Each Gauss-Newton step solves the stacked weighted least squares and applies
 // Rbar_VB <- euler312(e_hat) Rbar_VB, lbar_B <- l_hat_B, k <- k_hat.
 //
@@ -73,10 +73,16 @@ struct Prior {
 // R_phi K_y v a_y^2 (roll gradients 3-7 deg/g, Gillespie ch. 8: 0.0053-0.0125 rad per m/s^2, so
 // 1.9e-5 to 8.9e-5 s^4/m^2), and the cornering drag K_y a_y^2 squats it as the drive resistance
 // does (K_z K_y, -0.6e-5 to -3.8e-5 s^4/m^2, of either sign where anti-squat geometry reverses
-// it); the MuJoCo car's, by regression of its truth at Vo, is 1.8e-4 to 2.5e-4. Weak prior: 5e-5
-// +- 1e-4.
+// it); the MuJoCo car's, by regression of its truth at Vo, is 8e-5 (with K_d beside it). Weak
+// prior: 5e-5 +- 1e-4. K_d: the steered front wheels turn their lateral force m_f a_y by the steer
+// angle delta = L w_z / v (Ackermann), a drag m_f a_y delta = m_f L w_z^2 that the drive holds the
+// speed against; the pair of forces pitches the body as braking and driving do, by a share of the
+// pitch gradient that the drive layout and the anti-dive and anti-squat geometry set, of either
+// sign: v_z(Vo) = K_d v w_z^2, |K_d| ~ |K_z| (m_f / m) L (Gillespie ch. 6, cornering drag; ch. 7,
+// anti-dive/anti-squat), 0.001-0.007 m on a 2.7 m wheelbase; the MuJoCo car's, by regression of its
+// truth at Vo over circles at 5-14 m/s, is 0.009 m (docs/vehicle_terms.md). Weak prior: 0 +- 0.01.
 struct VehicleDynamicsOptions {
-  // false: K_y, K_z, x_pc, K_c held at their prior means and considered (Schmidt)
+  // false: K_y, K_z, x_pc, K_c, K_d held at their prior means and considered (Schmidt)
   bool estimate = true;
   double K_y_prior_mean = 0.005;  // s^2/m
   // s^2/m, > 0 (inf: no prior)
@@ -90,6 +96,9 @@ struct VehicleDynamicsOptions {
   double K_c_prior_mean = 5e-5;  // s^4/m^2
   // s^4/m^2, > 0 (inf: no prior)
   double K_c_prior_sigma = 1e-4;
+  double K_d_prior_mean_m = 0.0;
+  // > 0 (inf: no prior)
+  double K_d_prior_sigma_m = 0.01;
   // a_x: central difference of the speed over +- this, s. Its noise is sqrt(2) sigma_v / (2 h): at
   // 0.25 s and 0.05 m/s, 0.14 m/s^2, and the errors in this regressor scattered the lever arm's y
   // and yaw 30-50 % beyond what the white-noise covariance says; 1 s (0.035 m/s^2) keeps squat
@@ -195,7 +204,7 @@ inline bool IsUsableStatus(Status status) { return status == Status::kConverged;
 
 // The vehicle-dynamics terms as estimated (or held), with 1 sigma.
 struct VehicleDynamicsEstimate {
-  // (K_y s^2/m, K_z s^2/m, x_pc m, K_c s^4/m^2)
+  // (K_y s^2/m, K_z s^2/m, x_pc m, K_c s^4/m^2, K_d m)
   VehicleTerms terms = VehicleTerms::Zero();
   // includes the prior's share
   VehicleTerms sigma = VehicleTerms::Zero();
@@ -216,7 +225,7 @@ struct VehicleDynamicsEstimate {
   double pitch_rate_roll_share = 0.0;
   std::array<VehicleTermSource, kVehicleTermCount> source{
       VehicleTermSource::kHeld, VehicleTermSource::kHeld, VehicleTermSource::kHeld,
-      VehicleTermSource::kHeld};
+      VehicleTermSource::kHeld, VehicleTermSource::kHeld};
 };
 
 // The samples rejected as gross outliers.
@@ -245,7 +254,7 @@ struct EstimatorSummary {
   // of (e about V axes, l_B); +inf on the diagonal where undetermined
   Matrix6d covariance = Matrix6d::Zero();
   Vector6d sigma = Vector6d::Zero();  // sqrt of the covariance's diagonal
-  // Of (e, l_B, K_y, K_z, x_pc, K_c): the top-left 6 x 6 is `covariance`.
+  // Of (e, l_B, K_y, K_z, x_pc, K_c, K_d): the top-left 6 x 6 is `covariance`.
   ParamMatrix covariance_full = ParamMatrix::Zero();
   // With EstimatorOptions::noise_free_input only: the scatter the modelled sensor noise alone gives
   // the estimate (A^-1 B_noise A^-1, no prior information in the middle, nothing considered, no

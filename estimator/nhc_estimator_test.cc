@@ -264,10 +264,17 @@ void ExpectConsistent(const MonteCarloCase& c) {
     // The cornering rise drawn from its prior (the data carry about 20 times the prior's
     // information: a fixed truth 1.5 prior sigmas off would show the prior's pull, 0.2 sigma, as
     // a bias), within 2 prior sigmas: further out the data's value is screened as implausible
-    // and held at the prior (VehicleDynamicsOptions::max_prior_sigmas), a real-car rule.
+    // and held at the prior (VehicleDynamicsOptions::max_prior_sigmas), a real-car rule. The
+    // cornering dive likewise, within 3 prior sigmas: the data separate it from K_c only by the
+    // speed's variation, so its prior carries a good share of its information and a truth drawn
+    // from a narrower law than the prior would scatter less than the reported sigma (a normal cut
+    // at 2 sigmas has a spread of 0.88 sigma).
     double z_c = gauss(rng);
     while (std::abs(z_c) > 2.0) z_c = gauss(rng);
     drive.K_c = options.vehicle.K_c_prior_mean + options.vehicle.K_c_prior_sigma * z_c;
+    double z_d = gauss(rng);
+    while (std::abs(z_d) > 3.0) z_d = gauss(rng);
+    drive.K_d = options.vehicle.K_d_prior_mean_m + options.vehicle.K_d_prior_sigma_m * z_d;
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, c.noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
@@ -276,7 +283,7 @@ void ExpectConsistent(const MonteCarloCase& c) {
     ParamErrors err, sigma;
     err << RotationErrorAngles(s.R_VB, R_VB), s.l_B - l_B, s.vehicle.terms[0] - c.drive.K_y,
         s.vehicle.terms[1] - c.drive.K_z, s.vehicle.terms[2] - c.drive.pitch_centre_x_m,
-        s.vehicle.terms[3] - drive.K_c;
+        s.vehicle.terms[3] - drive.K_c, s.vehicle.terms[4] - drive.K_d;
     sigma << s.sigma, s.vehicle.sigma;
     sum += err;
     sum2 += err.cwiseProduct(err);
@@ -285,7 +292,7 @@ void ExpectConsistent(const MonteCarloCase& c) {
   }
   static const char* kNames[kParamDim] = {"roll",        "pitch",       "yaw", "lever_arm_x",
                                           "lever_arm_y", "lever_arm_z", "K_y", "K_z",
-                                          "x_pc",        "K_c"};
+                                          "x_pc",        "K_c",         "K_d"};
   for (int k = c.check_roll ? 0 : 1; k < kParamDim; ++k) {
     if (k >= 6 && held[k - 6]) {
       std::printf("%-12s held at its prior in some trials: not checked\n", kNames[k]);
@@ -302,10 +309,7 @@ void ExpectConsistent(const MonteCarloCase& c) {
     EXPECT_NEAR(spread / reported, 1.0, 0.10) << kNames[k];
     EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(c.trials)) << kNames[k];
     // Gaussian: 0.27 % outside 3 sigma; allow 1 % (3 of 300) for the tails of finite samples.
-    // K_c's errors are skewed (+0.2 to +0.4 measured: the speed's noise enters its regressor
-    // s^3 w_z^2 and its lever-arm and pitch partners at once; 1.0-1.3 % outside 3 sigma, the same
-    // trials in both cases): 2 %.
-    EXPECT_LE(outside3[k], (k == 9 ? 0.02 : 0.01) * c.trials) << kNames[k];
+    EXPECT_LE(outside3[k], 0.01 * c.trials) << kNames[k];
   }
 }
 
@@ -371,7 +375,8 @@ TEST(NhcEstimatorTest, PitchCentreAndPitchDoNotFollowTheRollError) {
 // w_z^2, positive in left and right turns alike; it is not pitching. Taken as pitch rate, the
 // pitch-centre term turns its mean into a vertical velocity that the pitch and the cornering rise
 // then take up. With the body roll's share removed (ModelConstants' gamma) a noise-free drive with
-// a pitch centre, body roll and cornering rise gives the truth.
+// a pitch centre, body roll and cornering rise gives the truth (measured: pitch 1.8e-6 rad off
+// with gamma; 9.4e-5 rad and gamma 0 without it).
 TEST(NhcEstimatorTest, BodyRollInTurnsIsNotPitching) {
   testing::KinematicDrive drive;
   drive.pitch_centre_x_m = 1.5;
@@ -386,12 +391,17 @@ TEST(NhcEstimatorTest, BodyRollInTurnsIsNotPitching) {
   const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B));
   ASSERT_EQ(s.status, Status::kConverged) << s.message;
   // gamma is a regression of the pitch rate on s w_z^2, which the drive's own pitching (3 s
-  // period) does not quite average out of in 60 s: not exact (measured: pitch 2.4e-5 rad off with
-  // gamma, 9.4e-5 rad and gamma 0 without it).
+  // period) does not quite average out of in 60 s: not exact, but its error is the cornering
+  // dive's regressor, which K_d takes up.
   EXPECT_NEAR(s.vehicle.pitch_rate_roll_share, drive.roll_gradient_radpmps2, 1e-3);
-  EXPECT_NEAR(RotationErrorAngles(s.R_VB, R_VB)[1], 0.0, 5e-5);
+  EXPECT_NEAR(RotationErrorAngles(s.R_VB, R_VB)[1], 0.0, 1e-5);
   EXPECT_NEAR(s.vehicle.terms[2], drive.pitch_centre_x_m, 0.01);
-  EXPECT_NEAR(s.vehicle.terms[3], drive.K_c, 0.05 * drive.K_c);
+  // K_c and the cornering dive K_d (truth 0) are told apart only by the speed's +-2 m/s: the
+  // priors pull them along K_c + K_d / v^2 = const (measured: K_c 1.75e-4, 1.2 sigma off, K_d
+  // 0.0028 m), and it is that combination at the drive's speed that the data fix.
+  const double v2 = drive.speed_mps * drive.speed_mps;
+  EXPECT_NEAR(s.vehicle.terms[3] + s.vehicle.terms[4] / v2, drive.K_c, 0.02 * drive.K_c);
+  EXPECT_NEAR(s.vehicle.terms[3], drive.K_c, 2.0 * s.vehicle.sigma[3]);
 }
 
 }  // namespace

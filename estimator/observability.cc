@@ -107,6 +107,8 @@ const char* VehicleTermSourceName(VehicleTermSource source) {
       return "prior_implausible";
     case VehicleTermSource::kHeld:
       return "held";
+    case VehicleTermSource::kConfoundedTerms:
+      return "prior_confounded_terms";
   }
   return "unknown";
 }
@@ -133,6 +135,10 @@ VehicleTermSource ClassifyVehicleTerm(const ParamMatrix& H_data, const ParamMatr
   const double without_lever = SchurInformation(H, k, OtherColumns(basis, k, lever));
   if (without_lever > prior_information && without_lever * max_variance_inflation > alone)
     return VehicleTermSource::kConfoundedLeverArm;
+  const auto term = [](const auto& col) { return col.tail(kVehicleTermCount).norm() > 0.5; };
+  const double without_terms = SchurInformation(H, k, OtherColumns(basis, k, term));
+  if (without_terms > prior_information && without_terms * max_variance_inflation > alone)
+    return VehicleTermSource::kConfoundedTerms;
   return VehicleTermSource::kConfoundedAngles;
 }
 
@@ -186,11 +192,13 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
 
   // The vehicle-dynamics terms (docs/vehicle_terms.md).
   static const char* kTerm[kVehicleTermCount] = {"tyre slip K_y", "pitch under acceleration K_z",
-                                                 "pitch centre x_pc", "cornering rise K_c"};
+                                                 "pitch centre x_pc", "cornering rise K_c",
+                                                 "cornering dive K_d"};
   static const char* kExcitation[kVehicleTermCount] = {
       "turns at speed (lateral acceleration)", "speed changes (longitudinal acceleration)",
-      "pitch motion (braking, accelerating, bumps)", "turns (lateral acceleration)"};
-  static const char* kUnit[kVehicleTermCount] = {" s^2/m", " s^2/m", " m", " s^4/m^2"};
+      "pitch motion (braking, accelerating, bumps)", "turns (lateral acceleration)",
+      "turns (lateral acceleration)"};
+  static const char* kUnit[kVehicleTermCount] = {" s^2/m", " s^2/m", " m", " s^4/m^2", " m"};
   for (int t = 0; t < kVehicleTermCount; ++t) {
     const std::string value = Format("%.3g", facts.vehicle_value[t]) + " +/- " +
                               Format("%.2g", facts.vehicle_sigma[t]) + kUnit[t];
@@ -213,7 +221,21 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "pitch under acceleration K_z and the lever arm are not separable",
             "pitch centre x_pc and lever arm x (vehicle axis) are not separable: pitch rate is "
             "the only excitation of lever arm x; drive turns (yaw rate)",
-            "cornering rise K_c and the lever arm are not separable"};
+            "cornering rise K_c and the lever arm are not separable",
+            "cornering dive K_d and the lever arm are not separable"};
+        obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
+                                    " held at its prior, " + value + ")");
+        break;
+      }
+      case VehicleTermSource::kConfoundedTerms: {
+        static const char* kWhy[kVehicleTermCount] = {
+            "tyre slip K_y and the other vehicle terms are not separable",
+            "pitch under acceleration K_z and the other vehicle terms are not separable",
+            "pitch centre x_pc and the other vehicle terms are not separable",
+            "cornering rise K_c and cornering dive K_d are not separable: the turns are all at "
+            "one speed; drive turns at two speeds",
+            "cornering dive K_d and cornering rise K_c are not separable: the turns are all at "
+            "one speed; drive turns at two speeds"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
                                     " held at its prior, " + value + ")");
         break;
@@ -234,6 +256,9 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "one way; accelerate and brake",
             "pitch centre x_pc and yaw are not separable",
             "cornering rise K_c and pitch are not separable: every turn is as sharp as the "
+            "others and there is no straight; drive straights between the turns, or turns of "
+            "different sharpness",
+            "cornering dive K_d and pitch are not separable: every turn is as sharp as the "
             "others and there is no straight; drive straights between the turns, or turns of "
             "different sharpness"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +

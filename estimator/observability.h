@@ -59,12 +59,15 @@ enum class VehicleTermSource {
   // violations are not the modelled ones (e.g. bumps), held at the prior
   kImplausible,
   kHeld,  // not estimated (option): held at the prior mean, considered
+  // not separable from another vehicle term (K_c from K_d: every turn at one speed)
+  kConfoundedTerms,
 };
 
 // The source's name in files and JSON, in code order: "from_data", "prior_no_excitation",
-// "prior_confounded_lever_arm", "prior_confounded_angles", "prior_implausible", "held".
+// "prior_confounded_lever_arm", "prior_confounded_angles", "prior_implausible", "held",
+// "prior_confounded_terms".
 const char* VehicleTermSourceName(VehicleTermSource source);
-inline constexpr int kVehicleTermSourceCount = 6;
+inline constexpr int kVehicleTermSourceCount = 7;
 
 // k = 6 (K_y), 7 (K_z), 8 (x_pc) or 9 (K_c) of the parameters (e, l_B, K_y, K_z, x_pc, K_c).
 // H_data: the data's expected information; H_prior: the priors' information (k's own is not used:

@@ -29,8 +29,8 @@ namespace vfe {
 // z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2), L the tyre-relaxation lag
 // (SampleSet::Assign).
 inline constexpr int kDataDim = 12;
-// The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c) (docs/vehicle_terms.md).
-inline constexpr int kVehicleTermCount = 4;
+// The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d) (docs/vehicle_terms.md).
+inline constexpr int kVehicleTermCount = 5;
 // x = (e, l_B, k).
 inline constexpr int kParamDim = 6 + kVehicleTermCount;
 using VehicleTerms = Eigen::Matrix<double, kVehicleTermCount, 1>;

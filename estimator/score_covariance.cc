@@ -34,7 +34,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   // Rbar_VB^T (-Ka g_z, g_y, g_z), beta the pitch rate's yaw share: pitch g_z (a1 + Ka a3 + x_pc
   // beta c1) + K_y g_y b1, yaw -g_y a1 + g_z (x_pc c1 - Ka a2), lever arm (H2 + H2k)^T g = q x w_B,
   // K_y g_y b3, K_z -g_z (s a_x + a_r a1), x_pc -g_z (c2 - beta c3 - gamma s w_z^2), K_c -g_z s
-  // a_y^2 (gamma the pitch rate's body-roll share).
+  // a_y^2, K_d -g_z s w_z^2 (gamma the pitch rate's body-roll share).
   const double a_r = model.drive_resistance_mps2, Ka = k[1] * a_r,
                beta = model.pitch_rate_yaw_share, gamma = model.pitch_rate_roll_share;
   const ResidualMatrix Tyz = ResidualMap(Rbar_VB, lbar_B, k, model);
@@ -77,6 +77,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     Lanes::Map(score[7].data() + i) = -gz * (zl[9] + a_r * a1);
     Lanes::Map(score[8].data() + i) = -gz * (c2 - beta * c3 - gamma * zl[10]);
     Lanes::Map(score[9].data() + i) = -gz * zl[11];
+    Lanes::Map(score[10].data() + i) = -gz * zl[10];
   }
 
   // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded

@@ -39,6 +39,7 @@ struct EstimateArgs {
   std::string kz_prior;
   std::string pitch_centre_prior;
   std::string kc_prior;
+  std::string kd_prior;
   std::string roll_centre_prior;
   std::string drive_resistance_prior;
   std::optional<double> tyre_relaxation_length_m;
@@ -126,6 +127,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (!a.kc_prior.empty())
     ParsePrior(a.kc_prior, "--kc-prior-s4pm2", &o.vehicle.K_c_prior_mean,
                &o.vehicle.K_c_prior_sigma, "s^4/m^2", "5e-5,1e-4");
+  if (!a.kd_prior.empty())
+    ParsePrior(a.kd_prior, "--kd-prior-m", &o.vehicle.K_d_prior_mean_m,
+               &o.vehicle.K_d_prior_sigma_m, "m", "0,0.01");
   if (!a.roll_centre_prior.empty())
     ParsePrior(a.roll_centre_prior, "--roll-centre-prior-m",
                &o.vehicle.roll_centre_height_prior_mean_m,
@@ -251,6 +255,11 @@ void AddEstimateCommand(CLI::App& app) {
                   "times rear slip, squat under the cornering drag), s^4/m^2")
       ->default_str(Num(defaults.vehicle.K_c_prior_mean) + "," +
                     Num(defaults.vehicle.K_c_prior_sigma));
+  cmd->add_option("--kd-prior-m", args->kd_prior,
+                  "MEAN,SIGMA: prior of the cornering dive K_d, v_z(Vo) = K_d v w_z(V)^2 (the body "
+                  "pitching under the steered front wheels' cornering drag), m")
+      ->default_str(Num(defaults.vehicle.K_d_prior_mean_m) + "," +
+                    Num(defaults.vehicle.K_d_prior_sigma_m));
   cmd->add_option("--roll-centre-prior-m", args->roll_centre_prior,
                   "MEAN,SIGMA: the rear roll centre's height above Vo, m; the lever arm found by "
                   "the NHC ends on the roll axis and is moved down by MEAN (0,0: a rigid body)")
@@ -273,7 +282,7 @@ void AddEstimateCommand(CLI::App& app) {
       ->default_str(Num(defaults.vehicle.max_prior_sigmas));
   cmd->add_flag(
       "--no-vehicle-terms", args->no_vehicle_terms,
-      "hold K_y, K_z, x_pc, K_c at their prior means instead of estimating them (their prior "
+      "hold K_y, K_z, x_pc, K_c, K_d at their prior means instead of estimating them (their prior "
       "sigma still enters the other sigmas)");
   cmd->add_option("--accel-half-window-s", args->accel_half_window_s,
                   "a_x is the speed's central difference over +- this, s")

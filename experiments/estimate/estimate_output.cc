@@ -85,6 +85,8 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"pitch_centre_x_prior_sigma_m", NumberOrNull(o.vehicle.pitch_centre_x_prior_sigma_m)},
       {"K_c_prior_mean", o.vehicle.K_c_prior_mean},
       {"K_c_prior_sigma", NumberOrNull(o.vehicle.K_c_prior_sigma)},
+      {"K_d_prior_mean_m", o.vehicle.K_d_prior_mean_m},
+      {"K_d_prior_sigma_m", NumberOrNull(o.vehicle.K_d_prior_sigma_m)},
       {"roll_centre_height_prior_mean_m", o.vehicle.roll_centre_height_prior_mean_m},
       {"roll_centre_height_prior_sigma_m", o.vehicle.roll_centre_height_prior_sigma_m},
       {"tyre_relaxation_length_m", o.vehicle.tyre_relaxation_length_m},
@@ -179,14 +181,16 @@ std::string FormatEstimateText(const EstimateRun& run) {
                   k < 2 ? ", " : "\n");
   out +=
       "\nVehicle dynamics (docs/vehicle_terms.md): v_y(Vo) = -K_y v a_y + h w_x(V), v_z(Vo) = "
-      "K_z v (a_x + a_r) + x_pc (w_y(V) - beta w_z(V) - gamma v w_z(V)^2) + K_c v a_y^2\n";
+      "K_z v (a_x + a_r) + x_pc (w_y(V) - beta w_z(V) - gamma v w_z(V)^2) + K_c v a_y^2 + K_d v "
+      "w_z(V)^2\n";
   static const char* kTerm[kVehicleTermCount] = {
       "K_y (rear-tyre slip)      ", "K_z (squat/dive pitch)    ", "x_pc (pitch centre)       ",
-      "K_c (cornering rise)      "};
-  static const char* kUnit[kVehicleTermCount] = {"s^2/m  ", "s^2/m  ", "m      ", "s^4/m^2"};
+      "K_c (cornering rise)      ", "K_d (cornering dive)      "};
+  static const char* kUnit[kVehicleTermCount] = {"s^2/m  ", "s^2/m  ", "m      ", "s^4/m^2",
+                                                 "m      "};
   for (int t = 0; t < kVehicleTermCount; ++t) {
     const VehicleTermSource src = s.vehicle.source[t];
-    static const char* kSigmaUnit[kVehicleTermCount] = {"s^2/m", "s^2/m", "m", "s^4/m^2"};
+    static const char* kSigmaUnit[kVehicleTermCount] = {"s^2/m", "s^2/m", "m", "s^4/m^2", "m"};
     out +=
         Format(t == 3 ? "  %s %9.2e %s  %-22s  (%s)\n" : "  %s %9.5f %s  %-22s  (%s)\n", kTerm[t],
                s.vehicle.terms[t], kUnit[t], Sigma(s.vehicle.sigma[t], 1.0, kSigmaUnit[t]).c_str(),
@@ -296,6 +300,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
       {"pitch_centre_x_std_m", NumberOrNull(s.vehicle.sigma[2])},
       {"K_c", s.vehicle.terms[3]},
       {"K_c_std", NumberOrNull(s.vehicle.sigma[3])},
+      {"K_d_m", s.vehicle.terms[4]},
+      {"K_d_std_m", NumberOrNull(s.vehicle.sigma[4])},
       {"roll_centre_height_m", s.vehicle.roll_centre_height_m},
       {"roll_centre_height_std_m", s.vehicle.roll_centre_height_sigma_m},
       {"pitch_rate_yaw_share", s.vehicle.pitch_rate_yaw_share},
@@ -303,7 +309,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
       {"estimated", s.vehicle.estimated},
       {"source",
        {VehicleTermSourceName(s.vehicle.source[0]), VehicleTermSourceName(s.vehicle.source[1]),
-        VehicleTermSourceName(s.vehicle.source[2]), VehicleTermSourceName(s.vehicle.source[3])}}};
+        VehicleTermSourceName(s.vehicle.source[2]), VehicleTermSourceName(s.vehicle.source[3]),
+        VehicleTermSourceName(s.vehicle.source[4])}}};
   nlohmann::json ranges = nlohmann::json::array();
   for (const auto& r : s.outliers.time_ranges_s) ranges.push_back({r[0], r[1]});
   j["outliers"] = {{"rejected", s.outliers.rejected},

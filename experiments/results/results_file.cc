@@ -55,8 +55,8 @@ std::string VehicleTermSourceNames() {
              std::string(VehicleTermSourceName(static_cast<VehicleTermSource>(code)));
   return names;
 }
-// (K_y, K_z, x_pc, K_c)
-constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2";
+// (K_y, K_z, x_pc, K_c, K_d)
+constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2,m";
 
 // ---- the /trials columns: ONE list for writing and reading ----
 

@@ -105,35 +105,40 @@ void VisitFields(Archive& a, PointConfig& c) {
              "angle reported weak above");
     a.Number("weak_lever_arm_sigma_m", o.weak_lever_arm_sigma_m, kMeters, kPositiveOrInf,
              "lever-arm component reported weak above");
-    a.Table("vehicle_dynamics", "K_y, K_z, x_pc, K_c, roll centre (docs/vehicle_terms.md)", [&] {
-      VehicleDynamicsOptions& v = o.vehicle;
-      a.Boolean("estimate", v.estimate, "false: held at the prior means and considered");
-      a.Number("K_y_prior_mean", v.K_y_prior_mean, kS2pm, kAnyFinite, "rear-tyre slip prior mean");
-      a.Number("K_y_prior_sigma", v.K_y_prior_sigma, kS2pm, kPositiveOrInf, "its sigma");
-      a.Number("K_z_prior_mean", v.K_z_prior_mean, kS2pm, kAnyFinite, "squat/dive prior mean");
-      a.Number("K_z_prior_sigma", v.K_z_prior_sigma, kS2pm, kPositiveOrInf, "its sigma");
-      a.Number("pitch_centre_x_prior_mean_m", v.pitch_centre_x_prior_mean_m, kMeters, kAnyFinite,
-               "pitch centre ahead of Vo, prior mean");
-      a.Number("pitch_centre_x_prior_sigma_m", v.pitch_centre_x_prior_sigma_m, kMeters,
-               kPositiveOrInf, "its sigma");
-      a.Number("K_c_prior_mean", v.K_c_prior_mean, kS4pm2, kAnyFinite,
-               "cornering rise v_z(Vo) = K_c v a_y^2, prior mean");
-      a.Number("K_c_prior_sigma", v.K_c_prior_sigma, kS4pm2, kPositiveOrInf, "its sigma");
-      a.Number("roll_centre_height_prior_mean_m", v.roll_centre_height_prior_mean_m, kMeters,
-               kAnyFinite, "rear roll centre above Vo (0, 0: rigid body)");
-      a.Number("roll_centre_height_prior_sigma_m", v.roll_centre_height_prior_sigma_m, kMeters,
-               kNonNegative, "its sigma");
-      a.Number("tyre_relaxation_length_m", v.tyre_relaxation_length_m, kMeters, kNonNegative,
-               "lag of the slip term (0: none)");
-      a.Number("max_prior_sigmas", v.max_prior_sigmas, kOne, kPositiveOrInf,
-               "a term further from its prior mean is implausible: held at the prior");
-      a.Number("accel_half_window_s", v.accel_half_window_s, kSeconds, kPositive,
-               "a_x: central difference of the speed over +- this");
-      a.Number("drive_resistance_prior_mean_mps2", v.drive_resistance_prior_mean_mps2, kMps2,
-               kAnyFinite, "drive resistance a_r of the squat term K_z v (a_x + a_r)");
-      a.Number("drive_resistance_prior_sigma_mps2", v.drive_resistance_prior_sigma_mps2, kMps2,
-               kNonNegative, "its sigma (considered)");
-    });
+    a.Table(
+        "vehicle_dynamics", "K_y, K_z, x_pc, K_c, K_d, roll centre (docs/vehicle_terms.md)", [&] {
+          VehicleDynamicsOptions& v = o.vehicle;
+          a.Boolean("estimate", v.estimate, "false: held at the prior means and considered");
+          a.Number("K_y_prior_mean", v.K_y_prior_mean, kS2pm, kAnyFinite,
+                   "rear-tyre slip prior mean");
+          a.Number("K_y_prior_sigma", v.K_y_prior_sigma, kS2pm, kPositiveOrInf, "its sigma");
+          a.Number("K_z_prior_mean", v.K_z_prior_mean, kS2pm, kAnyFinite, "squat/dive prior mean");
+          a.Number("K_z_prior_sigma", v.K_z_prior_sigma, kS2pm, kPositiveOrInf, "its sigma");
+          a.Number("pitch_centre_x_prior_mean_m", v.pitch_centre_x_prior_mean_m, kMeters,
+                   kAnyFinite, "pitch centre ahead of Vo, prior mean");
+          a.Number("pitch_centre_x_prior_sigma_m", v.pitch_centre_x_prior_sigma_m, kMeters,
+                   kPositiveOrInf, "its sigma");
+          a.Number("K_c_prior_mean", v.K_c_prior_mean, kS4pm2, kAnyFinite,
+                   "cornering rise v_z(Vo) = K_c v a_y^2, prior mean");
+          a.Number("K_c_prior_sigma", v.K_c_prior_sigma, kS4pm2, kPositiveOrInf, "its sigma");
+          a.Number("K_d_prior_mean_m", v.K_d_prior_mean_m, kMeters, kAnyFinite,
+                   "cornering dive v_z(Vo) = K_d v w_z(V)^2, prior mean");
+          a.Number("K_d_prior_sigma_m", v.K_d_prior_sigma_m, kMeters, kPositiveOrInf, "its sigma");
+          a.Number("roll_centre_height_prior_mean_m", v.roll_centre_height_prior_mean_m, kMeters,
+                   kAnyFinite, "rear roll centre above Vo (0, 0: rigid body)");
+          a.Number("roll_centre_height_prior_sigma_m", v.roll_centre_height_prior_sigma_m, kMeters,
+                   kNonNegative, "its sigma");
+          a.Number("tyre_relaxation_length_m", v.tyre_relaxation_length_m, kMeters, kNonNegative,
+                   "lag of the slip term (0: none)");
+          a.Number("max_prior_sigmas", v.max_prior_sigmas, kOne, kPositiveOrInf,
+                   "a term further from its prior mean is implausible: held at the prior");
+          a.Number("accel_half_window_s", v.accel_half_window_s, kSeconds, kPositive,
+                   "a_x: central difference of the speed over +- this");
+          a.Number("drive_resistance_prior_mean_mps2", v.drive_resistance_prior_mean_mps2, kMps2,
+                   kAnyFinite, "drive resistance a_r of the squat term K_z v (a_x + a_r)");
+          a.Number("drive_resistance_prior_sigma_mps2", v.drive_resistance_prior_sigma_mps2, kMps2,
+                   kNonNegative, "its sigma (considered)");
+        });
     a.Table("outliers", "gross-outlier rejection", [&] {
       OutlierOptions& r = o.outliers;
       a.Boolean("reject", r.reject, "reject gross outliers");
