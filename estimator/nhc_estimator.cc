@@ -704,7 +704,6 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // arm and axis they were built at and the estimate agree (kFeatureLeverToleranceM,
   // kFeatureAxisToleranceRad; at most kMaxFeatureRounds). Stopping after one rebuild left the
   // estimate depending on the nominal.
-  bool resolve = false;
   for (int round = 0;
        round < kMaxFeatureRounds && it.status == Status::kConverged &&
        ((s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM ||
@@ -720,12 +719,21 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // A term the data do not determine, or determine only through a small difference from another
   // parameter's regressor (ClassifyVehicleTerm), is held at its prior mean and considered: left
   // free, it would take up the unmodelled NHC violations along that difference.
+  // Holding a term moves the others (K_d takes up what a held K_c leaves): after each re-solve the
+  // terms still free are classified again, at their new values, until none is held. A term held
+  // only because another term is free beside it (kConfoundedTerms) is released when a term is held
+  // for any other reason, and classified again: K_c held beside K_d, then K_d implausible, leaves
+  // K_c to carry the cornering. Holds for other reasons are final, so the passes end.
   const VehicleTerms k_sigma = VehiclePriorSigma(options);
-  if (it.status == Status::kConverged && options.vehicle.estimate) {
+  for (int pass = 0; pass < 2 * kVehicleTermCount + 1 && it.status == Status::kConverged &&
+                     options.vehicle.estimate;
+       ++pass) {
+    bool held_one = false, held_final = false;
     const double n = static_cast<double>(samples.size());
     const WeightedMoments m = MomentsAt(options, samples, S_raw, s, false);
     const DataMatrix S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n, m.S);
     for (int t = 0; t < kVehicleTermCount; ++t) {
+      if (held_terms[t]) continue;
       const Linearisation lin =
           Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(), n, held_terms);
       const double prior_info = std::isinf(k_sigma[t]) ? 0.0 : 1.0 / (k_sigma[t] * k_sigma[t]);
@@ -755,10 +763,14 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
         continue;
       held_terms[t] = true;
       s.k[t] = VehiclePriorMean(options)[t];
-      resolve = true;
+      held_one = true;
+      held_final = held_final || summary.vehicle.source[t] != VehicleTermSource::kConfoundedTerms;
     }
-  }
-  if (resolve) {
+    if (!held_one) break;
+    if (held_final) {
+      for (int t = 0; t < kVehicleTermCount; ++t)
+        if (summary.vehicle.source[t] == VehicleTermSource::kConfoundedTerms) held_terms[t] = false;
+    }
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
     iterations += it.iterations;
   }

@@ -404,5 +404,30 @@ TEST(NhcEstimatorTest, BodyRollInTurnsIsNotPitching) {
   EXPECT_NEAR(s.vehicle.terms[3], drive.K_c, 2.0 * s.vehicle.sigma[3]);
 }
 
+// On turns at one speed the cornering rise K_c and dive K_d are not separable: K_c, classified
+// first, is held beside K_d (kConfoundedTerms) and K_d takes the cornering. When K_d is then held
+// for its own reason (here the value it takes, 4 of its prior sigmas out), K_c is released and
+// carries the cornering itself.
+TEST(NhcEstimatorTest, TermHeldBesideAnotherIsReleasedWhenThatOneIsHeld) {
+  testing::KinematicDrive drive;
+  drive.speed_amplitude_mps = 0.0;  // one speed
+  drive.K_c = 1.2e-3;
+  drive.drive_resistance_mps2 = 0.0;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  EstimatorOptions options = NoiseFreeOptions();
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  options.vehicle.K_c_prior_sigma = 1e-3;  // the truth 1.2 sigmas out
+  // K_d would have to be K_c v^2 = 0.12 m with K_c at its prior mean 0: 4 sigmas of its prior
+  options.vehicle.K_d_prior_sigma_m = 0.03;
+  const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B));
+  ASSERT_EQ(s.status, Status::kConverged) << s.message;
+  EXPECT_EQ(s.vehicle.source[4], VehicleTermSource::kImplausible);
+  EXPECT_EQ(s.vehicle.source[3], VehicleTermSource::kFromData);
+  EXPECT_NEAR(s.vehicle.terms[3], drive.K_c, 0.05 * drive.K_c);
+  EXPECT_NEAR(RotationErrorAngles(s.R_VB, R_VB)[1], 0.0, 2.0 * s.sigma[1]);
+}
+
 }  // namespace
 }  // namespace vfe
