@@ -8,7 +8,7 @@
 files (experiments/, data/, analysis/, models/, scripts/ as links), `build/bin/vfe` and `vfe` on PATH
 (both the binary under test). Lines run in order with bash -e, so a block's later lines may use what
 its earlier lines wrote; a `\\` at the end of a line continues it. Every `vfe sweep` runs with
-`--trials 2` (replacing a `--trials N` shown) and every `vfe design` with `--max-evaluations 10`, so a
+`--trials 2` (replacing a `--trials N` shown) and every `vfe design` with `--max-evaluations 20`, so a
 block costs seconds: the doc-test checks that a command runs, the statistical tests check what the full
 runs give.
 
@@ -76,7 +76,7 @@ def small(command):
             part = code + hash_ + comment
         elif re.match(r"\s*(build/bin/)?vfe design\b", part):
             code, hash_, comment = part.partition("#")
-            code = re.sub(r"--max-evaluations\s+\d+", "", code).rstrip() + " --max-evaluations 10 "
+            code = re.sub(r"--max-evaluations\s+\d+", "", code).rstrip() + " --max-evaluations 20 "
             part = code + hash_ + comment
         out.append(part)
     return "".join(out)

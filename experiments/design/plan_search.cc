@@ -26,6 +26,7 @@ constexpr double kMinSlalomAmplitudeM = 0.1;
 constexpr double kMaxWeaveHz = 1.0;   // slalom: at most one steering cycle a second
 constexpr double kEdgeMarginM = 2.0;  // kept free at the lot's edges
 constexpr int kShortenSteps = 8;
+constexpr double kLengthenFactors[] = {1.25, 1.5, 2.0, 3.0};
 
 double Lerp(double lo, double hi, double u) { return lo + (hi - lo) * std::clamp(u, 0.0, 1.0); }
 
@@ -139,7 +140,7 @@ struct SearchState {
     auto it = cache.find(key);
     if (it != cache.end()) return it->second;
     ++evaluations;
-    Candidate c = EvaluatePlan(*spec, TemplateSegments(*spec, *blocks, key));
+    Candidate c = EvaluatePlan(*spec, RoundedForDriver(TemplateSegments(*spec, *blocks, key)));
     Keep(c);
     return cache.emplace(std::move(key), std::move(c)).first->second;
   }
@@ -212,7 +213,7 @@ void ShortenFeasible(const DesignSpec& spec, SearchState* state) {
   double lo = 0.0, hi = 1.0;  // hi: feasible
   for (int step = 0; step < kShortenSteps; ++step) {
     const double f = 0.5 * (lo + hi);
-    const Candidate c = EvaluatePlan(spec, ScaledCruises(base, f));
+    const Candidate c = EvaluatePlan(spec, RoundedForDriver(ScaledCruises(base, f)));
     ++state->evaluations;
     if (c.Feasible(spec)) {
       hi = f;
@@ -220,6 +221,24 @@ void ShortenFeasible(const DesignSpec& spec, SearchState* state) {
     } else {
       lo = f;
     }
+  }
+}
+
+// Shortest mode: when the search ends without a plan that meets every target but with one inside
+// the area, its cruises are lengthened by a common factor (kLengthenFactors, within
+// max_duration_s) until one does: information grows with drive time, so the targets that sigma
+// limits are reached by driving longer (a target below the bias is not).
+void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
+  if (state->best.Feasible(spec) || !state->best.valid ||
+      state->best.area_excess_m > kAreaToleranceM)
+    return;
+  const std::vector<sim::DriveSegment> base = state->best.segments;
+  for (const double f : kLengthenFactors) {
+    const Candidate c = EvaluatePlan(spec, RoundedForDriver(ScaledCruises(base, f)));
+    ++state->evaluations;
+    if (!c.valid || c.duration_s > spec.max_duration_s) break;
+    state->Keep(c);
+    if (c.Feasible(spec)) return;
   }
 }
 
@@ -240,7 +259,10 @@ TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKin
   double value = 0.0;
   nlopt_optimize(opt, u.data(), &value);  // the best candidate is kept in `state`
   nlopt_destroy(opt);
-  if (spec.time_budget_s <= 0.0) ShortenFeasible(spec, &state);
+  if (spec.time_budget_s <= 0.0) {
+    LengthenInfeasible(spec, &state);
+    ShortenFeasible(spec, &state);
+  }
   TemplateResult r;
   r.blocks = blocks;
   r.best = state.best;
