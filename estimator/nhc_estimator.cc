@@ -755,6 +755,13 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
               ? ClassifyVehicleTerm(H_roll_free, H_prior_roll_free, WithRoll(lin.basis), 6 + t,
                                     prior_info, options.max_variance_inflation)
               : VehicleTermSource::kPriorNoExcitation;
+      // The slip is told from the lever arm's x by speed variation in the turns or by its
+      // regressor's lag; the lag alone is not trusted (a car's slip lags by more than the tyres'
+      // relaxation: at one speed K_y came out 0.0013-0.0055 s^2/m on the bumpy lane change and
+      // -0.0065 at 6 m/s, x_V 0.2-0.44 m off), so without speed variation the slip is held.
+      if (t == 0 && summary.vehicle.source[t] == VehicleTermSource::kFromData &&
+          samples.SlipSeparationBySpeed(feature_zbar_B) * options.max_variance_inflation < 1.0)
+        summary.vehicle.source[t] = VehicleTermSource::kConfoundedLeverArm;
       if (summary.vehicle.source[t] == VehicleTermSource::kFromData &&
           std::abs(s.k[t] - VehiclePriorMean(options)[t]) >
               options.vehicle.max_prior_sigmas * k_sigma[t])

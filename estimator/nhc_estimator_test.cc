@@ -429,5 +429,38 @@ TEST(NhcEstimatorTest, TermHeldBesideAnotherIsReleasedWhenThatOneIsHeld) {
   EXPECT_NEAR(RotationErrorAngles(s.R_VB, R_VB)[1], 0.0, 2.0 * s.sigma[1]);
 }
 
+// At one speed the slip K_y s L[s w_z] and the lever arm's x w_z differ only through the slip
+// regressor's lag; a car whose slip lags by more than the tyres' relaxation (here 2 m against the
+// estimator's 0.5 m) would have K_y and x fitted to that difference (measured without the rule:
+// K_y 0.0158 +- 0.0002 s^2/m "from the data", truth 0.006). Without speed variation in the turns
+// the slip is held at its prior, and the lever arm's x with it carries the prior's sigma.
+TEST(NhcEstimatorTest, SlipIsNotToldFromTheLeverArmByTheLagAlone) {
+  testing::KinematicDrive drive;
+  drive.speed_amplitude_mps = 0.0;  // one speed
+  drive.K_y = 0.006;
+  drive.relaxation_length_m = 2.0;
+  drive.yaw_rate_period_s = 1.5;  // quick turns: the lag matters
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  EstimatorOptions options;
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3);
+  const EstimatorSummary s = Solve(options, log);
+  ASSERT_EQ(s.status, Status::kConverged) << s.message;
+  EXPECT_EQ(s.vehicle.source[0], VehicleTermSource::kConfoundedLeverArm);
+  // x along V: the truth's slip differs from the prior mean by 0.001 s^2/m, 0.1 m at 10 m/s
+  const Eigen::Vector3d x_V = s.R_VB * (s.l_B - l_B);
+  const Eigen::Matrix3d C_V = s.R_VB * s.covariance.bottomRightCorner<3, 3>() * s.R_VB.transpose();
+  EXPECT_LT(std::abs(x_V[0]), 3.0 * std::sqrt(C_V(0, 0)));
+  // with the speed varying +-2 m/s the slip is from the data
+  drive.speed_amplitude_mps = 2.0;
+  drive.relaxation_length_m = options.vehicle.tyre_relaxation_length_m;
+  const EstimatorSummary varied =
+      Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3));
+  ASSERT_EQ(varied.status, Status::kConverged) << varied.message;
+  EXPECT_EQ(varied.vehicle.source[0], VehicleTermSource::kFromData);
+}
+
 }  // namespace
 }  // namespace vfe

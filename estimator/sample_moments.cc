@@ -313,6 +313,20 @@ Eigen::Vector3d SampleSet::SumColumns(int first) const {
   return sum;
 }
 
+double SampleSet::SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const {
+  double w2 = 0.0, s2w2 = 0.0, s4w2 = 0.0;
+  for (std::size_t i = 0; i < size_; ++i) {
+    const double w_z =
+        zbar_B[0] * columns_[3][i] + zbar_B[1] * columns_[4][i] + zbar_B[2] * columns_[5][i];
+    const double s2 = speed_[log_index_[i]] * speed_[log_index_[i]], a = w_z * w_z;
+    w2 += a;
+    s2w2 += s2 * a;
+    s4w2 += s2 * s2 * a;
+  }
+  if (!(w2 > 0.0 && s4w2 > 0.0)) return 0.0;
+  return std::max(0.0, 1.0 - s2w2 * s2w2 / (w2 * s4w2));
+}
+
 void SampleSet::Keep(const std::vector<char>& keep) {
   std::size_t n = 0;
   for (std::size_t i = 0; i < size_; ++i) {

@@ -114,6 +114,12 @@ class SampleSet {
   // same samples do not change it).
   const Eigen::Vector3d& SumRates() const { return sum_w_B_; }
 
+  // What speed variation leaves of the slip's information beside the lever arm's x: in the lateral
+  // channel the slip's lag-free regressor is s^2 w_z(V) and x's is w_z(V) (w_z = zbar_B . w_B, s
+  // the feature speed), so the share is 1 - (sum s^2 w_z^2)^2 / (sum w_z^2 sum s^4 w_z^2) over the
+  // samples: 0 when every turn is at one speed, where only the slip regressor's lag separates them.
+  double SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const;
+
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
   // weighted moments.
   WeightedMoments HuberMoments(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W, double k,
