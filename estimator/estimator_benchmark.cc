@@ -6,8 +6,8 @@
 // isotropic (velocity and gyro sigma declared 0, NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and
 // Ceres minimise the identical cost
 //   sum_i |rows y,z of R_VB (v_B + w_B x l_B) + [K_y u_z,i(V); -K_z (s_i a_x,i + a_r v_x,i(V)) -
-//   x_pc (w_y,i(V) - gamma s_i w_z,i^2) - K_c s_i a_y,i^2 - K_d s_i w_z,i^2]|^2
-//   / sigma^2 + (d1 / sigma_roll)^2 + sum_t ((k_t - k_t,prior) / sigma_t)^2,
+//   x_pc (w_y,i(V) - gamma s_i w_z,i^2) - K_c s_i a_y,i^2 - K_d s_i w_z,i^2 - K_r a_y,i
+//   w_x,i(V)]|^2 / sigma^2 + (d1 / sigma_roll)^2 + sum_t ((k_t - k_t,prior) / sigma_t)^2,
 // with the features u_B,i, s_i a_x,i, s_i w_z,i^2, s_i a_y,i^2 those vfe's final solve holds (at
 // its feature lever arm and axis) and the terms vfe holds at their prior means held constant in
 // Ceres too. Before the timings, main() solves once with each and checks that R_VB, l_B and the
@@ -61,7 +61,8 @@ EstimatorOptions Options(bool robust) {
 // Ceres's LM stalls along roll: 100 iterations without converging, measured.)
 struct NhcResidualFunctor {
   NhcResidualFunctor(const Eigen::Matrix3d& R0, const ImuSample& s, const Eigen::Vector3d& u,
-                     double s_a_x, double s_w_z2, double s_a_y2, const ModelConstants& m)
+                     double s_a_x, double s_w_z2, double s_a_y2, double a_y_w_x,
+                     const ModelConstants& m)
       : R0_VB(R0),
         v_B(s.v_B),
         w_B(s.w_B),
@@ -69,10 +70,11 @@ struct NhcResidualFunctor {
         f(s_a_x),
         s_w_z2_(s_w_z2),
         cornering(s_a_y2),
+        roll_axis(a_y_w_x),
         model(m) {}
   template <typename T>
   bool operator()(const T* d23, const T* l, const T* K_y, const T* K_z, const T* x_pc, const T* K_c,
-                  const T* K_d, T* residual) const {
+                  const T* K_d, const T* K_r, T* residual) const {
     using V3 = Eigen::Matrix<T, 3, 1>;
     using M3 = Eigen::Matrix<T, 3, 3>;
     const V3 l_B(l[0], l[1], l[2]);
@@ -90,13 +92,13 @@ struct NhcResidualFunctor {
     // gamma s w_z^2; the cornering rise K_c s a_y^2 and dive K_d s w_z^2.
     residual[1] = (v_V[2] - K_z[0] * (f + model.drive_resistance_mps2 * v_V[0]) -
                    x_pc[0] * (w_y_V - model.pitch_rate_roll_share * s_w_z2_) - K_c[0] * cornering -
-                   K_d[0] * s_w_z2_) /
+                   K_d[0] * s_w_z2_ - K_r[0] * roll_axis) /
                   kNhcSigma;
     return true;
   }
   Eigen::Matrix3d R0_VB;
   Eigen::Vector3d v_B, w_B, u_B;
-  double f, s_w_z2_, cornering;
+  double f, s_w_z2_, cornering, roll_axis;
   ModelConstants model;  // vfe's final a_r, beta and gamma
 };
 
@@ -131,7 +133,7 @@ struct CeresResult {
 struct FeatureSamples {
   std::vector<ImuSample> samples;
   std::vector<Eigen::Vector3d> u_B;
-  std::vector<double> s_a_x, s_w_z2, s_a_y2;
+  std::vector<double> s_a_x, s_w_z2, s_a_y2, a_y_w_x;
   std::array<bool, kVehicleTermCount> held{};
   ModelConstants model;
 };
@@ -140,7 +142,7 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   SampleSet set;
   set.Assign(log, Options(false).min_speed_mps, d.accel_half_window_s, nullptr,
              vfe.vehicle.feature_lever_arm_B, {}, d.tyre_relaxation_length_m,
-             vfe.R_VB.row(2).transpose());
+             vfe.R_VB.row(2).transpose(), vfe.R_VB.row(0).transpose());
   FeatureSamples out;
   for (std::size_t i = 0; i < set.size(); ++i) {
     out.samples.push_back(log[set.log_index(i)]);
@@ -148,6 +150,7 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
     out.s_a_x.push_back(set.column(9)[i]);
     out.s_w_z2.push_back(set.column(10)[i]);
     out.s_a_y2.push_back(set.column(11)[i]);
+    out.a_y_w_x.push_back(set.column(12)[i]);
   }
   for (int t = 0; t < kVehicleTermCount; ++t)
     out.held[t] = vfe.vehicle.source[t] != VehicleTermSource::kFromData;
@@ -159,21 +162,21 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
 CeresResult SolveWithCeres(const FeatureSamples& data,
                            const Eigen::Matrix3d& R0 = Eigen::Matrix3d::Identity()) {
   const VehicleDynamicsOptions d;
-  const double mean[kVehicleTermCount] = {d.K_y_prior_mean, d.K_z_prior_mean,
-                                          d.pitch_centre_x_prior_mean_m, d.K_c_prior_mean,
-                                          d.K_d_prior_mean_m};
-  const double sigma[kVehicleTermCount] = {d.K_y_prior_sigma, d.K_z_prior_sigma,
-                                           d.pitch_centre_x_prior_sigma_m, d.K_c_prior_sigma,
-                                           d.K_d_prior_sigma_m};
+  const double mean[kVehicleTermCount] = {
+      d.K_y_prior_mean, d.K_z_prior_mean,   d.pitch_centre_x_prior_mean_m,
+      d.K_c_prior_mean, d.K_d_prior_mean_m, d.K_r_prior_mean_s2};
+  const double sigma[kVehicleTermCount] = {
+      d.K_y_prior_sigma, d.K_z_prior_sigma,   d.pitch_centre_x_prior_sigma_m,
+      d.K_c_prior_sigma, d.K_d_prior_sigma_m, d.K_r_prior_sigma_s2};
   double d1 = 0.0, d23[2] = {0, 0}, l[3] = {0, 0, 0};
-  double k[kVehicleTermCount] = {mean[0], mean[1], mean[2], mean[3], mean[4]};
+  double k[kVehicleTermCount] = {mean[0], mean[1], mean[2], mean[3], mean[4], mean[5]};
   ceres::Problem problem;
   for (std::size_t i = 0; i < data.samples.size(); ++i) {
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1, 1, 1>(
+        new ceres::AutoDiffCostFunction<NhcResidualFunctor, 2, 2, 3, 1, 1, 1, 1, 1, 1>(
             new NhcResidualFunctor(R0, data.samples[i], data.u_B[i], data.s_a_x[i], data.s_w_z2[i],
-                                   data.s_a_y2[i], data.model)),
-        nullptr, d23, l, &k[0], &k[1], &k[2], &k[3], &k[4]);
+                                   data.s_a_y2[i], data.a_y_w_x[i], data.model)),
+        nullptr, d23, l, &k[0], &k[1], &k[2], &k[3], &k[4], &k[5]);
   }
   for (int t = 0; t < kVehicleTermCount; ++t) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TermPriorFunctor, 1, 1>(
@@ -195,7 +198,7 @@ CeresResult SolveWithCeres(const FeatureSamples& data,
   CeresResult result;
   result.R_VB = R1(d1) * R2(d23[0]) * R3(d23[1]) * R0;
   result.l_B = Eigen::Vector3d(l[0], l[1], l[2]);
-  result.K << k[0], k[1], k[2], k[3], k[4];
+  result.K << k[0], k[1], k[2], k[3], k[4], k[5];
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   return result;
 }

@@ -121,13 +121,17 @@ struct PriorTerms {
 };
 
 VehicleTerms VehiclePriorMean(const EstimatorOptions& o) {
-  return {o.vehicle.K_y_prior_mean, o.vehicle.K_z_prior_mean, o.vehicle.pitch_centre_x_prior_mean_m,
-          o.vehicle.K_c_prior_mean, o.vehicle.K_d_prior_mean_m};
+  return {
+      o.vehicle.K_y_prior_mean, o.vehicle.K_z_prior_mean,   o.vehicle.pitch_centre_x_prior_mean_m,
+      o.vehicle.K_c_prior_mean, o.vehicle.K_d_prior_mean_m, o.vehicle.K_r_prior_mean_s2};
 }
 VehicleTerms VehiclePriorSigma(const EstimatorOptions& o) {
-  return {o.vehicle.K_y_prior_sigma, o.vehicle.K_z_prior_sigma,
-          o.vehicle.pitch_centre_x_prior_sigma_m, o.vehicle.K_c_prior_sigma,
-          o.vehicle.K_d_prior_sigma_m};
+  return {o.vehicle.K_y_prior_sigma,
+          o.vehicle.K_z_prior_sigma,
+          o.vehicle.pitch_centre_x_prior_sigma_m,
+          o.vehicle.K_c_prior_sigma,
+          o.vehicle.K_d_prior_sigma_m,
+          o.vehicle.K_r_prior_sigma_s2};
 }
 
 PriorTerms BuildPrior(const EstimatorOptions& options, const Eigen::Matrix3d& R0_VB,
@@ -192,7 +196,7 @@ DataMatrix NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n,
 // cornering term's, s a_y^2, against a floor (kCorneringFloorMps2: its noise share is negligible).
 bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
                              const DataMatrix& S, int t) {
-  if (t == 2) return true;
+  if (t == 2 || t == 5) return true;
   if (t >= 3) {
     const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
     const double a4 = std::pow(kCorneringFloorMps2, 4);
@@ -564,10 +568,12 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("cornering prior K_c: mean must be finite, sigma > 0 s^4/m^2 (inf: none)");
   if (!std::isfinite(vehicle.K_d_prior_mean_m) || !PositiveOrInf(vehicle.K_d_prior_sigma_m))
     return fail("cornering prior K_d: mean must be finite, sigma > 0 m (inf: none)");
+  if (!std::isfinite(vehicle.K_r_prior_mean_s2) || !PositiveOrInf(vehicle.K_r_prior_sigma_s2))
+    return fail("roll-axis prior K_r: mean must be finite, sigma > 0 s^2 (inf: none)");
   if (!vehicle.estimate &&
       (std::isinf(vehicle.K_y_prior_sigma) || std::isinf(vehicle.K_z_prior_sigma) ||
        std::isinf(vehicle.pitch_centre_x_prior_sigma_m) || std::isinf(vehicle.K_c_prior_sigma) ||
-       std::isinf(vehicle.K_d_prior_sigma_m)))
+       std::isinf(vehicle.K_d_prior_sigma_m) || std::isinf(vehicle.K_r_prior_sigma_s2)))
     return fail("vehicle-dynamics terms held (not estimated) need finite prior sigmas");
   if (!(vehicle.tyre_relaxation_length_m >= 0.0) ||
       !std::isfinite(vehicle.tyre_relaxation_length_m))
@@ -645,14 +651,17 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   summary.outliers.implausible = static_cast<int>(rejected_times.size());
   SampleSet samples;
-  // The cornering features' vertical axis: the nominal's, else B's z axis until the initial
-  // attitude is known (rebuilt there below).
+  // The cornering features' vertical and forward axes: the nominal's, else B's z and x axes until
+  // the initial attitude is known (rebuilt there below).
   Eigen::Vector3d feature_zbar_B = options.nominal_R_VB
                                        ? Eigen::Vector3d(options.nominal_R_VB->row(2).transpose())
                                        : Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d feature_xbar_B = options.nominal_R_VB
+                                       ? Eigen::Vector3d(options.nominal_R_VB->row(0).transpose())
+                                       : Eigen::Vector3d::UnitX();
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                       options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
-                      feature_zbar_B))
+                      feature_zbar_B, feature_xbar_B))
     return Failure(Status::kBadInput, error, summary);
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;
@@ -677,7 +686,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
   if (!options.nominal_R_VB) {
     feature_zbar_B = init.R_VB.row(2).transpose();
-    samples.Rebuild(options.nominal_l_B, {}, feature_zbar_B);
+    feature_xbar_B = init.R_VB.row(0).transpose();
+    samples.Rebuild(options.nominal_l_B, {}, feature_zbar_B, feature_xbar_B);
     S_raw = samples.SecondMoment();
   }
   State s{init.R_VB, options.nominal_l_B, VehiclePriorMean(options)};
@@ -707,10 +717,12 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   for (int round = 0;
        round < kMaxFeatureRounds && it.status == Status::kConverged &&
        ((s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM ||
-        (s.R_VB.row(2).transpose() - feature_zbar_B).norm() > kFeatureAxisToleranceRad);
+        (s.R_VB.row(2).transpose() - feature_zbar_B).norm() > kFeatureAxisToleranceRad ||
+        (s.R_VB.row(0).transpose() - feature_xbar_B).norm() > kFeatureAxisToleranceRad);
        ++round) {
     feature_zbar_B = s.R_VB.row(2).transpose();
-    samples.Rebuild(s.l_B, rejected_log, feature_zbar_B);
+    feature_xbar_B = s.R_VB.row(0).transpose();
+    samples.Rebuild(s.l_B, rejected_log, feature_zbar_B, feature_xbar_B);
     summary.vehicle.feature_lever_arm_B = s.l_B;
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);

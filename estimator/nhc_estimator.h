@@ -7,7 +7,8 @@
 // the speed, a_x its smoothed rate of change, a_r the drive resistance), the pitch centre v_z(Vo) =
 // x_pc (w_y(V) - beta w_z(V) - gamma s w_z(V)^2) (beta the yaw rate's share that a roll error puts
 // into the pitch rate, gamma the body roll's), the cornering rise v_z(Vo) = K_c s a_y^2 and the
-// cornering dive v_z(Vo) = K_d s w_z(V)^2. Parameters x = (e, l_B, K_y, K_z, x_pc, K_c, K_d): e are
+// cornering dive v_z(Vo) = K_d s w_z(V)^2 and the roll axis's shift in turns v_z(Vo) = K_r a_y
+// w_x(V). Parameters x = (e, l_B, K_y, K_z, x_pc, K_c, K_d, K_r): e are
 // small 3-1-2 Euler angles about the V axes with R_VB = euler312(e) * Rbar_VB, l_B is the lever arm
 // p_BoVo_B. Measurement: rows 2-3 of euler312(e) * Rbar_VB * (v_B + w_B x l_B) minus the terms = 0
 // + w (nhc_measurement.h). Jacobians at e = 0 with a = Rbar_VB (v_B + w_B x lbar_B): the seed's H1
@@ -81,8 +82,13 @@ struct Prior {
 // sign: v_z(Vo) = K_d v w_z^2, |K_d| ~ |K_z| (m_f / m) L (Gillespie ch. 6, cornering drag; ch. 7,
 // anti-dive/anti-squat), 0.001-0.007 m on a 2.7 m wheelbase; the MuJoCo car's, by regression of its
 // truth at Vo over circles at 5-14 m/s, is 0.009 m (docs/vehicle_terms.md). Weak prior: 0 +- 0.01.
+// K_r: the axis the body rolls about moves sideways as the turn loads the outer wheels (roll-centre
+// migration, Milliken & Milliken ch. 17: tens of centimetres at 0.5 g on double-wishbone and
+// MacPherson axles), so a roll rate in a turn moves Vo vertically by w_x(V) y_r with y_r = K_r a_y:
+// v_z(Vo) = K_r a_y w_x(V); the MuJoCo car's, by regression of its truth on the bumpy road, is 0.1
+// s^2 (m per m/s^2). Weak prior: 0 +- 0.1 s^2.
 struct VehicleDynamicsOptions {
-  // false: K_y, K_z, x_pc, K_c, K_d held at their prior means and considered (Schmidt)
+  // false: K_y, K_z, x_pc, K_c, K_d, K_r held at their prior means and considered (Schmidt)
   bool estimate = true;
   double K_y_prior_mean = 0.005;  // s^2/m
   // s^2/m, > 0 (inf: no prior)
@@ -99,6 +105,9 @@ struct VehicleDynamicsOptions {
   double K_d_prior_mean_m = 0.0;
   // > 0 (inf: no prior)
   double K_d_prior_sigma_m = 0.01;
+  double K_r_prior_mean_s2 = 0.0;
+  // s^2, > 0 (inf: no prior)
+  double K_r_prior_sigma_s2 = 0.1;
   // a_x: central difference of the speed over +- this, s. Its noise is sqrt(2) sigma_v / (2 h): at
   // 0.25 s and 0.05 m/s, 0.14 m/s^2, and the errors in this regressor scattered the lever arm's y
   // and yaw 30-50 % beyond what the white-noise covariance says; 1 s (0.035 m/s^2) keeps squat
@@ -204,7 +213,7 @@ inline bool IsUsableStatus(Status status) { return status == Status::kConverged;
 
 // The vehicle-dynamics terms as estimated (or held), with 1 sigma.
 struct VehicleDynamicsEstimate {
-  // (K_y s^2/m, K_z s^2/m, x_pc m, K_c s^4/m^2, K_d m)
+  // (K_y s^2/m, K_z s^2/m, x_pc m, K_c s^4/m^2, K_d m, K_r s^2)
   VehicleTerms terms = VehicleTerms::Zero();
   // includes the prior's share
   VehicleTerms sigma = VehicleTerms::Zero();
@@ -225,7 +234,7 @@ struct VehicleDynamicsEstimate {
   double pitch_rate_roll_share = 0.0;
   std::array<VehicleTermSource, kVehicleTermCount> source{
       VehicleTermSource::kHeld, VehicleTermSource::kHeld, VehicleTermSource::kHeld,
-      VehicleTermSource::kHeld, VehicleTermSource::kHeld};
+      VehicleTermSource::kHeld, VehicleTermSource::kHeld, VehicleTermSource::kHeld};
 };
 
 // The samples rejected as gross outliers.
@@ -254,7 +263,7 @@ struct EstimatorSummary {
   // of (e about V axes, l_B); +inf on the diagonal where undetermined
   Matrix6d covariance = Matrix6d::Zero();
   Vector6d sigma = Vector6d::Zero();  // sqrt of the covariance's diagonal
-  // Of (e, l_B, K_y, K_z, x_pc, K_c, K_d): the top-left 6 x 6 is `covariance`.
+  // Of (e, l_B, K_y, K_z, x_pc, K_c, K_d, K_r): the top-left 6 x 6 is `covariance`.
   ParamMatrix covariance_full = ParamMatrix::Zero();
   // With EstimatorOptions::noise_free_input only: the scatter the modelled sensor noise alone gives
   // the estimate (A^-1 B_noise A^-1, no prior information in the middle, nothing considered, no

@@ -275,6 +275,9 @@ void ExpectConsistent(const MonteCarloCase& c) {
     double z_d = gauss(rng);
     while (std::abs(z_d) > 3.0) z_d = gauss(rng);
     drive.K_d = options.vehicle.K_d_prior_mean_m + options.vehicle.K_d_prior_sigma_m * z_d;
+    double z_r = gauss(rng);
+    while (std::abs(z_r) > 3.0) z_r = gauss(rng);
+    drive.K_r = options.vehicle.K_r_prior_mean_s2 + options.vehicle.K_r_prior_sigma_s2 * z_r;
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, c.noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
@@ -283,7 +286,8 @@ void ExpectConsistent(const MonteCarloCase& c) {
     ParamErrors err, sigma;
     err << RotationErrorAngles(s.R_VB, R_VB), s.l_B - l_B, s.vehicle.terms[0] - c.drive.K_y,
         s.vehicle.terms[1] - c.drive.K_z, s.vehicle.terms[2] - c.drive.pitch_centre_x_m,
-        s.vehicle.terms[3] - drive.K_c, s.vehicle.terms[4] - drive.K_d;
+        s.vehicle.terms[3] - drive.K_c, s.vehicle.terms[4] - drive.K_d,
+        s.vehicle.terms[5] - drive.K_r;
     sigma << s.sigma, s.vehicle.sigma;
     sum += err;
     sum2 += err.cwiseProduct(err);
@@ -292,7 +296,7 @@ void ExpectConsistent(const MonteCarloCase& c) {
   }
   static const char* kNames[kParamDim] = {"roll",        "pitch",       "yaw", "lever_arm_x",
                                           "lever_arm_y", "lever_arm_z", "K_y", "K_z",
-                                          "x_pc",        "K_c",         "K_d"};
+                                          "x_pc",        "K_c",         "K_d", "K_r"};
   for (int k = c.check_roll ? 0 : 1; k < kParamDim; ++k) {
     if (k >= 6 && held[k - 6]) {
       std::printf("%-12s held at its prior in some trials: not checked\n", kNames[k]);

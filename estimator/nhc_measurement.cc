@@ -15,7 +15,7 @@ Eigen::Vector2d NhcResidual(const Eigen::Vector3d& e, const Eigen::Matrix3d& Rba
   return Eigen::Vector2d(v_V.y() + k[0] * u_z_V,
                          v_V.z() - k[1] * (s * sample.a_x + model.drive_resistance_mps2 * v_V.x()) -
                              k[2] * (w_yz_V - model.pitch_rate_roll_share * sample.s_w_z2) -
-                             k[3] * sample.s_a_y2 - k[4] * sample.s_w_z2);
+                             k[3] * sample.s_a_y2 - k[4] * sample.s_w_z2 - k[5] * sample.a_y_w_x);
 }
 
 NhcJacobians NhcJacobiansAt(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
@@ -33,10 +33,10 @@ NhcJacobians NhcJacobiansAt(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3
   const Eigen::Matrix3d RW = Rbar_VB * Skew(sample.w_B);
   J.H2 = RW.bottomRows<2>();
   J.H2.row(1) -= Ka * RW.row(0);
-  J.H3 << b[2], 0.0, 0.0, 0.0, 0.0,  // K_y u_z(V)
+  J.H3 << b[2], 0.0, 0.0, 0.0, 0.0, 0.0,  // K_y u_z(V)
       0.0, -s * sample.a_x - model.drive_resistance_mps2 * a[0],
       -(c[1] - beta * c[2] - model.pitch_rate_roll_share * sample.s_w_z2), -sample.s_a_y2,
-      -sample.s_w_z2;
+      -sample.s_w_z2, -sample.a_y_w_x;
   return J;
 }
 

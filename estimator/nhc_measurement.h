@@ -18,8 +18,9 @@ struct NhcSample {
   // m/s^2
   double a_x = 0.0;
   Eigen::Vector3d u_B = Eigen::Vector3d::Zero();
-  double s_w_z2 = 0.0;  // m/s^3
-  double s_a_y2 = 0.0;  // m^3/s^5
+  double s_w_z2 = 0.0;   // m/s^3
+  double s_a_y2 = 0.0;   // m^3/s^5
+  double a_y_w_x = 0.0;  // m/s^3: a_y w_x(V) at the feature mounting
 };
 
 // Returns rows y, z of euler312(e) * Rbar_VB * (v_B + w_B x l_B) = v_V (seed, "Meas. model") plus

@@ -37,16 +37,18 @@ RandomPoint Draw(std::mt19937_64& rng) {
   p.sample.u_B = p.sample.v_B.squaredNorm() * p.sample.w_B;
   p.sample.s_w_z2 = 10.0 * u(rng);
   p.sample.s_a_y2 = 300.0 * u(rng);
+  p.sample.a_y_w_x = 0.5 * u(rng);
   return p;
 }
 
 using Jacobian = Eigen::Matrix<double, 2, kParamDim>;
 
 // NhcSample with the unlagged slip regressor u_B = s^2 w_B and the cornering features about B's z
-// axis (SampleSet's default feature axis).
+// and x axes (SampleSet's default feature axes).
 NhcSample Unlagged(const ImuSample& s, double a_x) {
   const double v = s.v_B.norm(), w_z = s.w_B.z();
-  return {s.v_B, s.w_B, a_x, v * v * s.w_B, v * w_z * w_z, v * v * v * w_z * w_z};
+  return {
+      s.v_B, s.w_B, a_x, v * v * s.w_B, v * w_z * w_z, v * v * v * w_z * w_z, v * w_z * s.w_B.x()};
 }
 
 Jacobian FullJacobian(const NhcJacobians& J) {
@@ -223,7 +225,7 @@ TEST(NhcMeasurementTest, HuberMomentsWeightEachSample) {
     const double v = s.v_B.norm();
     DataVector z;
     z << s.v_B, s.w_B, v * v * s.w_B, v * a_x, v * s.w_B.z() * s.w_B.z(),
-        v * v * v * s.w_B.z() * s.w_B.z();
+        v * v * v * s.w_B.z() * s.w_B.z(), v * s.w_B.z() * s.w_B.x();
     S += rho * z * z.transpose();
     n += rho;
   }

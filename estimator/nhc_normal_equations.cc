@@ -11,12 +11,13 @@ ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d
   ResidualMatrix Tyz = ResidualMatrix::Zero();
   Tyz.leftCols<6>() = T.bottomRows<2>();
   // + K_y u_z(V), - K_z (s a_x + a_r a1), - x_pc (w_y(V) - beta w_z(V) - gamma s w_z^2),
-  // - K_c s a_y^2 - K_d s w_z^2
+  // - K_c s a_y^2 - K_d s w_z^2 - K_r a_y w_x(V)
   Tyz.block<1, 6>(1, 0) -= k[1] * model.drive_resistance_mps2 * T.row(0);
   Tyz.block<1, 3>(0, 6) = k[0] * Rbar_VB.row(2);
   Tyz(1, 9) = -k[1];
   Tyz.block<1, 3>(1, 3) -= k[2] * (Rbar_VB.row(1) - model.pitch_rate_yaw_share * Rbar_VB.row(2));
   Tyz(1, 10) = k[2] * model.pitch_rate_roll_share - k[4];
+  Tyz(1, 12) = -k[5];
   Tyz(1, 11) = -k[3];
   return Tyz;
 }
@@ -67,6 +68,7 @@ std::array<Eigen::Matrix<double, 2, kParamDim>, kDataDim> JacobianCoefficients(
   M[10](1, 8) = model.pitch_rate_roll_share;  // d/dx_pc of x_pc gamma s w_z^2
   M[11](1, 9) = -1.0;                         // d/dK_c of -K_c s a_y^2
   M[10](1, 10) = -1.0;                        // d/dK_d of -K_d s w_z^2
+  M[12](1, 11) = -1.0;                        // d/dK_r of -K_r a_y w_x(V)
   return M;
 }
 
@@ -134,6 +136,7 @@ std::array<Eigen::Vector2d, kDataDim> ExpectedRollColumn(const Eigen::Matrix3d& 
   // share, does not follow a roll error of the mounting).
   roll[10] = Eigen::Vector2d(k[4] - k[2] * model.pitch_rate_roll_share, 0.0);
   roll[11] = Eigen::Vector2d(k[3], 0.0);
+  roll[12] = Eigen::Vector2d(k[5], 0.0);
   return roll;
 }
 

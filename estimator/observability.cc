@@ -191,14 +191,18 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
                         "; their sigma excludes its error");
 
   // The vehicle-dynamics terms (docs/vehicle_terms.md).
-  static const char* kTerm[kVehicleTermCount] = {"tyre slip K_y", "pitch under acceleration K_z",
-                                                 "pitch centre x_pc", "cornering rise K_c",
-                                                 "cornering dive K_d"};
+  static const char* kTerm[kVehicleTermCount] = {
+      "tyre slip K_y",      "pitch under acceleration K_z", "pitch centre x_pc",
+      "cornering rise K_c", "cornering dive K_d",           "roll-axis shift K_r"};
   static const char* kExcitation[kVehicleTermCount] = {
-      "turns at speed (lateral acceleration)", "speed changes (longitudinal acceleration)",
-      "pitch motion (braking, accelerating, bumps)", "turns (lateral acceleration)",
-      "turns (lateral acceleration)"};
-  static const char* kUnit[kVehicleTermCount] = {" s^2/m", " s^2/m", " m", " s^4/m^2", " m"};
+      "turns at speed (lateral acceleration)",
+      "speed changes (longitudinal acceleration)",
+      "pitch motion (braking, accelerating, bumps)",
+      "turns (lateral acceleration)",
+      "turns (lateral acceleration)",
+      "roll motion in turns (bumps, turn changes)"};
+  static const char* kUnit[kVehicleTermCount] = {" s^2/m",   " s^2/m", " m",
+                                                 " s^4/m^2", " m",     " s^2"};
   for (int t = 0; t < kVehicleTermCount; ++t) {
     const std::string value = Format("%.3g", facts.vehicle_value[t]) + " +/- " +
                               Format("%.2g", facts.vehicle_sigma[t]) + kUnit[t];
@@ -222,7 +226,9 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "pitch centre x_pc and lever arm x (vehicle axis) are not separable: pitch rate is "
             "the only excitation of lever arm x; drive turns (yaw rate)",
             "cornering rise K_c and the lever arm are not separable",
-            "cornering dive K_d and the lever arm are not separable"};
+            "cornering dive K_d and the lever arm are not separable",
+            "roll-axis shift K_r and lever arm y (vehicle axis) are not separable: the turns are "
+            "all one way; drive left and right turns, or straights between them"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
                                     " held at its prior, " + value + ")");
         break;
@@ -235,7 +241,8 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "cornering rise K_c and cornering dive K_d are not separable: the turns are all at "
             "one speed; drive turns at two speeds",
             "cornering dive K_d and cornering rise K_c are not separable: the turns are all at "
-            "one speed; drive turns at two speeds"};
+            "one speed; drive turns at two speeds",
+            "roll-axis shift K_r and the other vehicle terms are not separable"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
                                     " held at its prior, " + value + ")");
         break;
@@ -260,7 +267,8 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
             "different sharpness",
             "cornering dive K_d and pitch are not separable: every turn is as sharp as the "
             "others and there is no straight; drive straights between the turns, or turns of "
-            "different sharpness"};
+            "different sharpness",
+            "roll-axis shift K_r and the angles are not separable"};
         obs->unobservable.push_back(std::string(kWhy[t]) + " (" + kTerm[t] +
                                     " held at its prior, " + value + ")");
         break;

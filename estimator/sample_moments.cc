@@ -130,7 +130,7 @@ void NameInvalidSample(const ImuLog& log, std::string* error) {
 bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
                        std::string* error, const Eigen::Vector3d& lbar_B,
                        const std::vector<char>& drop, double relaxation_length_m,
-                       const Eigen::Vector3d& zbar_B) {
+                       const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B) {
   const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
@@ -180,12 +180,12 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   }
   log_index_.clear();  // a new log: every column is rebuilt
   sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)
-  Rebuild(lbar_B, drop, zbar_B);
+  Rebuild(lbar_B, drop, zbar_B, xbar_B);
   return true;
 }
 
 void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
-                        const Eigen::Vector3d& zbar_B) {
+                        const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B) {
   const LogColumns& L = log_;
   const std::size_t n_log = L.size;
   const auto n = static_cast<Eigen::Index>(n_log);
@@ -242,16 +242,16 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   // features, written straight into the columns when every sample is kept.
   double* u[3];
   double* s_a_x;
-  double* corner[2];
+  double* corner[3];
   if (all) {
     for (int j = 0; j < 3; ++j) u[j] = columns_[6 + j].data();
     s_a_x = columns_[9].data();
-    for (int j = 0; j < 2; ++j) corner[j] = columns_[10 + j].data();
+    for (int j = 0; j < 3; ++j) corner[j] = columns_[10 + j].data();
   } else {
     for (auto& c : full_) c.resize(n_log);
     for (int j = 0; j < 3; ++j) u[j] = full_[j].data();
     s_a_x = full_[3].data();
-    for (int j = 0; j < 2; ++j) corner[j] = full_[4 + j].data();
+    for (int j = 0; j < 3; ++j) corner[j] = full_[4 + j].data();
   }
   // The cornering features (docs/vehicle_terms_derivation.txt, "Cornering"): s w_z(V)^2, the body
   // roll's share of the pitch rate per unit gamma, and s a_y^2 = s^3 w_z(V)^2, the regressor of
@@ -259,9 +259,12 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   // the noise of an industrial MEMS gyro: not corrected.
   {
     const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
-    Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n);
+    Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n),
+        roll_axis(corner[2], n);
     roll_share = speed * w_z.square();
     cornering = speed.square() * roll_share;
+    // a_y w_x(V): the roll axis's lateral shift in turns, K_r (derivation item 11)
+    roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
   }
   const double* const sp = speed_.data();
   const std::uint32_t* const lo = L.lo.data();

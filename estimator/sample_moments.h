@@ -2,17 +2,18 @@
 // equations need.
 //
 // Per sample the estimator uses the augmented data vector (docs/vehicle_terms_derivation.txt)
-//   z = (v_B, w_B, u_B, s a_x, s w_z(V)^2, s a_y^2),  s = |v_B + w_B x lbar_B| the speed of Vo at
-//   the lever arm lbar_B the features were built with, u_B = s L[s w_B] the slip regressor (L the
-//   tyres' relaxation lag; s^2 w_B without it), a_x the smoothed rate of change of s, w_z(V) =
-//   zbar_B . w_B the yaw rate about V's z axis zbar_B the features were built with, a_y = s w_z(V),
-// 12 numbers. The seed's residual rows y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics
-// terms K_y u_z(V), -K_z (s a_x + a_r v_x(V)), -x_pc (w_y(V) - beta w_z(V) - gamma s w_z(V)^2)
-// and -K_c s a_y^2 (ModelConstants: a_r, beta, gamma), is Tyz z: linear in z, and so are the
-// Jacobians. For weights that are the same for every sample, the stacked normal equations therefore
-// depend on the data only through the 12x12 second moment sum(z z^T) (nhc_normal_equations.h).
-// Robust (Huber) weights differ per sample, so each iteration rebuilds the weighted moment in one
-// pass.
+//   z = (v_B, w_B, u_B, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V)),  s = |v_B + w_B x lbar_B| the
+//   speed of Vo at the lever arm lbar_B the features were built with, u_B = s L[s w_B] the slip
+//   regressor (L the tyres' relaxation lag; s^2 w_B without it), a_x the smoothed rate of change of
+//   s, w_z(V) = zbar_B . w_B the yaw rate about V's z axis zbar_B the features were built with, a_y
+//   = s w_z(V),
+// w_x(V) = xbar_B . w_B the roll rate about V's x axis xbar_B, 13 numbers. The seed's residual rows
+// y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics terms K_y u_z(V), -K_z (s a_x + a_r
+// v_x(V)), -x_pc (w_y(V) - beta w_z(V) - gamma s w_z(V)^2) , -K_c s a_y^2, -K_d s w_z(V)^2 and -K_r
+// a_y w_x(V) (ModelConstants: a_r, beta, gamma), is Tyz z: linear in z, and so are the Jacobians.
+// For weights that are the same for every sample, the stacked normal equations therefore depend on
+// the data only through the 13x13 second moment sum(z z^T) (nhc_normal_equations.h). Robust (Huber)
+// weights differ per sample, so each iteration rebuilds the weighted moment in one pass.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,11 +27,11 @@
 
 namespace vfe {
 
-// z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2), L the tyre-relaxation lag
+// z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V)), L the tyre-relaxation lag
 // (SampleSet::Assign).
-inline constexpr int kDataDim = 12;
-// The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d) (docs/vehicle_terms.md).
-inline constexpr int kVehicleTermCount = 5;
+inline constexpr int kDataDim = 13;
+// The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d, K_r) (docs/vehicle_terms.md).
+inline constexpr int kVehicleTermCount = 6;
 // x = (e, l_B, k).
 inline constexpr int kParamDim = 6 + kVehicleTermCount;
 using VehicleTerms = Eigen::Matrix<double, kVehicleTermCount, 1>;
@@ -83,22 +84,24 @@ class SampleSet {
   // with the tyres' relaxation length (> 0: lagged over every sample of the log; 0: s^2 w_B).
   // Returns false, leaving the set empty, and names the first non-finite sample, or the first
   // whose time does not increase, in *error.
-  // The cornering features use w_z(V) = zbar_B . w_B, zbar_B V's z axis in B (unit; row z of
-  // Rbar_VB).
+  // The cornering features use w_z(V) = zbar_B . w_B and w_x(V) = xbar_B . w_B, zbar_B and xbar_B
+  // V's z and x axes in B (unit; rows z and x of Rbar_VB).
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0,
-              const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ());
+              const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
+              const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX());
 
   // The same as Assign with the log, speed limit, window and relaxation length of the last
   // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
   // at a new feature lever arm, vertical axis and drop mask: what the estimator's feature rounds
   // redo, without validating the log and finding the a_x windows again.
   void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
-               const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ());
+               const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
+               const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX());
 
   std::size_t size() const { return size_; }
-  // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2.
+  // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V).
   const double* column(int k) const { return columns_[k].data(); }
   double time(std::size_t i) const { return log_.t[log_index_[i]]; }
   std::size_t log_index(std::size_t i) const { return log_index_[i]; }

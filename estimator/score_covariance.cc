@@ -78,6 +78,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     Lanes::Map(score[8].data() + i) = -gz * (c2 - beta * c3 - gamma * zl[10]);
     Lanes::Map(score[9].data() + i) = -gz * zl[11];
     Lanes::Map(score[10].data() + i) = -gz * zl[10];
+    Lanes::Map(score[11].data() + i) = -gz * zl[12];
   }
 
   // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded

@@ -40,6 +40,7 @@ struct EstimateArgs {
   std::string pitch_centre_prior;
   std::string kc_prior;
   std::string kd_prior;
+  std::string kr_prior;
   std::string roll_centre_prior;
   std::string drive_resistance_prior;
   std::optional<double> tyre_relaxation_length_m;
@@ -130,6 +131,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (!a.kd_prior.empty())
     ParsePrior(a.kd_prior, "--kd-prior-m", &o.vehicle.K_d_prior_mean_m,
                &o.vehicle.K_d_prior_sigma_m, "m", "0,0.01");
+  if (!a.kr_prior.empty())
+    ParsePrior(a.kr_prior, "--kr-prior-s2", &o.vehicle.K_r_prior_mean_s2,
+               &o.vehicle.K_r_prior_sigma_s2, "s^2", "0,0.1");
   if (!a.roll_centre_prior.empty())
     ParsePrior(a.roll_centre_prior, "--roll-centre-prior-m",
                &o.vehicle.roll_centre_height_prior_mean_m,
@@ -260,6 +264,12 @@ void AddEstimateCommand(CLI::App& app) {
                   "pitching under the steered front wheels' cornering drag), m")
       ->default_str(Num(defaults.vehicle.K_d_prior_mean_m) + "," +
                     Num(defaults.vehicle.K_d_prior_sigma_m));
+  cmd->add_option(
+         "--kr-prior-s2", args->kr_prior,
+         "MEAN,SIGMA: prior of the roll-axis shift K_r, v_z(Vo) = K_r a_y w_x(V) (the axis "
+         "the body rolls about moves sideways by K_r a_y in a turn), s^2 (m per m/s^2)")
+      ->default_str(Num(defaults.vehicle.K_r_prior_mean_s2) + "," +
+                    Num(defaults.vehicle.K_r_prior_sigma_s2));
   cmd->add_option("--roll-centre-prior-m", args->roll_centre_prior,
                   "MEAN,SIGMA: the rear roll centre's height above Vo, m; the lever arm found by "
                   "the NHC ends on the roll axis and is moved down by MEAN (0,0: a rigid body)")
@@ -280,10 +290,10 @@ void AddEstimateCommand(CLI::App& app) {
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "
                   "held at its prior")
       ->default_str(Num(defaults.vehicle.max_prior_sigmas));
-  cmd->add_flag(
-      "--no-vehicle-terms", args->no_vehicle_terms,
-      "hold K_y, K_z, x_pc, K_c, K_d at their prior means instead of estimating them (their prior "
-      "sigma still enters the other sigmas)");
+  cmd->add_flag("--no-vehicle-terms", args->no_vehicle_terms,
+                "hold K_y, K_z, x_pc, K_c, K_d, K_r at their prior means instead of estimating "
+                "them (their prior "
+                "sigma still enters the other sigmas)");
   cmd->add_option("--accel-half-window-s", args->accel_half_window_s,
                   "a_x is the speed's central difference over +- this, s")
       ->default_str(Num(defaults.vehicle.accel_half_window_s));

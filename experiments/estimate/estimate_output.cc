@@ -87,6 +87,8 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"K_c_prior_sigma", NumberOrNull(o.vehicle.K_c_prior_sigma)},
       {"K_d_prior_mean_m", o.vehicle.K_d_prior_mean_m},
       {"K_d_prior_sigma_m", NumberOrNull(o.vehicle.K_d_prior_sigma_m)},
+      {"K_r_prior_mean_s2", o.vehicle.K_r_prior_mean_s2},
+      {"K_r_prior_sigma_s2", NumberOrNull(o.vehicle.K_r_prior_sigma_s2)},
       {"roll_centre_height_prior_mean_m", o.vehicle.roll_centre_height_prior_mean_m},
       {"roll_centre_height_prior_sigma_m", o.vehicle.roll_centre_height_prior_sigma_m},
       {"tyre_relaxation_length_m", o.vehicle.tyre_relaxation_length_m},
@@ -182,15 +184,16 @@ std::string FormatEstimateText(const EstimateRun& run) {
   out +=
       "\nVehicle dynamics (docs/vehicle_terms.md): v_y(Vo) = -K_y v a_y + h w_x(V), v_z(Vo) = "
       "K_z v (a_x + a_r) + x_pc (w_y(V) - beta w_z(V) - gamma v w_z(V)^2) + K_c v a_y^2 + K_d v "
-      "w_z(V)^2\n";
+      "w_z(V)^2 + K_r a_y w_x(V)\n";
   static const char* kTerm[kVehicleTermCount] = {
       "K_y (rear-tyre slip)      ", "K_z (squat/dive pitch)    ", "x_pc (pitch centre)       ",
-      "K_c (cornering rise)      ", "K_d (cornering dive)      "};
-  static const char* kUnit[kVehicleTermCount] = {"s^2/m  ", "s^2/m  ", "m      ", "s^4/m^2",
-                                                 "m      "};
+      "K_c (cornering rise)      ", "K_d (cornering dive)      ", "K_r (roll-axis shift)     "};
+  static const char* kUnit[kVehicleTermCount] = {"s^2/m  ", "s^2/m  ", "m      ",
+                                                 "s^4/m^2", "m      ", "s^2    "};
   for (int t = 0; t < kVehicleTermCount; ++t) {
     const VehicleTermSource src = s.vehicle.source[t];
-    static const char* kSigmaUnit[kVehicleTermCount] = {"s^2/m", "s^2/m", "m", "s^4/m^2", "m"};
+    static const char* kSigmaUnit[kVehicleTermCount] = {"s^2/m",   "s^2/m", "m",
+                                                        "s^4/m^2", "m",     "s^2"};
     out +=
         Format(t == 3 ? "  %s %9.2e %s  %-22s  (%s)\n" : "  %s %9.5f %s  %-22s  (%s)\n", kTerm[t],
                s.vehicle.terms[t], kUnit[t], Sigma(s.vehicle.sigma[t], 1.0, kSigmaUnit[t]).c_str(),
@@ -302,6 +305,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
       {"K_c_std", NumberOrNull(s.vehicle.sigma[3])},
       {"K_d_m", s.vehicle.terms[4]},
       {"K_d_std_m", NumberOrNull(s.vehicle.sigma[4])},
+      {"K_r_s2", s.vehicle.terms[5]},
+      {"K_r_std_s2", NumberOrNull(s.vehicle.sigma[5])},
       {"roll_centre_height_m", s.vehicle.roll_centre_height_m},
       {"roll_centre_height_std_m", s.vehicle.roll_centre_height_sigma_m},
       {"pitch_rate_yaw_share", s.vehicle.pitch_rate_yaw_share},
@@ -310,7 +315,7 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
       {"source",
        {VehicleTermSourceName(s.vehicle.source[0]), VehicleTermSourceName(s.vehicle.source[1]),
         VehicleTermSourceName(s.vehicle.source[2]), VehicleTermSourceName(s.vehicle.source[3]),
-        VehicleTermSourceName(s.vehicle.source[4])}}};
+        VehicleTermSourceName(s.vehicle.source[4]), VehicleTermSourceName(s.vehicle.source[5])}}};
   nlohmann::json ranges = nlohmann::json::array();
   for (const auto& r : s.outliers.time_ranges_s) ranges.push_back({r[0], r[1]});
   j["outliers"] = {{"rejected", s.outliers.rejected},

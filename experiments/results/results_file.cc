@@ -55,8 +55,8 @@ std::string VehicleTermSourceNames() {
              std::string(VehicleTermSourceName(static_cast<VehicleTermSource>(code)));
   return names;
 }
-// (K_y, K_z, x_pc, K_c, K_d)
-constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2,m";
+// (K_y, K_z, x_pc, K_c, K_d, K_r)
+constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2,m,s^2";
 
 // ---- the /trials columns: ONE list for writing and reading ----
 

@@ -106,7 +106,8 @@ void VisitFields(Archive& a, PointConfig& c) {
     a.Number("weak_lever_arm_sigma_m", o.weak_lever_arm_sigma_m, kMeters, kPositiveOrInf,
              "lever-arm component reported weak above");
     a.Table(
-        "vehicle_dynamics", "K_y, K_z, x_pc, K_c, K_d, roll centre (docs/vehicle_terms.md)", [&] {
+        "vehicle_dynamics", "K_y, K_z, x_pc, K_c, K_d, K_r, roll centre (docs/vehicle_terms.md)",
+        [&] {
           VehicleDynamicsOptions& v = o.vehicle;
           a.Boolean("estimate", v.estimate, "false: held at the prior means and considered");
           a.Number("K_y_prior_mean", v.K_y_prior_mean, kS2pm, kAnyFinite,
@@ -124,6 +125,9 @@ void VisitFields(Archive& a, PointConfig& c) {
           a.Number("K_d_prior_mean_m", v.K_d_prior_mean_m, kMeters, kAnyFinite,
                    "cornering dive v_z(Vo) = K_d v w_z(V)^2, prior mean");
           a.Number("K_d_prior_sigma_m", v.K_d_prior_sigma_m, kMeters, kPositiveOrInf, "its sigma");
+          a.Number("K_r_prior_mean_s2", v.K_r_prior_mean_s2, kS2, kAnyFinite,
+                   "roll-axis shift v_z(Vo) = K_r a_y w_x(V), prior mean");
+          a.Number("K_r_prior_sigma_s2", v.K_r_prior_sigma_s2, kS2, kPositiveOrInf, "its sigma");
           a.Number("roll_centre_height_prior_mean_m", v.roll_centre_height_prior_mean_m, kMeters,
                    kAnyFinite, "rear roll centre above Vo (0, 0: rigid body)");
           a.Number("roll_centre_height_prior_sigma_m", v.roll_centre_height_prior_sigma_m, kMeters,
