@@ -33,6 +33,14 @@ EstimatorOptions NoiseFreeOptions() {
   return options;
 }
 
+// NoiseFreeOptions with the nominal at the truth (R_VB, l_B).
+EstimatorOptions NoiseFreeOptionsAt(const Eigen::Matrix3d& R_VB, const Eigen::Vector3d& l_B) {
+  EstimatorOptions options = NoiseFreeOptions();
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  return options;
+}
+
 bool Contains(const std::vector<std::string>& list, const std::string& text) {
   for (const auto& s : list)
     if (s.find(text) != std::string::npos) return true;
@@ -389,9 +397,7 @@ TEST(NhcEstimatorTest, BodyRollInTurnsIsNotPitching) {
   drive.drive_resistance_mps2 = 0.0;
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
   const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
-  EstimatorOptions options = NoiseFreeOptions();
-  options.nominal_R_VB = R_VB;
-  options.nominal_l_B = l_B;
+  EstimatorOptions options = NoiseFreeOptionsAt(R_VB, l_B);
   const EstimatorSummary s = Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B));
   ASSERT_EQ(s.status, Status::kConverged) << s.message;
   // gamma is a regression of the pitch rate on s w_z^2, which the drive's own pitching (3 s
@@ -419,9 +425,7 @@ TEST(NhcEstimatorTest, TermHeldBesideAnotherIsReleasedWhenThatOneIsHeld) {
   drive.drive_resistance_mps2 = 0.0;
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
   const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
-  EstimatorOptions options = NoiseFreeOptions();
-  options.nominal_R_VB = R_VB;
-  options.nominal_l_B = l_B;
+  EstimatorOptions options = NoiseFreeOptionsAt(R_VB, l_B);
   options.vehicle.K_c_prior_sigma = 1e-3;  // the truth 1.2 sigmas out
   // K_d would have to be K_c v^2 = 0.12 m with K_c at its prior mean 0: 4 sigmas of its prior
   options.vehicle.K_d_prior_sigma_m = 0.03;
