@@ -112,7 +112,7 @@ double PitchRateRollShare(const DataMatrix& S, double n, const Eigen::Matrix3d& 
 // Which vehicle-dynamics terms the step holds at their prior means (true: held).
 using TermMask = std::array<bool, kVehicleTermCount>;
 
-// Prior information and gradient in the coordinates (e, l_B, K_y, K_z, x_pc, K_c) at the state (see
+// Prior information and gradient in the coordinates (e, l_B, k) at the state (see
 // Prior and VehicleDynamicsOptions in the header).
 struct PriorTerms {
   ParamMatrix H = ParamMatrix::Zero();
@@ -192,8 +192,9 @@ DataMatrix NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n,
 // compared with the share a noisy one would add, so a prediction classifies as the noisy solve
 // would. (A constant-speed drive's a_x, a central difference of the measured speed, is almost pure
 // noise: left free, K_z would fit the noise, attenuated and spuriously "determined".) The
-// pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test; the
-// cornering term's, s a_y^2, against a floor (kCorneringFloorMps2: its noise share is negligible).
+// pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test, and
+// the roll-axis shift's is left to ClassifyVehicleTerm; the cornering terms', s a_y^2 and s w_z^2,
+// against a floor (kCorneringFloorMps2: their noise share is negligible).
 bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
                              const DataMatrix& S, int t) {
   if (t == 2 || t == 5) return true;

@@ -1,19 +1,19 @@
 // The stacked Gauss-Newton normal equations of the seed, with the vehicle-dynamics terms
 // (docs/vehicle_terms_derivation.txt), built from the data's second moment.
 //
-// With z = (v_B, w_B, u_B, s a_x, s w_z^2, s a_y^2) (sample_moments.h; u_B = s L[s w_B] the lagged
-// slip regressor, w_z the yaw rate about the features' vertical axis, a_y = s w_z), a = Rbar_VB
-// (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, k = (K_y, K_z, x_pc, K_c), a_r the drive
-// resistance of the squat term (VehicleDynamicsOptions), beta and gamma the pitch rate's yaw and
-// body-roll shares (ModelConstants), the residual
+// With z = (v_B, w_B, u_B, s a_x, s w_z^2, s a_y^2, a_y w_x) (sample_moments.h; u_B = s L[s w_B]
+// the lagged slip regressor, w_z and w_x the rates about the features' vertical and forward axes,
+// a_y = s w_z), a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, k = (K_y, K_z,
+// x_pc, K_c, K_d, K_r), a_r the drive resistance of the squat term (VehicleDynamicsOptions), beta
+// and gamma the pitch rate's yaw and body-roll shares (ModelConstants), the residual
 //   r = rows y,z of a + [K_y b3 ; -K_z (s a_x + a_r a1) - x_pc (c2 - beta c3 - gamma s w_z^2)
-//       - K_c s a_y^2] = Tyz z
+//       - K_c s a_y^2 - K_d s w_z^2 - K_r a_y w_x] = Tyz z
 // is linear in z, and so is the Jacobian J = [H1 + H1k, H2 + H2k, H3] = sum_m z_m M_m over x = (e,
 // l_B, k): H1 = [[a3, 0, -a1], [-a2, a1, 0]], H1k = [[-K_y b2, K_y b1, 0], [-x_pc c3, K_z a_r a3,
 // x_pc c1 - K_z a_r a2]] (with beta's entries), H2 = rows 2-3 of Rbar_VB [w_B x], H2k = [0; -K_z
-// a_r (row x of Rbar_VB [w_B x])], H3 = [[b3, 0, 0, 0], [0, -s a_x - a_r a1, -(c2 - beta c3 - gamma
-// s w_z^2), -s a_y^2]] (the cornering features are data: built at the feature mounting and rebuilt
-// with it, like s). For a weight W common to all samples:
+// a_r (row x of Rbar_VB [w_B x])], H3 = [[b3, 0, 0, 0, 0, 0], [0, -s a_x - a_r a1, -(c2 - beta c3 -
+// gamma s w_z^2), -s a_y^2, -s w_z^2, -a_y w_x]] (the cornering features are data: built at the
+// feature mounting and rebuilt with it, like s). For a weight W common to all samples:
 //   sum J^T W J = sum_mn S_mn M_m^T W M_n,  sum J^T W r = sum_mn S_mn M_m^T W Tyz_n,  sum r^T W r =
 //   tr(W Tyz S Tyz^T),
 // with S = sum z z^T: one pass over the data builds S, every iteration after it costs O(1).
@@ -37,7 +37,7 @@ struct NormalEquations {
   double cost = 0.0;  // 0.5 sum r^T W r
 };
 
-// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, K_z, x_pc, K_c)) with the model's
+// Tyz: the residual map r = Tyz z at (Rbar_VB, lbar_B, k = (K_y, ..., K_r)) with the model's
 // constants.
 ResidualMatrix ResidualMap(const Eigen::Matrix3d& Rbar_VB, const Eigen::Vector3d& lbar_B,
                            const VehicleTerms& k, const ModelConstants& model);

@@ -49,7 +49,8 @@ LeverArmExcitation AnalyzeLeverArmExcitation(const Eigen::Matrix<double, 6, 6>& 
                                              const Eigen::Matrix3d& R_VB,
                                              double max_variance_inflation);
 
-// Whether the data determine a vehicle-dynamics term (K_y, K_z, x_pc, K_c; docs/vehicle_terms.md).
+// Whether the data determine a vehicle-dynamics term (K_y, K_z, x_pc, K_c, K_d, K_r;
+// docs/vehicle_terms.md).
 enum class VehicleTermSource {
   kFromData,            // the data's information exceeds the prior's, not confounded
   kPriorNoExcitation,   // too little excitation (turns at speed / longitudinal acceleration)
@@ -69,7 +70,7 @@ enum class VehicleTermSource {
 const char* VehicleTermSourceName(VehicleTermSource source);
 inline constexpr int kVehicleTermSourceCount = 7;
 
-// k = 6 (K_y), 7 (K_z), 8 (x_pc) or 9 (K_c) of the parameters (e, l_B, K_y, K_z, x_pc, K_c).
+// k = 6 (K_y), ..., 11 (K_r) of the parameters (e, l_B, K_y, K_z, x_pc, K_c, K_d, K_r).
 // H_data: the data's expected information; H_prior: the priors' information (k's own is not used:
 // prior_information = 1 / sigma_prior^2 is the yardstick); basis: the estimated directions
 // (kParamDim x p, orthonormal, k among them). The term is from the data when the Schur complement
