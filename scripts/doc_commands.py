@@ -66,7 +66,7 @@ def blocks(page):
 
 def small(command):
     """The command with every `vfe sweep` limited to 2 trials per sweep point and every `vfe design` to
-    10 predictions per template (enough for the shipped design to find a plan; 8 fell short by 1 %)."""
+    20 predictions per template (the shipped designs then find a plan, not always their shortest)."""
     parts = re.split(r"(;|&&)", command)
     out = []
     for part in parts:

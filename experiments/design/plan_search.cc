@@ -242,6 +242,24 @@ void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
   }
 }
 
+// Where COBYLA starts: the middle of the cube, except for a slalom: short weaves at the lateral
+// limit (the body's roll rate, which the lever arm's y needs, grows with the steering frequency
+// and amplitude; a wavelength 0.18 of the way up the log scale, 15 m at 9.5 m/s), for a fifth of
+// the block's time. From the middle (a 32 m weave for 32 s), COBYLA's 40 steps ended at 73-110 s
+// plans; from here, on a proving ground whose straight holds the weave, at 45 s (docs/design.md,
+// "Where the search starts").
+std::vector<double> StartPoint(const std::vector<BlockKind>& blocks) {
+  std::vector<double> u;
+  for (BlockKind b : blocks) {
+    if (b == BlockKind::kSlalom) {
+      u.insert(u.end(), {0.5, 0.18, 1.0, 0.25});  // speed, wavelength, amplitude, duration
+    } else {
+      u.insert(u.end(), static_cast<std::size_t>(BlockParameters(b)), 0.5);
+    }
+  }
+  return u;
+}
+
 TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
   const unsigned n = static_cast<unsigned>(ParameterCount(blocks));
   SearchState state{&spec, &blocks, {}, {}, false, 0};
@@ -255,7 +273,7 @@ TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKin
   nlopt_set_maxeval(opt, spec.max_evaluations);
   nlopt_set_xtol_abs1(opt, 1e-3);
   nlopt_set_initial_step(opt, step.data());
-  std::vector<double> u(n, 0.5);
+  std::vector<double> u = StartPoint(blocks);
   double value = 0.0;
   nlopt_optimize(opt, u.data(), &value);  // the best candidate is kept in `state`
   nlopt_destroy(opt);
@@ -475,7 +493,7 @@ std::vector<sim::DriveSegment> RoundedForDriver(std::vector<sim::DriveSegment> s
     const bool turn = !std::isnan(s.radius_m) || !std::isnan(s.wavelength_m);
     s.speed_mps = turn ? std::floor(s.speed_mps * 10.0) / 10.0 : round(s.speed_mps, 0.1);
     s.radius_m = std::ceil(s.radius_m * 10.0) / 10.0;
-    s.amplitude_m = std::floor(s.amplitude_m * 10.0) / 10.0;
+    s.amplitude_m = std::floor(s.amplitude_m * 20.0) / 20.0;
     s.accel_mps2 = round(s.accel_mps2, 0.1);
     s.wavelength_m = std::ceil(s.wavelength_m);
     if (!std::isnan(s.duration_s)) s.duration_s = std::ceil(s.duration_s - 1e-9);

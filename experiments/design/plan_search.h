@@ -73,7 +73,8 @@ DesignResult RunDesign(const DesignSpec& spec,
                        const std::function<void(int, int)>& progress = nullptr);
 
 // The plan with numbers a driver can follow: speeds to 0.1 m/s (down on turns, whose radii go up
-// to 0.1 m), amplitudes and accelerations to 0.1, wavelengths to 1 m, durations up to whole
+// to 0.1 m), weave amplitudes down to 0.05 m (a 0.1 m step put the lateral limit's 0.15-0.2 m
+// weaves at 0.1), accelerations to 0.1, wavelengths to 1 m, durations up to whole
 // seconds.
 std::vector<sim::DriveSegment> RoundedForDriver(std::vector<sim::DriveSegment> segments);
 

@@ -59,5 +59,22 @@ TEST(PlanSearch, EveryProposedCruiseKeepsTheLateralAccelerationLimit) {
   EXPECT_GT(checked, 1000);
 }
 
+// On the vehicle-dynamics area the search finds a plan at most half the default experiment's 120 s
+// that meets every target (the default's RMSE rounded up) by prediction, inside the area: a
+// figure-eight lap and a short weave (README "Designing the drive"; from the middle of the cube
+// COBYLA ended at 105 s). Only the figure-eight and slalom templates, to keep the test short.
+TEST(PlanSearch, ProvingGroundDesignIsAtMostHalfTheDefaultDrive) {
+  DesignSpec spec =
+      LoadDesignSpec(vfe::testing::SourceDir() + "/experiments/configs/design_proving_ground.toml");
+  spec.manoeuvres = {sim::ManoeuvreKind::kFigureEight, sim::ManoeuvreKind::kSlalom};
+  const DesignResult r = RunDesign(spec);
+  ASSERT_GE(r.chosen, 0) << "no plan reaches every target";
+  const Candidate& best = r.templates[static_cast<std::size_t>(r.chosen)].best;
+  EXPECT_TRUE(best.Feasible(spec));
+  EXPECT_LE(best.worst_ratio, 1.0);
+  EXPECT_LE(best.area_excess_m, 0.5);
+  EXPECT_LE(best.duration_s, 60.0);
+}
+
 }  // namespace
 }  // namespace vfe::experiments
