@@ -699,6 +699,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   int iterations = it.iterations;
   std::vector<char> rejected_log(input->size(), 0);
   summary.vehicle.feature_lever_arm_B = options.nominal_l_B;
+  summary.vehicle.feature_z_axis_B = feature_zbar_B;
+  summary.vehicle.feature_x_axis_B = feature_xbar_B;
   for (int round = 0; options.outliers.reject && !options.noise_free_input &&
                       it.status == Status::kConverged && round < options.outliers.max_rounds;
        ++round) {
@@ -714,17 +716,29 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // z axis: built at the nominal, then rebuilt at the estimate and solved again until the lever
   // arm and axis they were built at and the estimate agree (kFeatureLeverToleranceM,
   // kFeatureAxisToleranceRad; at most kMaxFeatureRounds). Stopping after one rebuild left the
-  // estimate depending on the nominal.
-  for (int round = 0;
-       round < kMaxFeatureRounds && it.status == Status::kConverged &&
-       ((s.l_B - summary.vehicle.feature_lever_arm_B).norm() > kFeatureLeverToleranceM ||
-        (s.R_VB.row(2).transpose() - feature_zbar_B).norm() > kFeatureAxisToleranceRad ||
-        (s.R_VB.row(0).transpose() - feature_xbar_B).norm() > kFeatureAxisToleranceRad);
-       ++round) {
+  // estimate depending on the nominal. The rounds are a fixed-point iteration whose moves shrink by
+  // a factor c (the features depend on where they are built only through the w_B x l_B share of
+  // the speed and the axes' tilt): once the last move d_k, with c = d_k / d_(k-1) < 1/2, leaves the
+  // estimate at most c d_k / (1 - c) from the fixed point (the geometric tail) within the
+  // tolerances, the next round is not needed (benchmark drive: d_0 = 1.12 m, d_1 = 0.58 mm, c =
+  // 5e-4: a third round moved the lever arm by 0.3 um).
+  const auto feature_distance = [&] {  // the estimate's move since the last build, in tolerances
+    return std::max(
+        {(s.l_B - summary.vehicle.feature_lever_arm_B).norm() / kFeatureLeverToleranceM,
+         (s.R_VB.row(2).transpose() - feature_zbar_B).norm() / kFeatureAxisToleranceRad,
+         (s.R_VB.row(0).transpose() - feature_xbar_B).norm() / kFeatureAxisToleranceRad});
+  };
+  double last_move = kInf;
+  for (int round = 0; round < kMaxFeatureRounds && it.status == Status::kConverged; ++round) {
+    const double move = feature_distance(), c = move / last_move;
+    if (move <= 1.0 || (round > 0 && c < 0.5 && c * move / (1.0 - c) <= 1.0)) break;
+    last_move = move;
     feature_zbar_B = s.R_VB.row(2).transpose();
     feature_xbar_B = s.R_VB.row(0).transpose();
     samples.Rebuild(s.l_B, rejected_log, feature_zbar_B, feature_xbar_B);
     summary.vehicle.feature_lever_arm_B = s.l_B;
+    summary.vehicle.feature_z_axis_B = feature_zbar_B;
+    summary.vehicle.feature_x_axis_B = feature_xbar_B;
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
     iterations += it.iterations;

@@ -227,6 +227,10 @@ struct VehicleDynamicsEstimate {
   // The lever arm at which the terms' speed s = |v_B + w_B x l_B| was evaluated (the estimate of
   // the first converged solve; the final solve holds these features fixed).
   Eigen::Vector3d feature_lever_arm_B = Eigen::Vector3d::Zero();
+  // ... and the axes of w_z(V) and w_x(V) in the cornering features (unit, in B: rows z and x of
+  // the R_VB they were built at)
+  Eigen::Vector3d feature_z_axis_B = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d feature_x_axis_B = Eigen::Vector3d::UnitX();
   // beta of the final solve: the yaw rate's share removed from the pitch-centre term's pitch rate
   // (ModelConstants)
   double pitch_rate_yaw_share = 0.0;

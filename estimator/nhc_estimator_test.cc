@@ -470,5 +470,30 @@ TEST(NhcEstimatorTest, SlipIsNotToldFromTheLeverArmByTheLagAlone) {
   EXPECT_EQ(varied.vehicle.source[0], VehicleTermSource::kFromData);
 }
 
+// The feature rounds are a fixed-point iteration (the features at the lever arm and axes they were
+// built at): wherever they start, they end at the same estimate, within the rounds' tolerances
+// (1e-4 m, 1e-4 rad). The nominal lever arm here is at the truth or 1 m off; the stopping rule
+// stops once the rounds' own contraction puts the estimate that close to the fixed point (measured:
+// 1.6 um and 3e-9 apart; stopping after the first build, 1.5 mm and 4e-4).
+TEST(NhcEstimatorTest, FeatureRoundsEndAtTheSameEstimateFromAnyNominalLeverArm) {
+  testing::KinematicDrive drive;
+  drive.K_y = 0.005;
+  drive.K_z = -0.004;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, -2, 4) * kDeg);
+  const Eigen::Vector3d l_B(0.9, -0.3, 0.6);
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 1e-3, 0.05}, 77);
+  EstimatorOptions options;
+  options.nominal_R_VB = Eigen::Matrix3d::Identity();
+  options.nominal_l_B = l_B;
+  const EstimatorSummary at_truth = Solve(options, log);
+  options.nominal_l_B = l_B + Eigen::Vector3d(1.0, -1.0, 1.0) / std::sqrt(3.0);
+  const EstimatorSummary off = Solve(options, log);
+  ASSERT_EQ(at_truth.status, Status::kConverged) << at_truth.message;
+  ASSERT_EQ(off.status, Status::kConverged) << off.message;
+  EXPECT_LT((at_truth.l_B - off.l_B).norm(), 1e-4);
+  EXPECT_LT((at_truth.R_VB - off.R_VB).norm(), 1e-4);
+  EXPECT_LT((at_truth.vehicle.terms - off.vehicle.terms).cwiseAbs().maxCoeff(), 1e-5);
+}
+
 }  // namespace
 }  // namespace vfe
