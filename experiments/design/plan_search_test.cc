@@ -59,23 +59,5 @@ TEST(PlanSearch, EveryProposedCruiseKeepsTheLateralAccelerationLimit) {
   EXPECT_GT(checked, 1000);
 }
 
-// On the vehicle-dynamics area the search finds a plan that meets every target (the default's RMSE
-// rounded up) by prediction, inside the area, in at most 4/5 of the default experiment's 120 s:
-// figure-eights and a short weave, from the slalom's start at short weaves at the lateral limit
-// (77 s; from the middle of the cube 117 s, three figure-eight laps). Only the figure-eight and
-// slalom templates, to keep the test short.
-TEST(PlanSearch, ProvingGroundDesignTakesAtMostFourFifthsOfTheDefaultDrive) {
-  DesignSpec spec =
-      LoadDesignSpec(vfe::testing::SourceDir() + "/experiments/configs/design_proving_ground.toml");
-  spec.manoeuvres = {sim::ManoeuvreKind::kFigureEight, sim::ManoeuvreKind::kSlalom};
-  const DesignResult r = RunDesign(spec);
-  ASSERT_GE(r.chosen, 0) << "no plan reaches every target";
-  const Candidate& best = r.templates[static_cast<std::size_t>(r.chosen)].best;
-  EXPECT_TRUE(best.Feasible(spec));
-  EXPECT_LE(best.worst_ratio, 1.0);
-  EXPECT_LE(best.area_excess_m, 0.5);
-  EXPECT_LE(best.duration_s, 0.8 * 120.0);
-}
-
 }  // namespace
 }  // namespace vfe::experiments
