@@ -28,6 +28,13 @@ constexpr double kEdgeMarginM = 2.0;  // kept free at the lot's edges
 constexpr int kShortenSteps = 8;
 constexpr double kLengthenFactors[] = {1.25, 1.5, 2.0, 3.0};
 
+// The drive time a plan that misses its targets by worst_ratio would need if sigma limited them
+// (sigma falls as 1 / sqrt(time)); a plan that meets them, its own.
+double ProjectedDuration(const Candidate& c) {
+  const double miss = std::clamp(c.worst_ratio, 1.0, kPenalty);
+  return c.duration_s * miss * miss;
+}
+
 double Lerp(double lo, double hi, double u) { return lo + (hi - lo) * std::clamp(u, 0.0, 1.0); }
 
 int BlockParameters(BlockKind kind) {
@@ -130,6 +137,7 @@ void FitArea(const DesignSpec& spec, const sim::DrivePlan& plan, Candidate* c) {
 struct SearchState {
   const DesignSpec* spec;
   const std::vector<BlockKind>* blocks;
+  bool projected = false;  // shortest mode: COBYLA minimises ProjectedDuration, not the time
   std::map<std::vector<double>, Candidate> cache;
   Candidate best;
   bool have_best = false;
@@ -145,12 +153,13 @@ struct SearchState {
     return cache.emplace(std::move(key), std::move(c)).first->second;
   }
 
-  // What COBYLA minimises: the drive time (shortest mode, scaled by max_duration_s) or the
-  // criterion (budget mode).
+  // What COBYLA minimises: the drive time or its projection (shortest mode, scaled by
+  // max_duration_s) or the criterion (budget mode).
   double Objective(const Candidate& c) const {
     if (!c.valid) return kPenalty;
-    return spec->time_budget_s > 0.0 ? std::min(c.criterion, kPenalty)
-                                     : c.duration_s / spec->max_duration_s;
+    return spec->time_budget_s > 0.0
+               ? std::min(c.criterion, kPenalty)
+               : (projected ? ProjectedDuration(c) : c.duration_s) / spec->max_duration_s;
   }
   // The constraints, <= 0 when met: the targets (shortest mode) or the budget, and the area.
   double TargetConstraint(const Candidate& c) const {
@@ -260,24 +269,38 @@ std::vector<double> StartPoint(const std::vector<BlockKind>& blocks) {
   return u;
 }
 
-TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
-  const unsigned n = static_cast<unsigned>(ParameterCount(blocks));
-  SearchState state{&spec, &blocks, {}, {}, false, 0};
+// One COBYLA run from the start point; the best candidate is kept in `state`.
+void RunCobyla(const DesignSpec& spec, SearchState* state) {
+  const unsigned n = static_cast<unsigned>(ParameterCount(*state->blocks));
   nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, n);
   const std::vector<double> lo(n, 0.0), hi(n, 1.0), step(n, 0.25);
   nlopt_set_lower_bounds(opt, lo.data());
   nlopt_set_upper_bounds(opt, hi.data());
-  nlopt_set_min_objective(opt, ObjectiveFn, &state);
-  nlopt_add_inequality_constraint(opt, TargetConstraintFn, &state, 1e-3);
-  nlopt_add_inequality_constraint(opt, AreaConstraintFn, &state, 1e-3);
+  nlopt_set_min_objective(opt, ObjectiveFn, state);
+  nlopt_add_inequality_constraint(opt, TargetConstraintFn, state, 1e-3);
+  nlopt_add_inequality_constraint(opt, AreaConstraintFn, state, 1e-3);
   nlopt_set_maxeval(opt, spec.max_evaluations);
   nlopt_set_xtol_abs1(opt, 1e-3);
   nlopt_set_initial_step(opt, step.data());
-  std::vector<double> u = StartPoint(blocks);
+  std::vector<double> u = StartPoint(*state->blocks);
   double value = 0.0;
-  nlopt_optimize(opt, u.data(), &value);  // the best candidate is kept in `state`
+  nlopt_optimize(opt, u.data(), &value);
   nlopt_destroy(opt);
+}
+
+TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
+  SearchState state{&spec, &blocks, false, {}, {}, false, 0};
+  RunCobyla(spec, &state);
   if (spec.time_budget_s <= 0.0) {
+    // A second run minimises the projected time instead: the first follows the targets' boundary,
+    // on which a figure-eight lap (30-50 s, the plan's coarsest step) is not traded against finer
+    // blocks; the projection prices a plan that misses by a few per cent at the time it would
+    // need, so COBYLA can cross the boundary. On the proving ground the first run ends at 77 s
+    // (two laps and a weave), the second at 53 s (one lap and a weave); on the lot the first
+    // finds the 73 s plan and the second 106 s (docs/design.md, "Two runs").
+    state.projected = true;
+    state.cache.clear();
+    RunCobyla(spec, &state);
     LengthenInfeasible(spec, &state);
     ShortenFeasible(spec, &state);
   }
