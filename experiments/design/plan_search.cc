@@ -296,10 +296,10 @@ TemplateResult SearchTemplate(const DesignSpec& spec, const std::vector<BlockKin
     // on which a figure-eight lap (30-50 s, the plan's coarsest step) is not traded against finer
     // blocks; the projection prices a plan that misses by a few per cent at the time it would
     // need, so COBYLA can cross the boundary. On the proving ground the first run ends at 77 s
-    // (two laps and a weave), the second at 53 s (one lap and a weave); on the lot the first
-    // finds the 73 s plan and the second 106 s (docs/design.md, "Two runs").
+    // (two laps and a weave), the second at 57 s (one lap and a weave); on the lot the first
+    // finds the 73 s plan and the second 106 s (docs/design.md, "Two runs"). The scored plans are
+    // shared: a candidate's scores do not depend on the objective.
     state.projected = true;
-    state.cache.clear();
     RunCobyla(spec, &state);
     LengthenInfeasible(spec, &state);
     ShortenFeasible(spec, &state);
