@@ -493,6 +493,25 @@ int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* s
 // V's z axis only through the roll rate, -w_x(V) l_z(V), exactly as the roll centre's h w_x(V).
 // With u = R_VB^T e_z (V's z axis in B) and P = D D^T the projection on the determined lever-arm
 // directions D, l_B moves by -h P u and the lever-arm covariance gains sigma_h^2 (P u)(P u)^T.
+// What a roll error e_0 moves the lever arm by through the roll-centre shift (ApplyRollCentre:
+// l_B -= h P u, u = V's z axis in B, P the projection onto the determined lever-arm directions),
+// per rad: -h P du/de_0, u turned with R_VB <- euler312(e) R_VB (central difference). The roll
+// tilts u towards V's y axis, so the shift puts h e_0 into the lever arm's y along V: on the
+// default figure-eight (h = 0.15 m) 2.6 mm per deg of roll error, beside the solve's 6 mm.
+ParamVector RollCentreRollSensitivity(const VehicleDynamicsOptions& o,
+                                      const LeverArmExcitation& lever,
+                                      const Eigen::Matrix3d& R_VB) {
+  constexpr double kStep = 1e-6;
+  const auto u = [&](double e0) {
+    return Eigen::Vector3d((Euler312(Eigen::Vector3d(e0, 0.0, 0.0)) * R_VB).row(2).transpose());
+  };
+  const Eigen::Vector3d du = (u(kStep) - u(-kStep)) / (2.0 * kStep);
+  ParamVector d = ParamVector::Zero();
+  d.segment<3>(3) = -o.roll_centre_height_prior_mean_m * lever.determined_B *
+                    (lever.determined_B.transpose() * du);
+  return d;
+}
+
 void ApplyRollCentre(const VehicleDynamicsOptions& o, const LeverArmExcitation& lever, State* s,
                      ParamMatrix* full, VehicleDynamicsEstimate* out) {
   const double h = o.roll_centre_height_prior_mean_m, sigma_h = o.roll_centre_height_prior_sigma_m;
@@ -885,7 +904,10 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
     ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W);
     h_roll[0] = 0.0;
-    const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_roll);  // per rad of roll error
+    // per rad of roll error: through the solve, and through the roll-centre shift
+    const Eigen::VectorXd sens =
+        -A_inv * (B.transpose() * h_roll) +
+        B.transpose() * RollCentreRollSensitivity(options.vehicle, lin.lever, s.R_VB);
     const double var_roll = C(0, 0);
     Eigen::VectorXd sens_others = sens;
     sens_others[0] = 0.0;

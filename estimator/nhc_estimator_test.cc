@@ -495,5 +495,36 @@ TEST(NhcEstimatorTest, FeatureRoundsEndAtTheSameEstimateFromAnyNominalLeverArm) 
   EXPECT_LT((at_truth.vehicle.terms - off.vehicle.terms).cwiseAbs().maxCoeff(), 1e-5);
 }
 
+// Roll rests on its prior, whose centre may be off by its sigma: the reported covariance considers
+// the roll error, so the lever arm's covariance with roll over roll's variance is the estimate's
+// response to the roll prior's centre. That response includes the roll-centre shift (the lever
+// arm moved down by h along V's z axis, which a roll error tilts: h per rad into the lever arm's
+// y along V), which the consider analysis once left out (default figure-eight: the lever arm's y
+// spread 1.2 times its reported sigma; 8.6 mm per deg of roll error, 2.6 of them the shift's).
+TEST(NhcEstimatorTest, RollErrorMovesTheLeverArmAsItsCovarianceWithRollSays) {
+  testing::KinematicDrive drive;
+  drive.K_y = 0.005;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, -2, 40) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.0}, 11);
+  EstimatorOptions options;
+  options.nominal_l_B = l_B;
+  const double delta = options.prior.roll_sigma_rad;
+  const auto solve = [&](double roll_error_rad) {
+    options.nominal_R_VB = Euler312(Eigen::Vector3d(roll_error_rad, 0.0, 0.0)) * R_VB;
+    const EstimatorSummary s = Solve(options, log);
+    EXPECT_EQ(s.status, Status::kConverged) << s.message;
+    return s;
+  };
+  const EstimatorSummary at_truth = solve(0.0), plus = solve(delta), minus = solve(-delta);
+  ASSERT_GT(options.vehicle.roll_centre_height_prior_mean_m, 0.0);
+  const ParamMatrix& C = at_truth.covariance_full;
+  const Eigen::Vector3d reported_V = R_VB * C.block<3, 1>(3, 0) / C(0, 0);
+  const Eigen::Vector3d response_V = R_VB * (plus.l_B - minus.l_B) / (2.0 * delta);
+  EXPECT_LT((reported_V - response_V).norm(), 0.1 * response_V.norm())
+      << "per rad of roll error: reported " << reported_V.transpose() << " m, re-solved "
+      << response_V.transpose() << " m";
+}
+
 }  // namespace
 }  // namespace vfe
