@@ -488,11 +488,6 @@ int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* s
   return rejected;
 }
 
-// The roll-centre correction (VehicleDynamicsOptions::roll_centre_height_prior_*): the lever arm
-// the NHC find ends on the roll axis, h above Vo, because the lateral row sees the lever arm along
-// V's z axis only through the roll rate, -w_x(V) l_z(V), exactly as the roll centre's h w_x(V).
-// With u = R_VB^T e_z (V's z axis in B) and P = D D^T the projection on the determined lever-arm
-// directions D, l_B moves by -h P u and the lever-arm covariance gains sigma_h^2 (P u)(P u)^T.
 // What a roll error e_0 moves the lever arm by through the roll-centre shift (ApplyRollCentre:
 // l_B -= h P u, u = V's z axis in B, P the projection onto the determined lever-arm directions),
 // per rad: -h P du/de_0, u turned with R_VB <- euler312(e) R_VB (central difference). The roll
@@ -512,6 +507,11 @@ ParamVector RollCentreRollSensitivity(const VehicleDynamicsOptions& o,
   return d;
 }
 
+// The roll-centre correction (VehicleDynamicsOptions::roll_centre_height_prior_*): the lever arm
+// the NHC find ends on the roll axis, h above Vo, because the lateral row sees the lever arm along
+// V's z axis only through the roll rate, -w_x(V) l_z(V), exactly as the roll centre's h w_x(V).
+// With u = R_VB^T e_z (V's z axis in B) and P = D D^T the projection on the determined lever-arm
+// directions D, l_B moves by -h P u and the lever-arm covariance gains sigma_h^2 (P u)(P u)^T.
 void ApplyRollCentre(const VehicleDynamicsOptions& o, const LeverArmExcitation& lever, State* s,
                      ParamMatrix* full, VehicleDynamicsEstimate* out) {
   const double h = o.roll_centre_height_prior_mean_m, sigma_h = o.roll_centre_height_prior_sigma_m;

@@ -255,8 +255,9 @@ void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
 // limit (the body's roll rate, which the lever arm's y needs, grows with the steering frequency
 // and amplitude; a wavelength 0.18 of the way up the log scale, 15 m at 9.5 m/s), for a fifth of
 // the block's time. From the middle (a 32 m weave for 32 s) COBYLA's 40 steps ended at 117 s on a
-// proving ground whose straight holds the weave; from here at 77 s in the release build and 113 s
-// in the sanitizer build, whose rounding differs (docs/design.md, "Where the search starts").
+// proving ground whose straight holds the weave; from here the first run ends at 77 s in the
+// release build and 113 s in the sanitizer build, whose rounding differs (docs/design.md, "Where
+// the search starts").
 std::vector<double> StartPoint(const std::vector<BlockKind>& blocks) {
   std::vector<double> u;
   for (BlockKind b : blocks) {
