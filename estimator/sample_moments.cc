@@ -82,7 +82,8 @@ void SampleSet::ComputeNoiseSums() {
   const bool lag = log_.relaxation_length_m > 0.0;
   if (size_ == log_.size) {  // every sample kept: one vectorised pass over the log's arrays
     const auto n = static_cast<Eigen::Index>(size_);
-    const Eigen::Map<const Eigen::ArrayXd> s(speed_.data(), n), dt(log_.window_dt.data(), n);
+    const Eigen::Map<const Eigen::ArrayXd> s(speed_.data(), n),
+        inv_dt(log_.inv_window_dt.data(), n);
     if (lag) {
       const Eigen::Map<const Eigen::ArrayXd> g(gain_.data(), n);
       noise_sums_.sum_s2 = (g * s.square()).sum();
@@ -91,15 +92,16 @@ void SampleSet::ComputeNoiseSums() {
       noise_sums_.sum_s2 = s.square().sum();
       noise_sums_.sum_s4 = s.square().square().sum();
     }
-    noise_sums_.sum_s2_accel = (dt > 0.0).select(2.0 * s.square() / dt.square(), 0.0).sum();
+    noise_sums_.sum_s2_accel = (2.0 * s.square() * inv_dt.square()).sum();
     return;
   }
   for (std::size_t q = 0; q < size_; ++q) {
     const std::size_t i = log_index_[q];
-    const double v2 = speed_[i] * speed_[i], g = lag ? gain_[i] : 1.0, dt = log_.window_dt[i];
+    const double v2 = speed_[i] * speed_[i], g = lag ? gain_[i] : 1.0,
+                 inv_dt = log_.inv_window_dt[i];
     noise_sums_.sum_s2 += g * v2;
     noise_sums_.sum_s4 += v2 * v2 * g / (2.0 - g);
-    noise_sums_.sum_s2_accel += dt > 0.0 ? 2.0 * v2 / (dt * dt) : 0.0;
+    noise_sums_.sum_s2_accel += 2.0 * v2 * inv_dt * inv_dt;
   }
 }
 
@@ -140,7 +142,7 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   L.step_dt.resize(n);
   L.lo.resize(n);
   L.hi.resize(n);
-  L.window_dt.resize(n);
+  L.inv_window_dt.resize(n);
   L.moving.resize(n);
   // Raw pointers: the char stores of `moving` may alias anything, and would otherwise make every
   // iteration reload the columns' data pointers.
@@ -168,7 +170,7 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   // The a_x window's ends: the first sample at or after t - h, the last at or before t + h.
   std::uint32_t* const lo_of = L.lo.data();
   std::uint32_t* const hi_of = L.hi.data();
-  double* const window_dt = L.window_dt.data();
+  double* const inv_window_dt = L.inv_window_dt.data();
   std::size_t lo = 0, hi = 0;
   for (std::size_t i = 0; i < n; ++i) {
     while (t[lo] < t[i] - accel_half_window_s) ++lo;
@@ -176,7 +178,8 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
     while (hi + 1 < n && t[hi + 1] <= t[i] + accel_half_window_s) ++hi;
     lo_of[i] = static_cast<std::uint32_t>(lo);
     hi_of[i] = static_cast<std::uint32_t>(hi);
-    window_dt[i] = t[hi] - t[lo];
+    const double dt = t[hi] - t[lo];
+    inv_window_dt[i] = dt > 0.0 ? 1.0 / dt : 0.0;
   }
   log_index_.clear();  // a new log: every column is rebuilt
   sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)
@@ -269,10 +272,9 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   const double* const sp = speed_.data();
   const std::uint32_t* const lo = L.lo.data();
   const std::uint32_t* const hi = L.hi.data();
-  const double* const window_dt = L.window_dt.data();
+  const double* const inv_window_dt = L.inv_window_dt.data();
   const auto speed_times_accel = [&](std::size_t i) {
-    const double dt = window_dt[i];
-    return dt > 0.0 ? sp[i] * ((sp[hi[i]] - sp[lo[i]]) / dt) : 0.0;
+    return sp[i] * ((sp[hi[i]] - sp[lo[i]]) * inv_window_dt[i]);
   };
   if (lag) {
     // One loop for the lag and s a_x: the lag's recursion waits on its own additions, and the
@@ -281,10 +283,12 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     const double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
     double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s w_B]; g_0 = 1 starts it at s_0 w_0
     for (std::size_t i = 0; i < n_log; ++i) {
-      const double v = sp[i], gi = g[i];
-      y0 += gi * (v * w[0][i] - y0);
-      y1 += gi * (v * w[1][i] - y1);
-      y2 += gi * (v * w[2][i] - y2);
+      // y <- (1 - g) y + g s w: one multiply-add on the recursion's chain, where y + g (s w - y)
+      // had three (the recursion's latency bounds this loop).
+      const double v = sp[i], gi = g[i], keep = 1.0 - gi, gv = gi * v;
+      y0 = keep * y0 + gv * w[0][i];
+      y1 = keep * y1 + gv * w[1][i];
+      y2 = keep * y2 + gv * w[2][i];
       u[0][i] = v * y0;
       u[1][i] = v * y1;
       u[2][i] = v * y2;

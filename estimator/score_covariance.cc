@@ -15,6 +15,7 @@ constexpr int kLanes = 4;
 using Lanes = Eigen::Array<double, kLanes, 1>;
 constexpr double kMaxRho = 0.9999;  // keeps the plug-in finite for a (near) unit-root series
 constexpr int kMinBatches = 20;
+constexpr int kChains = 4;  // independent accumulators per sum
 
 }  // namespace
 
@@ -87,18 +88,32 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   for (int a = 1; a < kParamDim; ++a) {  // roll's score, 0, has no autocorrelation
     if (basis.row(a).norm() < 1e-12) continue;
     const double* c = score[a].data();
-    Lanes l0 = Lanes::Zero(), l1 = Lanes::Zero(), l_sum = Lanes::Zero();
-    for (std::size_t i = 0; i < padded; i += kLanes) {
-      const Lanes x = Lanes::Map(c + i);
-      l_sum += x;
-      l0 += x * x;
-      if (i > 0) l1 += x * Lanes::Map(c + i - 1);
-    }
-    double c1 = l1.sum();
+    // kChains independent accumulators each: one would make every addition wait on the last.
+    Lanes l0[kChains], l1[kChains], l_sum[kChains];
+    for (int j = 0; j < kChains; ++j) l0[j] = l1[j] = l_sum[j] = Lanes::Zero();
+    double c1 = 0.0;
     for (std::size_t i = 1; i < std::min<std::size_t>(kLanes, n); ++i) c1 += c[i] * c[i - 1];
+    l_sum[0] = Lanes::Map(c), l0[0] = l_sum[0] * l_sum[0];
+    std::size_t i = kLanes;
+    for (; i + kChains * kLanes <= padded; i += kChains * kLanes) {
+      for (int j = 0; j < kChains; ++j) {
+        const Lanes x = Lanes::Map(c + i + j * kLanes);
+        l_sum[j] += x;
+        l0[j] += x * x;
+        l1[j] += x * Lanes::Map(c + i + j * kLanes - 1);
+      }
+    }
+    for (; i < padded; i += kLanes) {
+      const Lanes x = Lanes::Map(c + i);
+      l_sum[0] += x;
+      l0[0] += x * x;
+      l1[0] += x * Lanes::Map(c + i - 1);
+    }
+    for (int j = 1; j < kChains; ++j) l_sum[0] += l_sum[j], l0[0] += l0[j], l1[0] += l1[j];
+    c1 += l1[0].sum();
     // Centred (the mean is ~0 at the estimate anyway): autocovariances about the mean.
-    const double mean = l_sum.sum() / static_cast<double>(n);
-    const double c0 = l0.sum() - static_cast<double>(n) * mean * mean;
+    const double mean = l_sum[0].sum() / static_cast<double>(n);
+    const double c0 = l0[0].sum() - static_cast<double>(n) * mean * mean;
     c1 -= static_cast<double>(n - 1) * mean * mean;
     if (!(c0 > 0.0)) continue;
     const double rho = std::clamp(c1 / c0, -kMaxRho, kMaxRho);
