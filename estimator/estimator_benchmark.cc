@@ -264,6 +264,8 @@ void BM_GateSamples(benchmark::State& state) {
 }
 BENCHMARK(BM_GateSamples)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
+// A feature rebuild's moment: the 70 pairs with a feature column (the v_B, w_B block is summed when
+// the samples change, in Assign, Rebuild and Keep).
 void BM_SecondMoment(benchmark::State& state) {
   SampleSet samples;
   samples.Assign(MakeLog(static_cast<int>(state.range(0))), 1.0, 0.25, nullptr);

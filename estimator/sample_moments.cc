@@ -11,10 +11,10 @@ namespace {
 
 constexpr int kLanes = 4;  // samples per SIMD register (AVX2: 4 doubles)
 constexpr int kGroupSize = 7;
-constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 12x12 moment: 78
-constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 12 groups of 7 (6 slots padded)
+constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 13x13 moment: 91
+constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 13 groups of 7
 constexpr int kSlots = kGroups * kGroupSize;
-// samples per tile: its weighted rows (12 x 256 x 8 B = 24 KB) stay in L1
+// samples per tile: its weighted rows (13 x 256 x 8 B = 26 KB) stay in L1
 constexpr int kTile = 256;
 
 using Lanes = Eigen::Array<double, kLanes, 1>;  // one SIMD register of samples (AVX2: 4 doubles)
@@ -23,29 +23,41 @@ struct PairTable {
   int row[kSlots];
   int col[kSlots];
 };
+// The pairs of v_B, w_B (columns 0-5) first: their 21 pairs fill the first kRateGroups groups,
+// which feature rebuilds at the same samples do not change (SampleSet::rate_moment_).
+constexpr int kRateDim = 6;
+constexpr int kRatePairs = kRateDim * (kRateDim + 1) / 2;
+constexpr int kRateGroups = kRatePairs / kGroupSize;
+static_assert(kRateGroups * kGroupSize == kRatePairs, "the v_B, w_B pairs fill whole groups");
 constexpr PairTable MakePairTable() {
   PairTable t{};
   int p = 0;
   for (int a = 0; a < kDataDim; ++a)
-    for (int b = a; b < kDataDim; ++b, ++p) t.row[p] = a, t.col[p] = b;
+    for (int b = a; b < kRateDim; ++b, ++p) t.row[p] = a, t.col[p] = b;
+  for (int a = 0; a < kDataDim; ++a)
+    for (int b = std::max(a, kRateDim); b < kDataDim; ++b, ++p) t.row[p] = a, t.col[p] = b;
   for (; p < kSlots; ++p) t.row[p] = 0, t.col[p] = 0;  // padding slot, never read back
   return t;
 }
 constexpr PairTable kPair = MakePairTable();
 
+// S(a, b) = S(b, a) = the lane sum of acc[p] for the pairs p in [first, last).
+void FromPairs(const Lanes (&acc)[kSlots], int first, int last, DataMatrix* S) {
+  for (int p = first; p < last; ++p) {
+    const double sum = acc[p].sum();
+    (*S)(kPair.row[p], kPair.col[p]) = sum;
+    (*S)(kPair.col[p], kPair.row[p]) = sum;
+  }
+}
 DataMatrix FromPairs(const Lanes (&acc)[kSlots]) {
   DataMatrix S;
-  for (int p = 0; p < kPairs; ++p) {
-    const double sum = acc[p].sum();
-    S(kPair.row[p], kPair.col[p]) = sum;
-    S(kPair.col[p], kPair.row[p]) = sum;
-  }
+  FromPairs(acc, 0, kPairs, &S);
   return S;
 }
 
 using Columns = const double* const (&)[kDataDim];
 
-// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 78 pairs are split in
+// sum over [0, len) of rows[a] * cols[b] for the 7 pairs of group kGroup. The 91 pairs are split in
 // groups of 7 so that 7 accumulators and the group's inputs fit in the 16 AVX registers: nothing
 // spills in the inner loop.
 template <int kGroup>
@@ -61,14 +73,16 @@ inline void AccumulateGroup(Columns rows, Columns cols, std::size_t len, Lanes (
   for (int q = 0; q < kGroupSize; ++q) acc[kGroup * kGroupSize + q] = a[q];
 }
 
-template <int... kGroup>
+template <int kFirst, int... kGroup>
 inline void AccumulateAll(Columns rows, Columns cols, std::size_t len, Lanes (&acc)[kSlots],
                           std::integer_sequence<int, kGroup...>) {
-  (AccumulateGroup<kGroup>(rows, cols, len, acc), ...);
+  (AccumulateGroup<kFirst + kGroup>(rows, cols, len, acc), ...);
 }
 
+// Groups [kFirst, kLast) of the pairs.
+template <int kFirst = 0, int kLast = kGroups>
 inline void AccumulatePairs(Columns rows, Columns cols, std::size_t len, Lanes (&acc)[kSlots]) {
-  AccumulateAll(rows, cols, len, acc, std::make_integer_sequence<int, kGroups>{});
+  AccumulateAll<kFirst>(rows, cols, len, acc, std::make_integer_sequence<int, kLast - kFirst>{});
 }
 
 }  // namespace
@@ -182,7 +196,8 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
     inv_window_dt[i] = dt > 0.0 ? 1.0 / dt : 0.0;
   }
   log_index_.clear();  // a new log: every column is rebuilt
-  sum_w_B_.setZero();  // (Rebuild keeps it when no sample is kept: then it sums nothing)
+  sum_w_B_.setZero();  // (Rebuild keeps them when no sample is kept: then they sum nothing)
+  rate_moment_.setZero();
   Rebuild(lbar_B, drop, zbar_B, xbar_B);
   return true;
 }
@@ -308,7 +323,23 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   }
   // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
   for (auto& c : columns_) std::fill(c.begin() + static_cast<std::ptrdiff_t>(k), c.end(), 0.0);
+  if (!same_samples) ComputeRateMoment();
   ComputeNoiseSums();
+}
+
+void SampleSet::ComputeRateMoment() {
+  Lanes acc[kSlots];
+  for (auto& a : acc) a.setZero();
+  const std::size_t padded = columns_[0].size();
+  for (std::size_t start = 0; start < padded; start += kTile) {
+    const std::size_t len = std::min<std::size_t>(kTile, padded - start);
+    const double* z[kDataDim];
+    for (int q = 0; q < kDataDim; ++q) z[q] = columns_[q].data() + start;
+    AccumulatePairs<0, kRateGroups>(z, z, len, acc);
+  }
+  DataMatrix S = DataMatrix::Zero();
+  FromPairs(acc, 0, kRatePairs, &S);
+  rate_moment_ = S.topLeftCorner<kRateDim, kRateDim>();
 }
 
 Eigen::Vector3d SampleSet::SumColumns(int first) const {
@@ -350,6 +381,7 @@ void SampleSet::Keep(const std::vector<char>& keep) {
     std::fill(c.begin() + static_cast<std::ptrdiff_t>(n), c.end(), 0.0);
   }
   sum_w_B_ = SumColumns(3);
+  ComputeRateMoment();
   ComputeNoiseSums();
 }
 
@@ -362,7 +394,7 @@ DataMatrix SampleSet::SecondMoment(DataVector* sum_z) const {
     const std::size_t len = std::min<std::size_t>(kTile, padded - start);
     const double* z[kDataDim];
     for (int q = 0; q < kDataDim; ++q) z[q] = columns_[q].data() + start;
-    AccumulatePairs(z, z, len, acc);
+    AccumulatePairs<kRateGroups>(z, z, len, acc);
     if (sum_z) {
       for (int q = 0; q < kDataDim; ++q)
         for (std::size_t i = 0; i < len; i += kLanes) sum[q] += Lanes::Map(z[q] + i);
@@ -371,7 +403,10 @@ DataMatrix SampleSet::SecondMoment(DataVector* sum_z) const {
   if (sum_z) {
     for (int q = 0; q < kDataDim; ++q) (*sum_z)[q] = sum[q].sum();
   }
-  return FromPairs(acc);
+  DataMatrix S;
+  S.topLeftCorner<kRateDim, kRateDim>() = rate_moment_;
+  FromPairs(acc, kRatePairs, kPairs, &S);
+  return S;
 }
 
 WeightedMoments SampleSet::HuberMoments(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,

@@ -137,6 +137,7 @@ class SampleSet {
   void ComputeNoiseSums();
   // The sums of columns first .. first + 2 over the kept samples.
   Eigen::Vector3d SumColumns(int first) const;
+  void ComputeRateMoment();  // rate_moment_ from the (padded) columns 0-5
 
   // The whole log in structure-of-arrays form and what depends on its times only (Assign).
   struct LogColumns {
@@ -158,6 +159,10 @@ class SampleSet {
   UninitializedVector<std::size_t> log_index_, scratch_index_;
   NoiseSums noise_sums_;
   Eigen::Vector3d sum_w_B_ = Eigen::Vector3d::Zero();
+  // sum over the samples of (v_B, w_B) (v_B, w_B)^T, the second moment's top-left block: like
+  // sum_w_B_ kept from when the samples last changed, so that the moments of feature rebuilds at
+  // the same samples sum only the 70 pairs with a feature (bit-identical to summing all 91).
+  Eigen::Matrix<double, 6, 6> rate_moment_ = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
 }  // namespace vfe

@@ -141,21 +141,53 @@ TEST(SampleSet, CorneringFeaturesAreAboutTheFeatureAxis) {
   ExpectSameSet(set, fresh);
 }
 
-TEST(SampleSet, SecondMomentEqualsTheDirectSum) {
-  const ImuLog log = RandomLog(1000, 3);
-  SampleSet set;
-  std::string error;
-  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, &error)) << error;
+// sum z z^T and sum z over the set's samples, one by one.
+std::pair<DataMatrix, DataVector> DirectMoment(const SampleSet& set) {
   DataMatrix S = DataMatrix::Zero();
   DataVector sum = DataVector::Zero();
   for (std::size_t i = 0; i < set.size(); ++i) {
     S += Z(set, i) * Z(set, i).transpose();
     sum += Z(set, i);
   }
+  return {S, sum};
+}
+
+TEST(SampleSet, SecondMomentEqualsTheDirectSum) {
+  const ImuLog log = RandomLog(1000, 3);
+  SampleSet set;
+  std::string error;
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, &error)) << error;
+  const auto [S, sum] = DirectMoment(set);
   DataVector sum_z;
   const DataMatrix moment = set.SecondMoment(&sum_z);
   EXPECT_LT((moment - S).norm(), 1e-12 * S.norm());
   EXPECT_LT((sum_z - sum).norm(), 1e-12 * sum.norm());
+}
+
+TEST(SampleSet, SecondMomentFollowsRebuildsAndKeep) {
+  // The v_B, w_B block is kept from when the samples last changed: a rebuild at the same samples,
+  // one that drops samples and Keep must each leave the moment equal to the direct sum.
+  const ImuLog log = RandomLog(1001, 8);
+  SampleSet set;
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, nullptr));
+  const auto expect_direct = [&set](const char* after) {
+    const DataMatrix S = DirectMoment(set).first;
+    EXPECT_LT((set.SecondMoment() - S).norm(), 1e-12 * S.norm()) << after;
+  };
+  set.Rebuild(Eigen::Vector3d(0.8, -0.2, 0.5), {});
+  expect_direct("rebuild at the same samples");
+  std::vector<char> drop(log.size(), 0);
+  for (std::size_t i = 0; i < drop.size(); i += 7) drop[i] = 1;
+  set.Rebuild(Eigen::Vector3d(0.8, -0.2, 0.5), drop);
+  ASSERT_LT(set.size(), log.size());
+  expect_direct("rebuild with dropped samples");
+  std::vector<char> keep(set.size(), 1);
+  for (std::size_t i = 0; i < keep.size(); i += 5) keep[i] = 0;
+  set.Keep(keep);
+  expect_direct("keep");
+  set.Rebuild(Eigen::Vector3d::Zero(), {});
+  ASSERT_EQ(set.size(), log.size());
+  expect_direct("rebuild with every sample back");
 }
 
 TEST(SampleSet, HuberMomentsWeightEachSampleByMinOfOneAndKOverItsMahalanobisNorm) {
