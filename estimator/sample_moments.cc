@@ -352,15 +352,28 @@ Eigen::Vector3d SampleSet::SumColumns(int first) const {
 }
 
 double SampleSet::SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const {
-  double w2 = 0.0, s2w2 = 0.0, s4w2 = 0.0;
-  for (std::size_t i = 0; i < size_; ++i) {
-    const double w_z =
-        zbar_B[0] * columns_[3][i] + zbar_B[1] * columns_[4][i] + zbar_B[2] * columns_[5][i];
-    const double s2 = speed_[log_index_[i]] * speed_[log_index_[i]], a = w_z * w_z;
-    w2 += a;
-    s2w2 += s2 * a;
-    s4w2 += s2 * s2 * a;
+  // Lane by lane over the kept samples (padded ones have w_B = 0); the speed is the log's, gathered
+  // unless every sample is kept.
+  const bool all = size_ == log_.size;
+  const std::size_t padded = columns_[0].size();
+  Lanes w2_sum = Lanes::Zero(), s2w2_sum = Lanes::Zero(), s4w2_sum = Lanes::Zero();
+  for (std::size_t i = 0; i < padded; i += kLanes) {
+    const Lanes w_z = zbar_B[0] * Lanes::Map(columns_[3].data() + i) +
+                      zbar_B[1] * Lanes::Map(columns_[4].data() + i) +
+                      zbar_B[2] * Lanes::Map(columns_[5].data() + i);
+    Lanes s;
+    if (all && i + kLanes <= size_) {
+      s = Lanes::Map(speed_.data() + i);
+    } else {
+      for (int j = 0; j < kLanes; ++j)
+        s[j] = i + j < size_ ? speed_[all ? i + j : log_index_[i + j]] : 0.0;
+    }
+    const Lanes a = w_z * w_z, s2 = s * s;
+    w2_sum += a;
+    s2w2_sum += s2 * a;
+    s4w2_sum += s2 * s2 * a;
   }
+  const double w2 = w2_sum.sum(), s2w2 = s2w2_sum.sum(), s4w2 = s4w2_sum.sum();
   if (!(w2 > 0.0 && s4w2 > 0.0)) return 0.0;
   return std::max(0.0, 1.0 - s2w2 * s2w2 / (w2 * s4w2));
 }

@@ -190,6 +190,33 @@ TEST(SampleSet, SecondMomentFollowsRebuildsAndKeep) {
   expect_direct("rebuild with every sample back");
 }
 
+TEST(SampleSet, SlipSeparationBySpeedIsOneMinusTheSpeedCorrelationOfTheTurns) {
+  // 1 - (sum s^2 w_z^2)^2 / (sum w_z^2 sum s^4 w_z^2), s = |v_B + w_B x lbar_B|, over the kept
+  // samples: every sample kept, and some dropped (the speeds then gathered), 1001 samples (not a
+  // multiple of the SIMD lanes).
+  const ImuLog log = RandomLog(1001, 12);
+  const Eigen::Vector3d l_B(0.4, 0.1, -0.3), z_B = Eigen::Vector3d(0.1, -0.2, 1.0).normalized();
+  SampleSet set;
+  ASSERT_TRUE(set.Assign(log, 0.0, kHalfWindowS, nullptr, l_B));
+  const auto direct = [&] {
+    double w2 = 0.0, s2w2 = 0.0, s4w2 = 0.0;
+    for (std::size_t q = 0; q < set.size(); ++q) {
+      const ImuSample& s = log[set.log_index(q)];
+      const double v2 = (s.v_B + s.w_B.cross(l_B)).squaredNorm(), a = std::pow(z_B.dot(s.w_B), 2);
+      w2 += a, s2w2 += v2 * a, s4w2 += v2 * v2 * a;
+    }
+    return 1.0 - s2w2 * s2w2 / (w2 * s4w2);
+  };
+  const double all = set.SlipSeparationBySpeed(z_B);
+  EXPECT_GT(all, 1e-3);  // the random speeds vary by 10 %
+  EXPECT_NEAR(all, direct(), 1e-9 * all);
+  std::vector<char> drop(log.size(), 0);
+  for (std::size_t i = 0; i < drop.size(); i += 3) drop[i] = 1;
+  set.Rebuild(l_B, drop);
+  ASSERT_LT(set.size(), log.size());
+  EXPECT_NEAR(set.SlipSeparationBySpeed(z_B), direct(), 1e-9 * all);
+}
+
 TEST(SampleSet, HuberMomentsWeightEachSampleByMinOfOneAndKOverItsMahalanobisNorm) {
   ImuLog log = RandomLog(501, 4);  // not a multiple of the 4 SIMD lanes: padding is excluded
   log[100].v_B.y() = 30.0;         // an outlier in the lateral residual
