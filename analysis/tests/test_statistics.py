@@ -67,3 +67,16 @@ def test_sigma_ci_brackets_the_estimate():
     # chi-square 19 dof: 8.9065 and 32.8523
     assert low == pytest.approx(math.sqrt(19 / 32.8523), rel=1e-5)
     assert high == pytest.approx(math.sqrt(19 / 8.9065), rel=1e-5)
+
+
+def test_bias_interval_is_over_the_drives():
+    # Errors 1, 3 on drive 0 and 2, 6 on drive 1: mean 3, residual sums -2 and +2, SE^2 = 2 * 8 / 16 = 1; t 0.975
+    # quantile with 1 dof 12.7062 (the writer's hand-computed case, experiments/results/point_statistics_test.cc).
+    t = _trials(4, np.random.default_rng(5))
+    t["error"][:, 0] = [1.0, 3.0, 2.0, 6.0]
+    t["drive_index"] = np.array([0, 0, 1, 1], dtype=np.int64)
+    s = statistics.point_statistics(t, 1)
+    assert s["bias"][0, 0] == pytest.approx(3.0)
+    assert s["bias_ci95_high"][0, 0] - 3.0 == pytest.approx(12.7062047, rel=1e-7)
+    t["drive_index"][:] = 7  # one drive: no interval
+    assert math.isnan(statistics.point_statistics(t, 1)["bias_ci95_low"][0, 0])

@@ -31,7 +31,20 @@ def used_mask(trials):
     return (trials["determined"] != 0) & usable[:, None] & finite
 
 
-def one_parameter(errors, sigmas):
+def drive_clustered_se(errors, drives):
+    """(standard error, dof) of the mean of errors over trials that share drives: the drives are the independent
+    units (experiments/results/drive_clustered_mean.h): SE^2 = G/(G-1) sum_g (sum_{i in g} (e_i - mean))^2 / n^2 on
+    G - 1 degrees of freedom; NaN with fewer than two drives."""
+    labels, inverse = np.unique(drives, return_inverse=True)
+    g = labels.size
+    if g < 2:
+        return math.nan, math.nan
+    sums = np.bincount(inverse, weights=errors - np.mean(errors), minlength=g)
+    return math.sqrt(g / (g - 1) * float(np.sum(sums * sums))) / errors.size, g - 1
+
+
+def one_parameter(errors, sigmas, drives=None):
+    """Statistics of one parameter's errors; drives: each trial's drive index (None: a drive per trial)."""
     n = errors.size
     out = {"n_used": n}
     if n == 0:
@@ -40,7 +53,8 @@ def one_parameter(errors, sigmas):
         return out
     mean = float(np.mean(errors))
     std = float(np.std(errors, ddof=1)) if n > 1 else math.nan
-    half = student_t_ppf(0.975, n - 1) * std / math.sqrt(n) if n > 1 else math.nan
+    se, dof = drive_clustered_se(errors, np.arange(n) if drives is None else drives)
+    half = student_t_ppf(0.975, dof) * se if math.isfinite(se) else math.nan
     sigma_rms = float(np.sqrt(np.mean(sigmas * sigmas)))
     out.update(bias=mean, bias_ci95_low=mean - half, bias_ci95_high=mean + half, std_empirical=std,
                rmse=float(np.sqrt(np.mean(errors * errors))), sigma_reported_mean=sigma_rms,
@@ -63,6 +77,7 @@ def point_statistics(trials, n_points):
     usable = np.isin(trials["status"], USABLE_STATUSES)
     # unobservable: not determined by the data alone (`from_data`; files without it: not `determined`)
     from_data = trials.get("from_data", trials["determined"])
+    drives = trials.get("drive_index")  # files without it: a drive per trial
     for p in range(n_points):
         rows = trials["point_index"] == p
         n_trials = int(np.count_nonzero(rows))
@@ -71,7 +86,8 @@ def point_statistics(trials, n_points):
         out["convergence_rate"][p] = out["n_converged"][p] / n_trials if n_trials else math.nan
         for k in range(6):
             pick = rows & used[:, k]
-            one = one_parameter(trials["error"][pick, k], trials["sigma"][pick, k])
+            one = one_parameter(trials["error"][pick, k], trials["sigma"][pick, k],
+                                None if drives is None else drives[pick])
             for name, value in one.items():
                 out[name][p, k] = value
             out["unobservable_fraction"][p, k] = (

@@ -2,11 +2,13 @@
 
 #include <toml++/toml.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "experiments/io/json_numbers.h"
+#include "experiments/results/drive_clustered_mean.h"
 #include "experiments/results/results_file.h"
 #include "experiments/sweep/drive_segments_toml.h"
 #include "experiments/sweep/monte_carlo.h"
@@ -125,12 +127,16 @@ Verification VerifyFromResults(const std::string& results_path) {
   v.results_path = results_path;
   v.trials = static_cast<std::int64_t>(contents.rows.size());
   Vector6d sum = Vector6d::Zero(), square = Vector6d::Zero();
+  std::array<std::vector<double>, 6> errors;
+  std::vector<std::int64_t> drives;
   for (const TrialRow& row : contents.rows) {
     if (!row.Usable()) continue;
     Vector6d e;
     e << row.error.head<3>(), row.lever_arm_error_V;
     sum += e;
     square += e.cwiseProduct(e);
+    for (int k = 0; k < 6; ++k) errors[static_cast<std::size_t>(k)].push_back(e[k]);
+    drives.push_back(row.drive_index);
     ++v.usable;
   }
   if (v.usable < 2) return v;
@@ -138,7 +144,9 @@ Verification VerifyFromResults(const std::string& results_path) {
   v.bias = sum / n;
   v.rmse = (square / n).cwiseSqrt();
   v.spread = ((square - n * v.bias.cwiseProduct(v.bias)) / (n - 1.0)).cwiseMax(0.0).cwiseSqrt();
-  v.bias_se = v.spread / std::sqrt(n);
+  // Over the drives, the independent units (trials share a drive's NHC violations).
+  for (int k = 0; k < 6; ++k)
+    v.bias_se[k] = DriveClusteredMean(errors[static_cast<std::size_t>(k)], drives).standard_error;
   return v;
 }
 

@@ -29,7 +29,8 @@ std::vector<std::string> InstructionCard(const std::vector<sim::DriveSegment>& s
                                          const sim::VehicleLimits& limits);
 
 // The Monte Carlo of the chosen plan (--verify-trials): per parameter its achieved RMSE, spread,
-// bias and the bias's standard error, over the usable trials.
+// bias and the bias's standard error over the drives (drive_clustered_mean.h; NaN with one
+// drive), over the usable trials.
 struct Verification {
   std::int64_t trials = 0, usable = 0;
   Vector6d rmse = Vector6d::Zero(), spread = Vector6d::Zero(), bias = Vector6d::Zero(),

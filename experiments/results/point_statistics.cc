@@ -4,6 +4,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "experiments/results/drive_clustered_mean.h"
 #include "experiments/results/quantiles.h"
 
 namespace vfe::experiments {
@@ -16,6 +17,7 @@ struct Accumulator {
   std::array<std::int64_t, 6> n_used{}, n_not_from_data{};
   std::array<double, 6> sum{}, sum_sq{}, sum_var{};
   std::vector<std::array<double, 6>> errors;  // for the two-pass variance
+  std::vector<std::int64_t> drives;           // each row's drive_index, for the bias's CI
   std::int64_t nees_n = 0;
   double nees_sum = 0.0, nees_dof_sum = 0.0;
   std::vector<Eigen::Vector3d> lever_V;
@@ -45,6 +47,7 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
       a.sum_var[i] += r.sigma[i] * r.sigma[i];
     }
     a.errors.push_back(e);
+    a.drives.push_back(r.drive_index);
     if (r.Usable() && r.determined[3] && r.determined[4] && r.determined[5] &&
         r.lever_arm_error_V.allFinite()) {
       a.lever_V.push_back(r.lever_arm_error_V);
@@ -78,8 +81,17 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
       s.spread_ratio[i] = n > 1 && s.sigma_reported_mean[i] > 0
                               ? s.std_empirical[i] / s.sigma_reported_mean[i]
                               : kNaN;
-      const double half =
-          n > 1 ? StudentTQuantile(0.975, n - 1.0) * s.std_empirical[i] / std::sqrt(n) : kNaN;
+      // The bias's CI over the drives, the independent units (drive_clustered_mean.h).
+      std::vector<double> used;
+      std::vector<std::int64_t> used_drives;
+      for (std::size_t j = 0; j < a.errors.size(); ++j) {
+        if (!std::isnan(a.errors[j][i]))
+          used.push_back(a.errors[j][i]), used_drives.push_back(a.drives[j]);
+      }
+      const ClusteredMean mean = DriveClusteredMean(used, used_drives);
+      const double half = std::isfinite(mean.standard_error)
+                              ? StudentTQuantile(0.975, mean.dof) * mean.standard_error
+                              : kNaN;
       s.bias_ci95_low[i] = s.bias[i] - half;
       s.bias_ci95_high[i] = s.bias[i] + half;
     }

@@ -28,6 +28,7 @@ struct PointStatistics {
   std::int64_t n_converged = 0;
   double convergence_rate = 0.0;  // NaN without trials
   std::array<std::int64_t, 6> n_used{};
+  // bias_ci95_*: over the drives, the independent units (drive_clustered_mean.h)
   Vector6d bias, bias_ci95_low, bias_ci95_high, std_empirical, rmse, sigma_reported_mean,
       spread_ratio;
   // fraction of the trials with the parameter not determined by the data alone

@@ -10,9 +10,13 @@
 namespace vfe::experiments {
 namespace {
 
-TrialRow Row(std::int64_t point, double e0, double sigma0, bool usable = true) {
+// A trial row; drive < 0: a drive of its own.
+TrialRow Row(std::int64_t point, double e0, double sigma0, bool usable = true,
+             std::int64_t drive = -1) {
+  static std::int64_t next_drive = 1000000;
   TrialRow r;
   r.point_index = point;
+  r.drive_index = drive >= 0 ? drive : next_drive++;
   r.status = usable ? 0 : 3;
   r.converged = usable;
   r.error = Vector6d::Constant(0.5);
@@ -104,6 +108,47 @@ TEST(PointStatisticsTest, ConfidenceIntervalsHaveTheirCoverage) {
   }
   EXPECT_NEAR(bias_covered / double(kPoints), 0.95, 3 * 0.0034);
   EXPECT_NEAR(nees_covered / double(kPoints), 0.95, 3 * 0.0034);
+}
+
+// Trials that share a drive: hand-computed errors 1, 3 on drive 0 and 2, 6 on drive 1 (mean 3;
+// residual sums -2 and +2), SE^2 = 2 / 1 * (4 + 4) / 16 = 1, t_{0.975, 1} = 12.7062.
+TEST(PointStatisticsTest, BiasIntervalTreatsTheDrivesAsTheIndependentUnits) {
+  const std::vector<TrialRow> rows = {Row(0, 1.0, 1.0, true, 0), Row(0, 3.0, 1.0, true, 0),
+                                      Row(0, 2.0, 1.0, true, 1), Row(0, 6.0, 1.0, true, 1)};
+  const PointStatistics p = ComputePointStatistics(rows, 1)[0];
+  EXPECT_DOUBLE_EQ(p.bias[0], 3.0);
+  EXPECT_NEAR(p.bias_ci95_high[0] - 3.0, 12.7062047, 1e-6);
+  EXPECT_NEAR(p.bias_ci95_low[0] - 3.0, -12.7062047, 1e-6);
+  // One drive: the spread between drives is unknown, and so is the interval.
+  const PointStatistics one =
+      ComputePointStatistics({Row(0, 1.0, 1.0, true, 4), Row(0, 2.0, 1.0, true, 4)}, 1)[0];
+  EXPECT_TRUE(std::isnan(one.bias_ci95_high[0]));
+  EXPECT_DOUBLE_EQ(one.std_empirical[0], std::sqrt(0.5));
+}
+
+// Errors with a part each drive fixes (sd 0.3) and a part of their own (sd 0.1), 4 drives of 10
+// trials per point: the interval over the drives covers the true bias 0 in 95% of 4000 points
+// (within 3 binomial standard errors); sd / sqrt(n) with n - 1 dof would cover it in about 42%.
+TEST(PointStatisticsTest, BiasIntervalKeepsItsCoverageWhenTrialsShareDrives) {
+  sim::NormalStream normal(9, 0, 0, sim::RandomPurpose::kMounting);
+  constexpr int kPoints = 4000, kDrives = 4, kTrialsPerDrive = 10;
+  std::vector<TrialRow> rows;
+  for (int p = 0; p < kPoints; ++p) {
+    for (int d = 0; d < kDrives; ++d) {
+      const double drive_error = 0.3 * normal.Next();
+      for (int t = 0; t < kTrialsPerDrive; ++t)
+        rows.push_back(Row(p, drive_error + 0.1 * normal.Next(), 0.3, true, p * kDrives + d));
+    }
+  }
+  const std::vector<PointStatistics> stats = ComputePointStatistics(rows, kPoints);
+  int covered = 0, covered_iid = 0;
+  const double n = kDrives * kTrialsPerDrive, t_iid = StudentTQuantile(0.975, n - 1.0);
+  for (const PointStatistics& s : stats) {
+    covered += s.bias_ci95_low[0] <= 0.0 && 0.0 <= s.bias_ci95_high[0];
+    covered_iid += std::abs(s.bias[0]) <= t_iid * s.std_empirical[0] / std::sqrt(n);
+  }
+  EXPECT_NEAR(covered / double(kPoints), 0.95, 3 * 0.0034);
+  EXPECT_LT(covered_iid / double(kPoints), 0.6);
 }
 
 }  // namespace
