@@ -19,7 +19,8 @@ PER_POINT = ("n_trials", "n_converged", "convergence_rate", "nees_mean", "nees_d
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
-LEVER_ARM_V = ("lever_arm_n_used_V", "lever_arm_bias_V", "lever_arm_std_V")
+LEVER_ARM_V = ("lever_arm_n_used_V", "lever_arm_bias_V", "lever_arm_std_V", "lever_arm_bias_ci95_low_V",
+               "lever_arm_bias_ci95_high_V")
 
 
 def file_points(h5_path):
@@ -81,6 +82,11 @@ def assert_html_equal(out_dir, pts):
     checked = 0
     for cell in page.cells:
         stat, p = cell["data-stat"], int(cell["data-point"])
+        if stat == "lever_arm_bias_ci95_V":
+            i = int(cell["data-axis"])
+            assert same(cell["data-low"], pts["lever_arm_bias_ci95_low_V"][p, i] * 1000.0)
+            assert same(cell["data-high"], pts["lever_arm_bias_ci95_high_V"][p, i] * 1000.0)
+            continue
         if "data-axis" in cell:
             expected = pts[stat][p, int(cell["data-axis"])] * 1000.0  # m -> mm
         elif stat == "lever_arm_n_used_V":

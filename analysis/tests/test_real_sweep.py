@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import browser
+from vfe_report import statistics
 from conftest import REPO_DIR, vfe_binary
 from report_checks import (assert_figures_present, assert_html_equal, assert_marks_follow_checks,
                            assert_summaries_equal, assert_units_in_heads, file_points)
@@ -84,6 +85,22 @@ def test_writer_points_agree_with_its_trials(real_report):
             if e.shape[0] > 1:
                 np.testing.assert_allclose(pts["lever_arm_bias_V"][p], e.mean(axis=0), rtol=1e-9, atol=1e-15)
                 np.testing.assert_allclose(pts["lever_arm_std_V"][p], e.std(axis=0, ddof=1), rtol=1e-9)
+
+
+def test_writer_bias_intervals_are_over_the_drives(tmp_path):
+    """The writer's bias CIs (parameters and lever arm along V) equal the drive-clustered ones recomputed from
+    /trials (vfe_report.statistics, whose formula test_statistics.py checks by hand): 20 trials on 4 drives."""
+    h5 = tmp_path / "results.h5"
+    sweep = subprocess.run([str(VFE), "sweep", str(EXPERIMENT), "--trials", "20", "--set", "trials_per_drive=5",
+                            "-o", str(h5)], capture_output=True, text=True, timeout=600)
+    assert sweep.returncode == 0, sweep.stderr
+    pts = file_points(h5)
+    with h5py.File(h5, "r") as f:
+        trials = {name: f["trials"][name][()] for name in f["trials"]}
+    recomputed = statistics.point_statistics(trials, pts["n_trials"].shape[0])
+    assert len(np.unique(trials["drive_index"])) > 1
+    for name in ("bias_ci95_low", "bias_ci95_high", "lever_arm_bias_ci95_low_V", "lever_arm_bias_ci95_high_V"):
+        np.testing.assert_allclose(pts[name], recomputed[name], rtol=1e-9, atol=1e-15, err_msg=name)
 
 
 def test_real_report_header(real_report):

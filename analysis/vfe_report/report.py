@@ -45,7 +45,7 @@ table.overview th { font-size: 0.92em; }
 PARAMETER_COLUMNS = (  # (stat, column head without unit, has unit)
     ("n_used", "trials used", False),
     ("bias", "bias", True),
-    ("bias_ci95", "bias 95% CI", True),
+    ("bias_ci95", "bias 95% CI over the drives", True),
     ("std_empirical", "empirical sigma", True),
     ("rmse", "RMSE", True),
     ("sigma_reported_mean", "mean reported sigma", True),
@@ -113,14 +113,22 @@ def _lever_arm_V_table(results, p):
     if "lever_arm_bias_V" not in pts:
         return ""
     n = int(pts["lever_arm_n_used_V"][p])
+    with_ci = "lever_arm_bias_ci95_low_V" in pts  # files written before 2026-12-23 lack it
     rows = []
     for i, axis in enumerate(("x_V", "y_V", "z_V")):
+        ci = ""
+        if with_ci:
+            low, high = (pts[f"lever_arm_bias_ci95_{end}_V"][p, i] * display.M_TO_MM for end in ("low", "high"))
+            ci = (f'<td class="num" data-stat="lever_arm_bias_ci95_V" data-point="{p}" data-axis="{i}" '
+                  f'data-low="{repr(float(low))}" data-high="{repr(float(high))}">'
+                  f"{_esc(f'[{fmt(low)}, {fmt(high)}]')}</td>")
         rows.append(f"<tr><th>lever arm {axis} [mm]</th>" + _cell(n, "lever_arm_n_used_V", p)
-                    + _cell(pts["lever_arm_bias_V"][p, i] * display.M_TO_MM, "lever_arm_bias_V", p, axis=i)
+                    + _cell(pts["lever_arm_bias_V"][p, i] * display.M_TO_MM, "lever_arm_bias_V", p, axis=i) + ci
                     + _cell(pts["lever_arm_std_V"][p, i] * display.M_TO_MM, "lever_arm_std_V", p, axis=i) + "</tr>")
+    ci_head = "<th>bias 95% CI over the drives [mm]</th>" if with_ci else ""
     return (f'<table class="accuracy-V" data-point="{p}"><tr><th>lever-arm error along V [unit]</th>'
-            "<th>trials used (all three determined) [1]</th><th>bias [mm]</th><th>empirical sigma [mm]</th></tr>"
-            + "".join(rows) + "</table>")
+            f"<th>trials used (all three determined) [1]</th><th>bias [mm]</th>{ci_head}<th>empirical sigma [mm]</th>"
+            "</tr>" + "".join(rows) + "</table>")
 
 
 def _point_cells(results, p):

@@ -20,7 +20,8 @@ POINT_FIELDS_1 = ("n_trials", "n_converged", "convergence_rate", "nees_mean", "n
                   "nees_ci95_high")
 # The lever-arm error along the true V axes (`/trials/lever_arm_error_V`), over the usable trials with all three
 # lever-arm components determined: (P,) count and (P, 3) mean and sample std. Optional in a file.
-LEVER_ARM_V_FIELDS = ("lever_arm_n_used_V", "lever_arm_bias_V", "lever_arm_std_V")
+LEVER_ARM_V_FIELDS = ("lever_arm_n_used_V", "lever_arm_bias_V", "lever_arm_std_V", "lever_arm_bias_ci95_low_V",
+                      "lever_arm_bias_ci95_high_V")
 
 
 def used_mask(trials):
@@ -106,16 +107,24 @@ def point_statistics(trials, n_points):
 
 
 def _lever_arm_V(trials, used, n_points):
-    out = {"lever_arm_n_used_V": np.zeros(n_points, dtype=np.int64),
-           "lever_arm_bias_V": np.full((n_points, 3), math.nan), "lever_arm_std_V": np.full((n_points, 3), math.nan)}
+    out = {name: np.full((n_points, 3), math.nan) for name in LEVER_ARM_V_FIELDS[1:]}
+    out["lever_arm_n_used_V"] = np.zeros(n_points, dtype=np.int64)
     all_three = used[:, 3:6].all(axis=1) & np.isfinite(trials["lever_arm_error_V"]).all(axis=1)
+    drives = trials.get("drive_index")
     for p in range(n_points):
-        e = trials["lever_arm_error_V"][all_three & (trials["point_index"] == p)]
+        pick = all_three & (trials["point_index"] == p)
+        e = trials["lever_arm_error_V"][pick]
         out["lever_arm_n_used_V"][p] = e.shape[0]
         if e.shape[0]:
             out["lever_arm_bias_V"][p] = e.mean(axis=0)
         if e.shape[0] > 1:
             out["lever_arm_std_V"][p] = e.std(axis=0, ddof=1)
+            for i in range(3):
+                se, dof = drive_clustered_se(e[:, i], np.arange(e.shape[0]) if drives is None else drives[pick])
+                if math.isfinite(se):
+                    half = student_t_ppf(0.975, dof) * se
+                    out["lever_arm_bias_ci95_low_V"][p, i] = e[:, i].mean() - half
+                    out["lever_arm_bias_ci95_high_V"][p, i] = e[:, i].mean() + half
     return out
 
 

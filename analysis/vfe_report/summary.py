@@ -39,6 +39,10 @@ def summary_dict(results):
                 "axes": ["x_V", "y_V", "z_V"], "unit": "m", "n_used": int(pts["lever_arm_n_used_V"][p]),
                 "bias": [finite_or_none(v) for v in pts["lever_arm_bias_V"][p]],
                 "std_empirical": [finite_or_none(v) for v in pts["lever_arm_std_V"][p]]}
+            if "lever_arm_bias_ci95_low_V" in pts:  # files written before 2026-12-23 lack it
+                entry["lever_arm_V"]["bias_ci95_low"] = [finite_or_none(v) for v in pts["lever_arm_bias_ci95_low_V"][p]]
+                entry["lever_arm_V"]["bias_ci95_high"] = [finite_or_none(v)
+                                                          for v in pts["lever_arm_bias_ci95_high_V"][p]]
         entry["parameters"] = {
             PARAMETERS[k]: dict({"unit": SI_UNITS[k]},
                                 **{name: _json_value(pts[name][p, k]) for name in statistics.POINT_FIELDS_6})

@@ -21,6 +21,7 @@ struct Accumulator {
   std::int64_t nees_n = 0;
   double nees_sum = 0.0, nees_dof_sum = 0.0;
   std::vector<Eigen::Vector3d> lever_V;
+  std::vector<std::int64_t> lever_V_drives;
 };
 
 }  // namespace
@@ -51,6 +52,7 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
     if (r.Usable() && r.determined[3] && r.determined[4] && r.determined[5] &&
         r.lever_arm_error_V.allFinite()) {
       a.lever_V.push_back(r.lever_arm_error_V);
+      a.lever_V_drives.push_back(r.drive_index);
     }
     if (r.Usable() && r.nees_dof > 0 && std::isfinite(r.nees)) {
       ++a.nees_n;
@@ -99,6 +101,8 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
     s.lever_arm_n_used_V = static_cast<std::int64_t>(nv);
     s.lever_arm_bias_V.setConstant(kNaN);
     s.lever_arm_std_V.setConstant(kNaN);
+    s.lever_arm_bias_ci95_low_V.setConstant(kNaN);
+    s.lever_arm_bias_ci95_high_V.setConstant(kNaN);
     if (nv > 0) {
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       for (const Eigen::Vector3d& v : a.lever_V) sum += v;
@@ -108,6 +112,15 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
       Eigen::Vector3d ss = Eigen::Vector3d::Zero();
       for (const Eigen::Vector3d& v : a.lever_V) ss += (v - s.lever_arm_bias_V).cwiseAbs2();
       s.lever_arm_std_V = (ss / static_cast<double>(nv - 1)).cwiseSqrt();
+      for (int i = 0; i < 3; ++i) {
+        std::vector<double> component;
+        for (const Eigen::Vector3d& v : a.lever_V) component.push_back(v[i]);
+        const ClusteredMean mean = DriveClusteredMean(component, a.lever_V_drives);
+        if (!std::isfinite(mean.standard_error)) continue;
+        const double half = StudentTQuantile(0.975, mean.dof) * mean.standard_error;
+        s.lever_arm_bias_ci95_low_V[i] = s.lever_arm_bias_V[i] - half;
+        s.lever_arm_bias_ci95_high_V[i] = s.lever_arm_bias_V[i] + half;
+      }
     }
     if (a.nees_n > 0) {
       s.nees_mean = a.nees_sum / a.nees_n;
@@ -158,6 +171,8 @@ void WritePointStatistics(ResultsWriter& writer, const std::vector<PointStatisti
   count("lever_arm_n_used_V", [](const PointStatistics& s) { return s.lever_arm_n_used_V; });
   rows("lever_arm_bias_V", "m", &PointStatistics::lever_arm_bias_V, 3);
   rows("lever_arm_std_V", "m", &PointStatistics::lever_arm_std_V, 3);
+  rows("lever_arm_bias_ci95_low_V", "m", &PointStatistics::lever_arm_bias_ci95_low_V, 3);
+  rows("lever_arm_bias_ci95_high_V", "m", &PointStatistics::lever_arm_bias_ci95_high_V, 3);
   scalar("nees_mean", [](const PointStatistics& s) { return s.nees_mean; });
   scalar("nees_dof", [](const PointStatistics& s) { return s.nees_dof; });
   scalar("nees_ci95_low", [](const PointStatistics& s) { return s.nees_ci95_low; });

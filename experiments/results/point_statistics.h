@@ -39,6 +39,8 @@ struct PointStatistics {
   // shows here, not in the B stats).
   std::int64_t lever_arm_n_used_V = 0;
   Eigen::Vector3d lever_arm_bias_V, lever_arm_std_V;
+  // the bias's 95% CI over the drives, as bias_ci95_* (drive_clustered_mean.h)
+  Eigen::Vector3d lever_arm_bias_ci95_low_V, lever_arm_bias_ci95_high_V;
 };
 
 // Statistics of every point 0..n_points-1 from the rows (any order). Undefined values (too few

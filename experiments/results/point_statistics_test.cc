@@ -113,12 +113,16 @@ TEST(PointStatisticsTest, ConfidenceIntervalsHaveTheirCoverage) {
 // Trials that share a drive: hand-computed errors 1, 3 on drive 0 and 2, 6 on drive 1 (mean 3;
 // residual sums -2 and +2), SE^2 = 2 / 1 * (4 + 4) / 16 = 1, t_{0.975, 1} = 12.7062.
 TEST(PointStatisticsTest, BiasIntervalTreatsTheDrivesAsTheIndependentUnits) {
-  const std::vector<TrialRow> rows = {Row(0, 1.0, 1.0, true, 0), Row(0, 3.0, 1.0, true, 0),
-                                      Row(0, 2.0, 1.0, true, 1), Row(0, 6.0, 1.0, true, 1)};
+  std::vector<TrialRow> rows = {Row(0, 1.0, 1.0, true, 0), Row(0, 3.0, 1.0, true, 0),
+                                Row(0, 2.0, 1.0, true, 1), Row(0, 6.0, 1.0, true, 1)};
+  for (TrialRow& r : rows) r.determined[5] = 1, r.sigma[5] = 1.0;  // the lever arm in V too
   const PointStatistics p = ComputePointStatistics(rows, 1)[0];
   EXPECT_DOUBLE_EQ(p.bias[0], 3.0);
   EXPECT_NEAR(p.bias_ci95_high[0] - 3.0, 12.7062047, 1e-6);
   EXPECT_NEAR(p.bias_ci95_low[0] - 3.0, -12.7062047, 1e-6);
+  ASSERT_EQ(p.lever_arm_n_used_V, 4);  // its x component is e0 (Row)
+  EXPECT_NEAR(p.lever_arm_bias_ci95_high_V[0] - 3.0, 12.7062047, 1e-6);
+  EXPECT_NEAR(p.lever_arm_bias_ci95_low_V[0] - 3.0, -12.7062047, 1e-6);
   // One drive: the spread between drives is unknown, and so is the interval.
   const PointStatistics one =
       ComputePointStatistics({Row(0, 1.0, 1.0, true, 4), Row(0, 2.0, 1.0, true, 4)}, 1)[0];
