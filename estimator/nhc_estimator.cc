@@ -539,6 +539,24 @@ std::vector<std::array<double, 2>> TimeRanges(std::vector<double> times, double 
   return ranges;
 }
 
+// The move that puts the lever arm's undetermined directions without a prior (at state s) at the
+// nominal's: sum over them of u u^T (l0_B - l_B).
+Eigen::Vector3d UndeterminedLeverArmToNominal(const EstimatorOptions& options,
+                                              const Eigen::Matrix3d& R0_VB,
+                                              const SampleSet& samples, const DataMatrix& S_raw,
+                                              const TermMask& held_terms, const State& s) {
+  const WeightedMoments m = MomentsAt(options, samples, S_raw, s, false);
+  const Linearisation lin = Linearise(options, R0_VB, s, m.S, m.n, samples.noise_sums(),
+                                      static_cast<double>(samples.size()), held_terms);
+  Eigen::Vector3d back = Eigen::Vector3d::Zero();
+  for (Eigen::Index j = 0; j < lin.lever.undetermined_B.cols(); ++j) {
+    const Eigen::Vector3d u = lin.lever.undetermined_B.col(j);
+    if (u.dot(lin.prior.H.block<3, 3>(3, 3) * u) > 0.0) continue;  // in the step (its prior)
+    back += u * u.dot(options.nominal_l_B - s.l_B);
+  }
+  return back;
+}
+
 }  // namespace
 
 const char* StatusName(Status status) {
@@ -826,6 +844,29 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     }
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
     iterations += it.iterations;
+  }
+  // A lever-arm direction the data leave undetermined and no prior holds is held at the nominal
+  // (what the observability report says): an earlier linearisation, before a term was held or
+  // released, can have moved it, and the estimate would keep that move. On the bumpy circle x_V
+  // ended 1.8 m off (sd 0.3 m across trials, the nominal's error) and the yaw, which the lateral
+  // channel ties to x (CONVENTIONS fact 2), 3.8 deg off with sigma 1.1 deg. Put back, the features
+  // are rebuilt there and the solve repeated (once: the repeat can move the determined directions,
+  // which changes the undetermined ones a little).
+  if (it.status == Status::kConverged) {
+    const Eigen::Vector3d back =
+        UndeterminedLeverArmToNominal(options, R0_VB, samples, S_raw, held_terms, s);
+    if (back.norm() > kFeatureLeverToleranceM) {
+      s.l_B += back;
+      feature_zbar_B = s.R_VB.row(2).transpose();
+      feature_xbar_B = s.R_VB.row(0).transpose();
+      samples.Rebuild(s.l_B, rejected_log, feature_zbar_B, feature_xbar_B);
+      summary.vehicle.feature_lever_arm_B = s.l_B;
+      summary.vehicle.feature_z_axis_B = feature_zbar_B;
+      summary.vehicle.feature_x_axis_B = feature_xbar_B;
+      S_raw = samples.SecondMoment();
+      it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
+      iterations += it.iterations;
+    }
   }
   summary.samples_used = static_cast<int>(samples.size());
   summary.outliers.rejected = static_cast<int>(rejected_times.size());

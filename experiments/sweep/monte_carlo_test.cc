@@ -303,18 +303,26 @@ TEST(MonteCarloTest, MujocoSlipStaysHeldAtANominalRollThreePriorSigmasOff) {
 // centre's regressor as well as x's. The lever arm's excitation is analysed net of the terms
 // estimated alongside: x is not determined. Analysed without them the bumps "determined" x 1.4 m
 // off with a 0.46 m sigma and yaw 2.9 deg off with a 0.18 deg sigma (manoeuvres.toml, 100 trials).
+// The undetermined lever arm rests at the nominal, and the yaw the lateral channel ties to it is
+// honest (RMS error / RMS sigma below 1.5): before the lever arm was put back at the nominal, an
+// earlier linearisation's move of x (1.8 m on manoeuvres.toml) left the yaw 2.4-2.7 sigma off in
+// every trial here (ratio 2.55; now 0.63).
 TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
   const Experiment e =
       LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
-                     {"trials=10", "trials_per_drive=10", "drive.duration_s=60",
+                     {"trials=10", "trials_per_drive=10", "drive.duration_s=120",
                       "drive.terrain=\"bumpy\"", "drive.manoeuvre.name=\"circle\""});
   const std::string path = TempPath("bumpy_circle.h5");
   ASSERT_TRUE(RunTrials(e, path, 0).complete);
+  double yaw_error2 = 0.0, yaw_sigma2 = 0.0;
   for (const TrialRow& row : ReadResults(path).rows) {
     EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
     for (int i = 3; i < 6; ++i)
       EXPECT_FALSE(row.determined[i]) << "trial " << row.trial_index << " " << kParameterNames[i];
+    yaw_error2 += row.error[2] * row.error[2];
+    yaw_sigma2 += row.sigma[2] * row.sigma[2];
   }
+  EXPECT_LT(std::sqrt(yaw_error2 / yaw_sigma2), 1.5);
   std::remove(path.c_str());
 }
 
