@@ -765,11 +765,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
          (s.R_VB.row(2).transpose() - feature_zbar_B).norm() / kFeatureAxisToleranceRad,
          (s.R_VB.row(0).transpose() - feature_xbar_B).norm() / kFeatureAxisToleranceRad});
   };
-  double last_move = kInf;
-  for (int round = 0; round < kMaxFeatureRounds && it.status == Status::kConverged; ++round) {
-    const double move = feature_distance(), c = move / last_move;
-    if (move <= 1.0 || (round > 0 && c < 0.5 && c * move / (1.0 - c) <= 1.0)) break;
-    last_move = move;
+  // The features rebuilt at the estimate's lever arm and axes, and solved again.
+  const auto rebuild_and_solve = [&] {
     feature_zbar_B = s.R_VB.row(2).transpose();
     feature_xbar_B = s.R_VB.row(0).transpose();
     samples.Rebuild(s.l_B, rejected_log, feature_zbar_B, feature_xbar_B);
@@ -779,6 +776,13 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     S_raw = samples.SecondMoment();
     it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
     iterations += it.iterations;
+  };
+  double last_move = kInf;
+  for (int round = 0; round < kMaxFeatureRounds && it.status == Status::kConverged; ++round) {
+    const double move = feature_distance(), c = move / last_move;
+    if (move <= 1.0 || (round > 0 && c < 0.5 && c * move / (1.0 - c) <= 1.0)) break;
+    last_move = move;
+    rebuild_and_solve();
   }
   // A term the data do not determine, or determine only through a small difference from another
   // parameter's regressor (ClassifyVehicleTerm), is held at its prior mean and considered: left
@@ -857,15 +861,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
         UndeterminedLeverArmToNominal(options, R0_VB, samples, S_raw, held_terms, s);
     if (back.norm() > kFeatureLeverToleranceM) {
       s.l_B += back;
-      feature_zbar_B = s.R_VB.row(2).transpose();
-      feature_xbar_B = s.R_VB.row(0).transpose();
-      samples.Rebuild(s.l_B, rejected_log, feature_zbar_B, feature_xbar_B);
-      summary.vehicle.feature_lever_arm_B = s.l_B;
-      summary.vehicle.feature_z_axis_B = feature_zbar_B;
-      summary.vehicle.feature_x_axis_B = feature_xbar_B;
-      S_raw = samples.SecondMoment();
-      it = Iterate(options, R0_VB, samples, S_raw, held_terms, &s);
-      iterations += it.iterations;
+      rebuild_and_solve();
     }
   }
   summary.samples_used = static_cast<int>(samples.size());

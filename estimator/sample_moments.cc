@@ -85,6 +85,27 @@ inline void AccumulatePairs(Columns rows, Columns cols, std::size_t len, Lanes (
   AccumulateAll<kFirst>(rows, cols, len, acc, std::make_integer_sequence<int, kLast - kFirst>{});
 }
 
+// The lane accumulators of the pair groups [kFirst, kLast) over the (padded) columns, tile by
+// tile; *sum, if given, the columns' lane sums.
+template <int kFirst, int kLast>
+void AccumulateColumns(const UninitializedVector<double> (&columns)[kDataDim], Lanes (&acc)[kSlots],
+                       Lanes (*sum)[kDataDim]) {
+  for (auto& a : acc) a.setZero();
+  if (sum)
+    for (auto& a : *sum) a.setZero();
+  const std::size_t padded = columns[0].size();
+  for (std::size_t start = 0; start < padded; start += kTile) {
+    const std::size_t len = std::min<std::size_t>(kTile, padded - start);
+    const double* z[kDataDim];
+    for (int q = 0; q < kDataDim; ++q) z[q] = columns[q].data() + start;
+    AccumulatePairs<kFirst, kLast>(z, z, len, acc);
+    if (sum) {
+      for (int q = 0; q < kDataDim; ++q)
+        for (std::size_t i = 0; i < len; i += kLanes) (*sum)[q] += Lanes::Map(z[q] + i);
+    }
+  }
+}
+
 }  // namespace
 
 void SampleSet::ComputeNoiseSums() {
@@ -329,14 +350,7 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
 
 void SampleSet::ComputeRateMoment() {
   Lanes acc[kSlots];
-  for (auto& a : acc) a.setZero();
-  const std::size_t padded = columns_[0].size();
-  for (std::size_t start = 0; start < padded; start += kTile) {
-    const std::size_t len = std::min<std::size_t>(kTile, padded - start);
-    const double* z[kDataDim];
-    for (int q = 0; q < kDataDim; ++q) z[q] = columns_[q].data() + start;
-    AccumulatePairs<0, kRateGroups>(z, z, len, acc);
-  }
+  AccumulateColumns<0, kRateGroups>(columns_, acc, nullptr);
   DataMatrix S = DataMatrix::Zero();
   FromPairs(acc, 0, kRatePairs, &S);
   rate_moment_ = S.topLeftCorner<kRateDim, kRateDim>();
@@ -400,19 +414,7 @@ void SampleSet::Keep(const std::vector<char>& keep) {
 
 DataMatrix SampleSet::SecondMoment(DataVector* sum_z) const {
   Lanes acc[kSlots], sum[kDataDim];
-  for (auto& a : acc) a.setZero();
-  for (auto& a : sum) a.setZero();
-  const std::size_t padded = columns_[0].size();
-  for (std::size_t start = 0; start < padded; start += kTile) {
-    const std::size_t len = std::min<std::size_t>(kTile, padded - start);
-    const double* z[kDataDim];
-    for (int q = 0; q < kDataDim; ++q) z[q] = columns_[q].data() + start;
-    AccumulatePairs<kRateGroups>(z, z, len, acc);
-    if (sum_z) {
-      for (int q = 0; q < kDataDim; ++q)
-        for (std::size_t i = 0; i < len; i += kLanes) sum[q] += Lanes::Map(z[q] + i);
-    }
-  }
+  AccumulateColumns<kRateGroups, kGroups>(columns_, acc, sum_z ? &sum : nullptr);
   if (sum_z) {
     for (int q = 0; q < kDataDim; ++q) (*sum_z)[q] = sum[q].sum();
   }
