@@ -44,6 +44,12 @@ def drive_clustered_se(errors, drives):
     return math.sqrt(g / (g - 1) * float(np.sum(sums * sums))) / errors.size, g - 1
 
 
+def drive_clustered_half95(errors, drives):
+    """Half width of the 95% CI of the mean over the drives (None: a drive per trial); NaN with one drive."""
+    se, dof = drive_clustered_se(errors, np.arange(errors.size) if drives is None else drives)
+    return student_t_ppf(0.975, dof) * se if math.isfinite(se) else math.nan
+
+
 def one_parameter(errors, sigmas, drives=None):
     """Statistics of one parameter's errors; drives: each trial's drive index (None: a drive per trial)."""
     n = errors.size
@@ -54,8 +60,7 @@ def one_parameter(errors, sigmas, drives=None):
         return out
     mean = float(np.mean(errors))
     std = float(np.std(errors, ddof=1)) if n > 1 else math.nan
-    se, dof = drive_clustered_se(errors, np.arange(n) if drives is None else drives)
-    half = student_t_ppf(0.975, dof) * se if math.isfinite(se) else math.nan
+    half = drive_clustered_half95(errors, drives)
     sigma_rms = float(np.sqrt(np.mean(sigmas * sigmas)))
     out.update(bias=mean, bias_ci95_low=mean - half, bias_ci95_high=mean + half, std_empirical=std,
                rmse=float(np.sqrt(np.mean(errors * errors))), sigma_reported_mean=sigma_rms,
@@ -120,11 +125,9 @@ def _lever_arm_V(trials, used, n_points):
         if e.shape[0] > 1:
             out["lever_arm_std_V"][p] = e.std(axis=0, ddof=1)
             for i in range(3):
-                se, dof = drive_clustered_se(e[:, i], np.arange(e.shape[0]) if drives is None else drives[pick])
-                if math.isfinite(se):
-                    half = student_t_ppf(0.975, dof) * se
-                    out["lever_arm_bias_ci95_low_V"][p, i] = e[:, i].mean() - half
-                    out["lever_arm_bias_ci95_high_V"][p, i] = e[:, i].mean() + half
+                half = drive_clustered_half95(e[:, i], None if drives is None else drives[pick])
+                out["lever_arm_bias_ci95_low_V"][p, i] = e[:, i].mean() - half
+                out["lever_arm_bias_ci95_high_V"][p, i] = e[:, i].mean() + half
     return out
 
 

@@ -4,6 +4,8 @@
 #include <limits>
 #include <map>
 
+#include "experiments/results/quantiles.h"
+
 namespace vfe::experiments {
 
 ClusteredMean DriveClusteredMean(const std::vector<double>& errors,
@@ -31,6 +33,12 @@ ClusteredMean DriveClusteredMean(const std::vector<double>& errors,
   out.standard_error = std::sqrt(g / (g - 1.0) * ss) / static_cast<double>(out.n);
   out.dof = g - 1.0;
   return out;
+}
+
+double Ci95HalfWidth(const ClusteredMean& mean) {
+  return std::isfinite(mean.standard_error)
+             ? StudentTQuantile(0.975, mean.dof) * mean.standard_error
+             : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace vfe::experiments

@@ -27,4 +27,7 @@ struct ClusteredMean {
 ClusteredMean DriveClusteredMean(const std::vector<double>& errors,
                                  const std::vector<std::int64_t>& drives);
 
+// The 95% confidence interval's half width, t_{0.975, G-1} SE (NaN where the SE is).
+double Ci95HalfWidth(const ClusteredMean& mean);
+
 }  // namespace vfe::experiments

@@ -90,10 +90,7 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
         if (!std::isnan(a.errors[j][i]))
           used.push_back(a.errors[j][i]), used_drives.push_back(a.drives[j]);
       }
-      const ClusteredMean mean = DriveClusteredMean(used, used_drives);
-      const double half = std::isfinite(mean.standard_error)
-                              ? StudentTQuantile(0.975, mean.dof) * mean.standard_error
-                              : kNaN;
+      const double half = Ci95HalfWidth(DriveClusteredMean(used, used_drives));
       s.bias_ci95_low[i] = s.bias[i] - half;
       s.bias_ci95_high[i] = s.bias[i] + half;
     }
@@ -115,9 +112,7 @@ std::vector<PointStatistics> ComputePointStatistics(const std::vector<TrialRow>&
       for (int i = 0; i < 3; ++i) {
         std::vector<double> component;
         for (const Eigen::Vector3d& v : a.lever_V) component.push_back(v[i]);
-        const ClusteredMean mean = DriveClusteredMean(component, a.lever_V_drives);
-        if (!std::isfinite(mean.standard_error)) continue;
-        const double half = StudentTQuantile(0.975, mean.dof) * mean.standard_error;
+        const double half = Ci95HalfWidth(DriveClusteredMean(component, a.lever_V_drives));
         s.lever_arm_bias_ci95_low_V[i] = s.lever_arm_bias_V[i] - half;
         s.lever_arm_bias_ci95_high_V[i] = s.lever_arm_bias_V[i] + half;
       }
