@@ -107,3 +107,26 @@ def test_predict_agrees_with_the_monte_carlo_of_the_default_experiment(tmp_path)
         assert abs(sigma / spread - 1.0) < 0.10, f"{name}: predicted sigma {sigma:.4g}, Monte Carlo spread {spread:.4g}"
         assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se, \
             f"{name}: predicted bias {point['bias'][k]:.4g}, Monte Carlo {errors[:, k].mean():.4g} +- {se:.2g}"
+
+
+def test_predict_takes_the_nominal_roll_error_with_its_sign(tmp_path):
+    """The roll the estimator holds is the nominal's: a nominal rolled by +2 deg (truth plus error) leaves the
+    estimate +2 deg off, and on this car the held roll moves the lever arm's y by about 8 mm per degree. The
+    prediction's roll nodes had the sign turned (the passive R1 against an active rotation), invisible with a
+    zero-mean roll error: here it predicted roll -1.99 deg and y -17 mm where the Monte Carlo has +2.0 deg and +17 mm."""
+    h5, js = tmp_path / "mc.h5", tmp_path / "predict.json"
+    default = str(REPO_DIR / "experiments" / "configs" / "default.toml")
+    sets = ["--set", "nominal.roll_error_deg.mean=2", "--set", "nominal.roll_error_deg.std=0", "--set", "trials=100"]
+    _run(["sweep", default, "-o", str(h5)] + sets)
+    _run(["predict", default, "--json", str(js)] + sets)
+    point = json.loads(js.read_text())["points"][0]
+    with h5py.File(h5, "r") as f:
+        t = f["trials"]
+        usable = t["status"][:] == 0
+        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    assert errors.shape[0] >= 95
+    assert errors[:, 0].mean() == pytest.approx(np.radians(2.0), abs=np.radians(0.1))
+    for k in (0, 4):
+        se = errors[:, k].std(ddof=1) / np.sqrt(len(errors))
+        assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se, \
+            f"{point['names'][k]}: predicted bias {point['bias'][k]:.4g}, Monte Carlo {errors[:, k].mean():.4g} +- {se:.2g}"

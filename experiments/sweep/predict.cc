@@ -1,6 +1,5 @@
 #include "experiments/sweep/predict.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -120,9 +119,7 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   const auto node_options = [&](const RollErrorNode& node) {
     EstimatorOptions o = options;
     if (config.nominal.mode != NominalMode::kNone)
-      o.nominal_R_VB =
-          Eigen::AngleAxisd(-node.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix() *
-          truth.R_VB;
+      o.nominal_R_VB = R1(-node.roll_rad) * truth.R_VB;  // PriorAngles(truth, nominal)[0] = roll_rad
     return o;
   };
   Vector6d mean = Vector6d::Zero();
