@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <numeric>
 #include <optional>
 
 #include "estimator/mounting_angles.h"
@@ -66,10 +67,12 @@ std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::siz
   }
   std::sort(roll_rad.begin(), roll_rad.end());
   std::vector<RollErrorNode> nodes;
-  for (int i = 0; i < kRollErrorNodes; ++i) {
-    const std::size_t k = (2 * static_cast<std::size_t>(i) + 1) * roll_rad.size() /
-                          (2 * static_cast<std::size_t>(kRollErrorNodes));
-    nodes.push_back({roll_rad[k], 1.0 / kRollErrorNodes});
+  const std::size_t n = roll_rad.size(), bins = kRollErrorNodes;
+  for (std::size_t i = 0; i < bins; ++i) {
+    const auto first = roll_rad.begin() + static_cast<std::ptrdiff_t>(i * n / bins),
+               last = roll_rad.begin() + static_cast<std::ptrdiff_t>((i + 1) * n / bins);
+    const double count = static_cast<double>(last - first);
+    nodes.push_back({std::accumulate(first, last, 0.0) / count, count / static_cast<double>(n)});
   }
   return nodes;
 }

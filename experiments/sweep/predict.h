@@ -67,12 +67,14 @@ struct NoiseFreeSolve {
 NoiseFreeSolve SolveNoiseFree(const EstimatorOptions& options, const ImuLog& log,
                               const sim::Mounting& truth);
 
-// The held roll errors a prediction solves at, with their weights (sum 1): kRollErrorNodes
-// equal-probability nodes (the quantiles at (i + 1/2) / n) of the roll error the Monte Carlo's
-// first kRollErrorDraws trials' nominals leave (PriorAngles' roll between truth and nominal). The
-// bias is an even, sharply peaked function of it on a car whose tyres slip (the pitch centre takes
-// up the slip a roll error turns into the vertical), so a polynomial rule would not do. One node
-// (0) without a nominal.
+// The held roll errors a prediction solves at, with their weights (sum 1): the roll error the
+// Monte Carlo's first kRollErrorDraws trials' nominals leave (PriorAngles' roll between truth and
+// nominal), sorted into kRollErrorNodes equal-probability bins, each bin's node its draws' mean
+// (the mean of the draws exactly; their variance within 0.6 % for a normal roll error, where the
+// bins' middle quantiles left it 5 % short and every roll-driven sigma 2.6 % short). The bias is an
+// even, sharply peaked function of it on a car whose tyres slip (the pitch centre takes up the
+// slip a roll error turns into the vertical), so a polynomial rule would not do. One node (0)
+// without a nominal.
 inline constexpr int kRollErrorNodes = 24;
 inline constexpr std::size_t kRollErrorDraws = 4096;
 struct RollErrorNode {
