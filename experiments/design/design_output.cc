@@ -187,6 +187,7 @@ nlohmann::json DesignJson(const DesignSpec& spec, const DesignResult& result,
                          {"worst_rmse_over_target", std::isfinite(t.best.worst_ratio)
                                                         ? nlohmann::json(t.best.worst_ratio)
                                                         : nlohmann::json(nullptr)},
+                         {"segments", DriveSegmentsJson(t.best.segments)},
                          {"error", t.best.error}});
   }
   nlohmann::json j = {
