@@ -56,6 +56,9 @@ def test_designed_plan_reaches_its_targets_in_a_monte_carlo(tmp_path):
         assert predicted <= target, d["names"][k]
         # the Monte Carlo's RMSE from 200 trials scatters by about 5 %: allow 20 %
         assert achieved <= 1.2 * target, f"{d['names'][k]}: achieved {achieved:.4g} > target {target:.4g}"
+    extra = ("begin_s", "end_s", "information_share")
+    chosen = [{k: v for k, v in seg.items() if k not in extra} for seg in d["segments"]]
+    assert [t["segments"] for t in d["templates"] if t["feasible"]].count(chosen) >= 1
     assert (out1 / "index.html").read_text().count("Instruction card") == 1
     assert "[[drive.segments]]" in (out1 / "plan.toml").read_text()
     r2 = _design(tmp_path, DESIGN, "-o", str(out2), "--threads", "2")
