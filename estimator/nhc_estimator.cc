@@ -559,6 +559,13 @@ Eigen::Vector3d UndeterminedLeverArmToNominal(const EstimatorOptions& options,
 
 }  // namespace
 
+const char* SigmaSourceName(int source) {
+  static const char* const kNames[kSigmaSourceCount] = {
+      "data", "priors", "drive resistance", "K_y", "K_z", "x_pc", "K_c",
+      "K_d",  "K_r",    "roll centre"};
+  return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
+}
+
 const char* StatusName(Status status) {
   switch (status) {
     case Status::kConverged:
@@ -952,6 +959,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     for (Eigen::Index j = 1; j < p; ++j)
       C_considered(0, j) = C_considered(j, 0) = C(0, j) + var_roll * sens[j];
   }
+  const Eigen::MatrixXd roll_share = C_considered - C;
   // The drive resistance a_r of the squat term K_z s (a_x + a_r) is a model constant with an
   // uncertainty (VehicleDynamicsOptions): a resistance error moves the estimate by -A^-1 B^T h_a
   // per m/s^2; consider it (at K_z = 0, e.g. held there, it moves nothing).
@@ -962,6 +970,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_a);
     C_considered += sigma_a * sigma_a * sens * sens.transpose();
   }
+  const Eigen::MatrixXd resistance_share = C_considered - C - roll_share;
   Eigen::MatrixXd T(kParamDim, p + h);
   T << B, U;
   Eigen::MatrixXd C_all = Eigen::MatrixXd::Zero(p + h, p + h);
@@ -987,7 +996,37 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     }
   }
   if (options.noise_free_input) summary.noise_covariance = noise_only.topLeftCorner<6, 6>();
+  // The sigma budget: each independent source's share of `full` (P is diagonal, so each held term
+  // j enters as P_jj w w^T with w = B Sens_j + U_j); the roll centre's is what ApplyRollCentre
+  // adds.
+  std::array<ParamMatrix, kSigmaSourceCount> share;
+  share[0] = B * (A_inv * hac.B * A_inv) * B.transpose();
+  // the priors with the roll error's move of the others (one random variable: together the share
+  // is positive semi-definite, apart it is not)
+  share[1] = B * (A_inv * (B.transpose() * lin.prior.H * B) * A_inv + roll_share) * B.transpose();
+  share[2] = B * resistance_share * B.transpose();
+  for (int t = 0; t < kVehicleTermCount; ++t) share[3 + t].setZero();
+  for (Eigen::Index j = 0; j < h; ++j) {
+    if (!held_finite[static_cast<std::size_t>(j)]) continue;
+    const ParamVector w = B * Sens.col(j) + U.col(j);
+    for (int t = 0; t < kVehicleTermCount; ++t)
+      if (std::abs(U(6 + t, j)) > 0.5) share[3 + t] += P(j, j) * w * w.transpose();
+  }
+  const ParamMatrix before_roll_centre = full;
   ApplyRollCentre(options.vehicle, lin.lever, &s, &full, &summary.vehicle);
+  share[kSigmaSourceCount - 1] = full - before_roll_centre;
+  // The lever arm along V's axes as LeverArmInVehicleAxes: l_V = R_VB l_B, J = [[l_V x], R_VB].
+  Eigen::Matrix<double, 3, 6> J_V;
+  J_V << Skew(s.R_VB * s.l_B), s.R_VB;
+  for (int k = 0; k < kSigmaSourceCount; ++k) {
+    Vector6d& v = summary.sigma_budget.variance[static_cast<std::size_t>(k)];
+    const Matrix6d c = share[k].topLeftCorner<6, 6>();
+    v.head<3>() = c.diagonal().head<3>();
+    v.tail<3>() = (J_V * c * J_V.transpose()).diagonal();
+    for (int i = 0; i < 3; ++i)
+      if (infinite[i]) v[i] = kNaN;
+    if (infinite[3] || infinite[4] || infinite[5]) v.tail<3>().setConstant(kNaN);
+  }
   summary.l_B = s.l_B;
   summary.covariance_full = full;
   summary.covariance = full.topLeftCorner<6, 6>();

@@ -257,6 +257,21 @@ struct CovarianceReport {
   double residual_ratio = 0.0;    // RMS whitened residual per component (1: as the noise model)
 };
 
+// Where the reported variance comes from (docs/vehicle_terms.md, "Sigma budget"): the data (the
+// sandwich's HAC middle term), the priors of the estimated parameters (roll's own sigma is its
+// prior's) with the move of the others that the roll error admitted by its prior makes through the
+// vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
+// K_d, K_r), and the roll-centre height. The sources are independent, so their variances add up to
+// the reported ones.
+inline constexpr int kSigmaSourceCount = 4 + kVehicleTermCount;
+// "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre"
+const char* SigmaSourceName(int source);
+struct SigmaBudget {
+  // Per source, the variance of (e about V's axes, rad^2; the lever arm along V's axes, m^2, as
+  // LeverArmInVehicleAxes: l_V = R_VB l_B with R_VB's uncertainty); NaN where not determined.
+  std::array<Vector6d, kSigmaSourceCount> variance{};
+};
+
 struct EstimatorSummary {
   Status status = Status::kBadInput;
   std::string message;  // human-readable: why it stopped, what is not determined
@@ -276,6 +291,7 @@ struct EstimatorSummary {
   // as the scatter of its solves (experiments/sweep/predict.h).
   Matrix6d noise_covariance = Matrix6d::Zero();
   VehicleDynamicsEstimate vehicle;
+  SigmaBudget sigma_budget;
   Observability observability;
   OutlierReport outliers;
   CovarianceReport covariance_report;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <random>
 
+#include "estimator/mounting_angles.h"
 #include "estimator/prior_angles.h"
 #include "estimator/rotation.h"
 #include "estimator/testing/kinematic_log.h"
@@ -524,6 +525,49 @@ TEST(NhcEstimatorTest, RollErrorMovesTheLeverArmAsItsCovarianceWithRollSays) {
   EXPECT_LT((reported_V - response_V).norm(), 0.1 * response_V.norm())
       << "per rad of roll error: reported " << reported_V.transpose() << " m, re-solved "
       << response_V.transpose() << " m";
+}
+
+// The sigma budget splits the reported variance by source: the shares add up to the reported
+// variances (angles about V's axes, the lever arm along V's axes as `vfe estimate` prints it), none
+// is negative, and a held term's share is its prior sigma times the estimate's response to it: on
+// a drive at one speed the squat K_z is held at its prior, and moving the prior's mean by one sigma
+// moves the pitch by the square root of K_z's share.
+TEST(NhcEstimatorTest, SigmaBudgetAddsUpAndAHeldTermsShareIsTheResponseToItsPrior) {
+  testing::KinematicDrive drive;
+  drive.K_y = 0.005;
+  drive.K_z = -0.004;
+  drive.speed_amplitude_mps = 0.0;  // one speed: K_z not excited
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, -2, 40) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.02}, 5);
+  EstimatorOptions options;
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  const EstimatorSummary s = Solve(options, log);
+  ASSERT_EQ(s.status, Status::kConverged) << s.message;
+  ASSERT_EQ(s.vehicle.source[1], VehicleTermSource::kPriorNoExcitation);
+  const Eigen::Vector3d lever_sigma_V = LeverArmInVehicleAxes(s).sigma;
+  for (int k = 0; k < 6; ++k) {
+    const double reported =
+        k < 3 ? s.sigma[k] * s.sigma[k] : lever_sigma_V[k - 3] * lever_sigma_V[k - 3];
+    double sum = 0.0;
+    for (int i = 0; i < kSigmaSourceCount; ++i) {
+      const double v = s.sigma_budget.variance[static_cast<std::size_t>(i)][k];
+      EXPECT_GE(v, -1e-12 * reported) << kParameterNames[k] << ", " << SigmaSourceName(i);
+      sum += v;
+    }
+    if (std::isfinite(reported)) EXPECT_NEAR(sum, reported, 1e-9 * reported) << kParameterNames[k];
+  }
+  const double kz_share = s.sigma_budget.variance[4][1];  // source 3 + 1: K_z held
+  ASSERT_STREQ(SigmaSourceName(4), "K_z");
+  EXPECT_GT(kz_share, 0.25 * s.sigma[1] * s.sigma[1]) << "K_z held should carry pitch's sigma";
+  EstimatorOptions shifted = options;
+  shifted.vehicle.K_z_prior_mean += options.vehicle.K_z_prior_sigma;
+  const EstimatorSummary moved = Solve(shifted, log);
+  ASSERT_EQ(moved.status, Status::kConverged) << moved.message;
+  const double response =
+      RotationErrorAngles(moved.R_VB, R_VB)[1] - RotationErrorAngles(s.R_VB, R_VB)[1];
+  EXPECT_NEAR(std::abs(response), std::sqrt(kz_share), 0.01 * std::sqrt(kz_share));
 }
 
 }  // namespace

@@ -1,10 +1,13 @@
 #include "experiments/estimate/estimate_output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "estimator/mounting_angles.h"
 #include "estimator/nhc_normal_equations.h"
@@ -35,6 +38,30 @@ nlohmann::json MatrixJson(const Eigen::MatrixBase<Derived>& m) {
 std::string Sigma(double sigma, double scale, const char* unit) {
   if (!std::isfinite(sigma)) return "not determined";
   return Format("+/- %.3g %s", sigma * scale, unit);
+}
+
+// One line of the sigma budget: parameter k's sigma (angles about V's axes, the lever arm along
+// them) and the sources carrying at least 1 % of its variance, largest first.
+std::string SigmaBudgetLine(const SigmaBudget& b, int k) {
+  static const char* kName[6] = {"roll ", "pitch", "yaw  ", "x_V  ", "y_V  ", "z_V  "};
+  double total = 0.0;
+  for (const Vector6d& v : b.variance) total += v[k];
+  if (!(total > 0.0) || !std::isfinite(total)) return "";
+  const bool angle = k < 3;
+  std::string line = Format("    %s %8.4g %s:", kName[k],
+                            std::sqrt(total) * (angle ? kDegPerRad : 1e3), angle ? "deg" : "mm ");
+  std::vector<std::pair<double, int>> parts;
+  for (int i = 0; i < kSigmaSourceCount; ++i) parts.push_back({b.variance[i][k] / total, i});
+  std::sort(parts.begin(), parts.end(),
+            [](const auto& a, const auto& c) { return a.first > c.first; });
+  const char* sep = " ";
+  for (const auto& [share, i] : parts) {
+    if (share < 0.01) break;
+    line += Format("%s%s%s %.0f %%", sep, SigmaSourceName(i),
+                   i >= 3 && i < 3 + kVehicleTermCount ? " held" : "", 100.0 * share);
+    sep = ", ";
+  }
+  return line + "\n";
 }
 
 // A note after a lever-arm component that the data do not determine.
@@ -244,6 +271,10 @@ std::string FormatEstimateText(const EstimateRun& run) {
         "Covariance: sandwich with a HAC middle term, batch means of %d samples (%d batches; "
         "largest lag-1 score correlation %.3f)\n",
         c.hac_batch_samples, c.hac_batches, c.lag1_correlation);
+    out +=
+        "  what sets each sigma (its variance by source; docs/vehicle_terms.md, \"Sigma "
+        "budget\"):\n";
+    for (int k = 0; k < 6; ++k) out += SigmaBudgetLine(s.sigma_budget, k);
   }
   if (run.options.outliers.reject) {
     const OutlierReport& o = s.outliers;
@@ -322,6 +353,12 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
                    {"implausible", s.outliers.implausible},
                    {"robust_sigma", s.outliers.robust_sigma},
                    {"time_ranges_s", ranges}};
+  nlohmann::json budget_sources = nlohmann::json::array(), budget_sigma = nlohmann::json::array();
+  for (int i = 0; i < kSigmaSourceCount; ++i) {
+    budget_sources.push_back(SigmaSourceName(i));
+    budget_sigma.push_back(VectorJson(s.sigma_budget.variance[i].cwiseSqrt()));
+  }
+  j["sigma_budget"] = {{"sources", budget_sources}, {"sigma", budget_sigma}};
   j["covariance_method"] = {{"hac_batch_samples", s.covariance_report.hac_batch_samples},
                             {"hac_batches", s.covariance_report.hac_batches},
                             {"lag1_correlation", s.covariance_report.lag1_correlation},

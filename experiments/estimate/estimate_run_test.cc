@@ -311,6 +311,17 @@ TEST(EstimateOutput, JsonCarriesEveryDocumentedKey) {
   EXPECT_TRUE(j["std"][3].is_null());  // undetermined lever arm: +inf -> null
   EXPECT_TRUE(j["covariance"][3][3].is_null());
   EXPECT_TRUE(j["covariance"][1][2].is_number());
+  // The sigma budget: the sources' squares add up to pitch's variance; the undetermined lever arm
+  // has none.
+  ASSERT_EQ(j["sigma_budget"]["sources"].size(), static_cast<std::size_t>(kSigmaSourceCount));
+  ASSERT_EQ(j["sigma_budget"]["sigma"].size(), static_cast<std::size_t>(kSigmaSourceCount));
+  double pitch_variance = 0.0;
+  for (const auto& per_source : j["sigma_budget"]["sigma"]) {
+    ASSERT_EQ(per_source.size(), 6u);
+    pitch_variance += std::pow(per_source[1].get<double>(), 2);
+    EXPECT_TRUE(per_source[3].is_null());
+  }
+  EXPECT_NEAR(std::sqrt(pitch_variance), run.summary.sigma[1], 1e-9 * run.summary.sigma[1]);
   EXPECT_EQ(j["status"], "converged");
   EXPECT_EQ(j["converged"], true);
   EXPECT_EQ(j["samples_total"], 18965);
