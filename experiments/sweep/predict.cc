@@ -122,7 +122,8 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   const auto node_options = [&](const RollErrorNode& node) {
     EstimatorOptions o = options;
     if (config.nominal.mode != NominalMode::kNone)
-      o.nominal_R_VB = R1(-node.roll_rad) * truth.R_VB;  // PriorAngles(truth, nominal)[0] = roll_rad
+      o.nominal_R_VB =
+          R1(-node.roll_rad) * truth.R_VB;  // PriorAngles(truth, nominal)[0] = roll_rad
     return o;
   };
   Vector6d mean = Vector6d::Zero();
