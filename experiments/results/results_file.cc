@@ -55,6 +55,12 @@ std::string VehicleTermSourceNames() {
              std::string(VehicleTermSourceName(static_cast<VehicleTermSource>(code)));
   return names;
 }
+std::string SigmaSourceNames() {
+  std::string names;
+  for (int i = 0; i < kSigmaSourceCount; ++i)
+    names += (i ? "," : "") + std::string(SigmaSourceName(i));
+  return names;
+}
 // (K_y, K_z, x_pc, K_c, K_d, K_r)
 constexpr const char* kVehicleTermUnits = "s^2/m,s^2/m,m,s^4/m^2,m,s^2";
 
@@ -185,6 +191,8 @@ const std::vector<Column>& TrialColumns() {
       Col("vehicle_terms", &TrialRow::vehicle_terms, kVehicleTermUnits),
       Col("vehicle_terms_sigma", &TrialRow::vehicle_terms_sigma, kVehicleTermUnits),
       Col("vehicle_terms_source", &TrialRow::vehicle_terms_source, "1"),
+      Col("sigma_budget", &TrialRow::sigma_budget,
+          "variance by source (rows, names attribute) of rad,rad,rad,m,m,m: squared"),
   };
   return columns;
 }
@@ -220,6 +228,8 @@ void CreateTrials(hid_t file) {
     if (std::strcmp(c.name, "status") == 0) WriteStringAttribute(dataset, "names", StatusNames());
     if (std::strcmp(c.name, "vehicle_terms_source") == 0)
       WriteStringAttribute(dataset, "names", VehicleTermSourceNames());
+    if (std::strcmp(c.name, "sigma_budget") == 0)
+      WriteStringAttribute(dataset, "names", SigmaSourceNames());
   }
 }
 

@@ -81,6 +81,8 @@ TrialRow Row(int k) {
   r.vehicle_terms = VehicleTerms::Random();
   r.vehicle_terms_sigma = VehicleTerms::Random().cwiseAbs();
   r.vehicle_terms_source = {static_cast<std::int8_t>(k % 6), 1, 4, 3};
+  r.sigma_budget.setRandom();
+  r.sigma_budget(2, 4) = std::numeric_limits<double>::quiet_NaN();
   return r;
 }
 
@@ -122,6 +124,7 @@ void ExpectSameRow(const TrialRow& a, const TrialRow& b) {
   EXPECT_TRUE(SameBits(a.vehicle_terms, b.vehicle_terms));
   EXPECT_TRUE(SameBits(a.vehicle_terms_sigma, b.vehicle_terms_sigma));
   EXPECT_EQ(a.vehicle_terms_source, b.vehicle_terms_source);
+  EXPECT_TRUE(SameBits(a.sigma_budget, b.sigma_budget));
 }
 
 TEST(ResultsFileTest, RowsAndHeaderRoundTripThroughAppends) {

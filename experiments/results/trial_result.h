@@ -53,6 +53,11 @@ struct TrialRow {
   VehicleTerms vehicle_terms = VehicleTerms::Zero();
   VehicleTerms vehicle_terms_sigma = VehicleTerms::Zero();
   std::array<std::int8_t, kVehicleTermCount> vehicle_terms_source{};
+  // The reported variance by source (vfe::SigmaBudget; rows: SigmaSourceName order, columns:
+  // roll, pitch, yaw rad^2, lever arm along the estimate's V axes m^2); each column sums to the
+  // reported variance.
+  Eigen::Matrix<double, kSigmaSourceCount, 6> sigma_budget =
+      Eigen::Matrix<double, kSigmaSourceCount, 6>::Zero();
 
   // The solve is usable (IsUsableStatus): the trial is in the sample of /points.
   bool Usable() const { return IsUsableStatus(static_cast<Status>(status)); }
