@@ -145,3 +145,34 @@ def test_real_sweep_over_a_text_and_a_numeric_key(tmp_path):
     assert_figures_present(tmp_path / "out", page, at_least=1 + 4 + 4)
     assert (tmp_path / "out" / "bias_vs_drive_manoeuvre_name.png").is_file()
     assert (tmp_path / "out" / "sigma_vs_imu_velocity_white_sigma_mps.png").is_file()
+
+
+def test_report_tells_what_sets_the_sigma(tmp_path):
+    """The sigma budget (/trials/sigma_budget) in the point paragraph: on the MuJoCo car's constant-speed slalom the
+    squat K_z is held at its prior and carries most of pitch's variance; the paragraph gives its share and the bias
+    in units of the held part's sigma, both as recomputed from the file."""
+    from vfe_report import narrative, results as results_module
+    h5 = tmp_path / "slalom.h5"
+    sweep = subprocess.run([str(VFE), "sweep", str(REPO_DIR / "experiments" / "configs" / "default.toml"), "-o",
+                            str(h5), "--set", "drive.manoeuvre.name=slalom", "--set", "trials=40"],
+                           capture_output=True, text=True, timeout=600)
+    assert sweep.returncode == 0, sweep.stdout + sweep.stderr
+    with h5py.File(h5, "r") as f:
+        t = f["trials"]
+        names = t["sigma_budget"].attrs["names"]
+        names = (names.decode() if isinstance(names, bytes) else names).split(",")
+        budget, cov = t["sigma_budget"][:], t["covariance"][:]
+        usable = t["status"][:] == 0
+        error = t["error"][:, 1][usable]
+    assert names[0] == "data" and "K_z" in names
+    # each trial's shares add up to its reported pitch variance
+    np.testing.assert_allclose(budget[usable, :, 1].sum(axis=1), cov[usable, 1, 1], rtol=1e-9)
+    variance = budget[usable, :, 1].mean(axis=0)
+    share = variance / variance.sum()
+    kz = names.index("K_z")
+    assert share[kz] > 0.5, share
+    held = [i for i, n in enumerate(names) if n not in narrative.SAMPLED_SOURCES]
+    z = error.mean() / np.sqrt(variance[held].sum())
+    text = " ".join(narrative.point_paragraph(results_module.load(h5), 0))
+    assert f"{100 * share[kz]:.0f} % from K_z held at its prior" in text, text
+    assert f"the bias is {z:.2g} times its sigma" in text, text

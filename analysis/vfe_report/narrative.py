@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from vfe_report import display
+from vfe_report import display, statistics
 from vfe_report.display import PARAMETER_DISPLAY, RAD_TO_DEG, SCALE, fmt
 
 DETERMINED_MAX_UNOBSERVABLE = 0.1  # a parameter counts as determined at a point when at most 10% of trials lack it
@@ -77,6 +77,51 @@ def _excitation_note(k, exc):
     return ""
 
 
+# Sources of the sigma budget (/trials/sigma_budget) that vary from trial to trial in a Monte Carlo of one car: the
+# noise and violations in the data, and the priors, whose centres the nominals draw. The rest (terms held at their
+# priors, the drive resistance, the roll centre) are properties of the car, the same in every trial.
+SAMPLED_SOURCES = ("data", "priors")
+HELD_DOMINATES = 0.5  # share of the variance above which the held part is told
+
+
+def budget_sentences(results, p):
+    """What sets pitch's and yaw's reported sigma (docs/vehicle_terms.md, "Sigma budget"): the sources with at least
+    10 % of the mean variance over the point's usable trials; where the car's own constants carry more than half,
+    the bias in units of their part's sigma (the Monte Carlo of one car cannot sample them: their part of the
+    sigma shows as a bias, |bias| / sigma of about 1 or less when the priors fit the car)."""
+    if "sigma_budget" not in results.trials or len(results.sigma_sources) != results.trials["sigma_budget"].shape[1]:
+        return []
+    t, names = results.trials, results.sigma_sources
+    mask = statistics.used_mask(t)
+    held = [i for i, n in enumerate(names) if n not in SAMPLED_SOURCES]
+    sentences = []
+    for k in (1, 2):
+        rows = mask[:, k] & (t["point_index"] == p)
+        if rows.sum() < 2:
+            continue
+        variance = np.nanmean(t["sigma_budget"][rows, :, k], axis=0)
+        total = variance.sum()
+        if not total > 0:
+            continue
+        share = variance / total
+        order = [i for i in np.argsort(-share) if share[i] >= 0.1]
+        held_words = [f"{names[i]} held at its prior" if names[i].startswith("K_") or names[i] == "x_pc"
+                      else f"the {names[i]}" for i in range(len(names))]
+        text = (f"{_name(k).capitalize()}'s reported sigma comes "
+                + ", ".join(f"{fmt(100 * share[i], 2)} % from {'the ' if names[i] in SAMPLED_SOURCES else ''}"
+                            f"{held_words[i] if names[i] not in SAMPLED_SOURCES else names[i]}" for i in order))
+        held_share = share[held].sum()
+        if held_share > HELD_DOMINATES:
+            held_sigma = math.sqrt(variance[held].sum())
+            bias = float(np.mean(t["error"][rows, k]))
+            text += (f"; the car's own constants (terms held at their priors, drive resistance, roll centre: "
+                     f"{fmt(100 * held_share, 2)} % of the variance) are the same in every trial, so in this Monte "
+                     f"Carlo of one car that part is a bias, not spread: the bias is {fmt(bias / held_sigma, 2)} "
+                     f"times its sigma")
+        sentences.append(text + ".")
+    return sentences
+
+
 def point_paragraph(results, p):
     pts = results.points
     sentences = []
@@ -141,6 +186,7 @@ def point_paragraph(results, p):
     if not over and not under and determined:
         sentences.append("The reported sigmas match the Monte Carlo spread within 0.8-1.25 for every determined "
                          "parameter.")
+    sentences += budget_sentences(results, p)
     rate = pts["convergence_rate"][p]
     if np.isfinite(rate) and rate < 1:
         sentences.append(f"{fmt(100 * (1 - rate), 3)}% of the trials did not converge.")

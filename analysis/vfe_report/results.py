@@ -19,7 +19,7 @@ TRIAL_REQUIRED = ("point_index", "trial_index", "status", "converged", "error", 
 TRIAL_OPTIONAL = ("from_data", "lever_arm_error_V", "drive_index", "iterations", "samples_used",
                   "condition_number", "info_eigenvalues", "residual_rms_mps", "initial_error", "speed_mean_mps",
                   "yaw_rate_rms_radps", "pitch_rate_rms_radps", "roll_rate_rms_radps", "nhc_violation_rms_mps",
-                  "rpy_true", "l_B_true", "covariance", "R_VB_true")
+                  "rpy_true", "l_B_true", "covariance", "R_VB_true", "sigma_budget")
 
 
 class ResultsError(Exception):
@@ -54,6 +54,7 @@ class Results:
     resolved_config: list = field(default_factory=list)
     warnings: list = field(default_factory=list)  # inconsistencies of the file the report shows in its header
     status_names: list = field(default_factory=list)  # /trials/status code -> name, read from the file
+    sigma_sources: list = field(default_factory=list)  # /trials/sigma_budget rows' names; empty without it
 
     @property
     def n_points(self):
@@ -173,6 +174,13 @@ def _has_all_points(stored):
     return all(name in stored for name in statistics.POINT_FIELDS_1 + statistics.POINT_FIELDS_6)
 
 
+def _sigma_sources(f):
+    """The names of the /trials/sigma_budget rows (its attribute `names`, comma-separated); [] without it."""
+    if "sigma_budget" not in f["trials"] or "names" not in f["trials"]["sigma_budget"].attrs:
+        return []
+    return as_str(f["trials"]["sigma_budget"].attrs["names"]).split(",")
+
+
 def _counts_match(stored, recomputed):
     """The stored `/points` count every trial row now in `/trials` (so for every complete file)."""
     return np.array_equal(np.asarray(stored["n_trials"], dtype=np.int64), recomputed["n_trials"])
@@ -189,6 +197,7 @@ def load(path):
         labels, keys, values, stored = _read_points(path, f)
         trials = _read_trials(path, f)
         status_names = _status_names(path, f)
+        sigma_sources = _sigma_sources(f)
         drive = _read_drive(f)
     if trials["point_index"].size and (trials["point_index"].min() < 0
                                        or trials["point_index"].max() >= len(labels)):
@@ -214,7 +223,7 @@ def load(path):
                    points={k: np.asarray(v) for k, v in (stored if use_file else recomputed).items()},
                    points_source="file" if use_file else "recomputed", file_points=stored, trials=trials,
                    drive=drive, resolved_config=resolved if isinstance(resolved, list) else [], warnings=warnings,
-                   status_names=status_names)
+                   status_names=status_names, sigma_sources=sigma_sources)
 
 
 def finite_or_none(value):
