@@ -566,6 +566,17 @@ const char* SigmaSourceName(int source) {
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
+Vector6d SigmaBudgetAlong(const EstimatorSummary& summary, int source,
+                          const Eigen::Matrix3d& R_VB) {
+  const Matrix6d& c = summary.sigma_budget.covariance[static_cast<std::size_t>(source)];
+  const Vector6d& estimate_axes = summary.sigma_budget.variance[static_cast<std::size_t>(source)];
+  Vector6d v;
+  v.head<3>() = estimate_axes.head<3>();
+  v.tail<3>() = (R_VB * c.block<3, 3>(3, 3) * R_VB.transpose()).diagonal();
+  if (std::isnan(estimate_axes[3])) v.tail<3>().setConstant(kNaN);
+  return v;
+}
+
 const char* StatusName(Status status) {
   switch (status) {
     case Status::kConverged:
@@ -1021,6 +1032,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   for (int k = 0; k < kSigmaSourceCount; ++k) {
     Vector6d& v = summary.sigma_budget.variance[static_cast<std::size_t>(k)];
     const Matrix6d c = share[k].topLeftCorner<6, 6>();
+    summary.sigma_budget.covariance[static_cast<std::size_t>(k)] = c;
     v.head<3>() = c.diagonal().head<3>();
     v.tail<3>() = (J_V * c * J_V.transpose()).diagonal();
     for (int i = 0; i < 3; ++i)

@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
@@ -270,6 +271,8 @@ struct SigmaBudget {
   // Per source, the variance of (e about V's axes, rad^2; the lever arm along V's axes, m^2, as
   // LeverArmInVehicleAxes: l_V = R_VB l_B with R_VB's uncertainty); NaN where not determined.
   std::array<Vector6d, kSigmaSourceCount> variance{};
+  // Per source, its share of the covariance of (e, l_B) (the shares sum to `covariance`).
+  std::array<Matrix6d, kSigmaSourceCount> covariance{};
 };
 
 struct EstimatorSummary {
@@ -308,6 +311,15 @@ struct EstimatorSummary {
 };
 
 EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log);
+
+// The sigma of a share of the variance: its square root, a round-off below zero as 0, NaN (not
+// determined) kept.
+inline double SigmaOfShare(double variance) { return variance < 0.0 ? 0.0 : std::sqrt(variance); }
+
+// Source `source`'s share of the variance of (e about V's axes; the lever arm along the axes of a
+// given R_VB, R_VB C_l R_VB^T without its uncertainty: the true V axes of a Monte Carlo, whose
+// lever_arm_error_V is along them); NaN where not determined.
+Vector6d SigmaBudgetAlong(const EstimatorSummary& summary, int source, const Eigen::Matrix3d& R_VB);
 
 // The one-line status message of a summary: "converged in 5 iterations", "stopped after 50
 // iterations without converging", or the failure's reason.

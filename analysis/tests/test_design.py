@@ -3,6 +3,7 @@ by a Monte Carlo of the written plan.toml (--verify-trials), the design is the s
 design files get errors naming the file, line and key."""
 
 import json
+import re
 import subprocess
 
 import pytest
@@ -86,6 +87,10 @@ def test_unreachable_target_says_which_and_why(tmp_path):
     assert r.returncode == 3, r.stdout + r.stderr
     d = json.loads((tmp_path / "out" / "design.json").read_text())
     assert not d["reached"] and any(u.startswith("pitch") for u in d["unreachable"]), d["unreachable"]
+    # and what sets that plan's pitch sigma, with what would change it (on the kinematic control the cornering dive
+    # K_d, not excited, held at its prior: 54 % of the variance)
+    pitch = next(u for u in d["unreachable"] if u.startswith("pitch"))
+    assert re.search(r"; its reported sigma is \d+ % [A-Za-z_ ]+: \w", pitch), pitch
 
 
 def test_a_lot_too_small_for_any_turn_is_an_error(tmp_path):

@@ -48,6 +48,11 @@ def test_predict_agrees_with_the_monte_carlo_of_the_kinematic_control(tmp_path):
         assert abs(predicted_bias - bias) < 3.0 * se, \
             f"{name}: predicted bias {predicted_bias:.4g}, Monte Carlo {bias:.4g} +- {se:.2g}"
         assert point["rmse"][k] == pytest.approx(np.hypot(sigma, predicted_bias))
+    # the reported sigma's budget adds up to it (lever arm along the true V axes, as reported_sigma)
+    budget = point["reported_sigma_budget"]
+    assert budget["sources"][0] == "data" and len(budget["sigma"]) == len(budget["sources"])
+    for k in range(1, 6):
+        assert sum(s[k] ** 2 for s in budget["sigma"]) == pytest.approx(point["reported_sigma"][k] ** 2, rel=1e-9)
     curve = point["sigma_vs_time"]
     assert curve["drive_time_s"][-1] == pytest.approx(point["drive_duration_s"])
     assert curve["sigma"][-1][1] == pytest.approx(point["reported_sigma"][1])  # the whole drive's pitch sigma

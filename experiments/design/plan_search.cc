@@ -551,6 +551,43 @@ Candidate EvaluatePlan(const DesignSpec& spec, const std::vector<sim::DriveSegme
   return c;
 }
 
+namespace {
+
+// What sets parameter k's reported sigma on a plan (its largest source in the sigma budget, when
+// it carries at least a third of the variance) and what would change it, as a clause for the
+// reasons a target is not reached: "; its reported sigma is 69 % K_z held at its prior: speed
+// changes (accelerate, brake) determine the squat".
+std::string LimitingSource(const PointPrediction& p, int k) {
+  double total = 0.0;
+  int largest = 0;
+  for (int i = 0; i < kSigmaSourceCount; ++i) {
+    const double v = p.reported_sigma_budget[static_cast<std::size_t>(i)][k];
+    if (!std::isfinite(v)) return "";
+    total += v;
+    if (v > p.reported_sigma_budget[static_cast<std::size_t>(largest)][k]) largest = i;
+  }
+  const double share = p.reported_sigma_budget[static_cast<std::size_t>(largest)][k] / total;
+  if (!(total > 0.0) || share < 1.0 / 3.0) return "";
+  static const char* kRemedy[kSigmaSourceCount] = {
+      "more excitation or drive time",
+      "the priors (roll's: a roll reference, not more driving)",
+      "the drive resistance's prior (a constant squat no drive separates from the pitch)",
+      "turns at two speeds separate the tyre slip from the lever arm's x",
+      "speed changes (accelerate, brake) determine the squat",
+      "pitching (braking, bumps) determines the pitch centre",
+      "turns at two speeds separate the cornering rise from the dive",
+      "turns at two speeds separate the cornering dive from the rise",
+      "turns both ways, with straights between them, determine the roll-axis shift",
+      "the roll-centre height's prior (a measured height, not more driving)"};
+  const bool held = largest >= 3 && largest < 3 + kVehicleTermCount;
+  char text[256];
+  std::snprintf(text, sizeof text, "; its reported sigma is %.0f %% %s%s: %s", 100.0 * share,
+                SigmaSourceName(largest), held ? " held at its prior" : "", kRemedy[largest]);
+  return text;
+}
+
+}  // namespace
+
 DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int)>& progress) {
   const std::vector<std::vector<BlockKind>> templates = DesignTemplates(spec);
   DesignResult result;
@@ -596,13 +633,16 @@ DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int
   } else if (result.chosen >= 0) {
     return result;
   }
-  // Why a target is not reached: the smallest bias and RMSE any template's best got.
+  // Why a target is not reached: the smallest bias and RMSE any template's best got, and what
+  // sets the reported sigma of the plan with that RMSE (LimitingSource).
   static const char* kNames[6] = {"roll",        "pitch",       "yaw",
                                   "lever arm x", "lever arm y", "lever arm z"};
   for (int k : Targeted(spec)) {
     double best_rmse = kInf, best_bias = kInf;
+    const PointPrediction* best_plan = nullptr;
     for (const TemplateResult& t : result.templates) {
       if (!t.best.valid || !t.best.prediction.determined[k]) continue;
+      if (t.best.prediction.rmse[k] < best_rmse) best_plan = &t.best.prediction;
       best_rmse = std::min(best_rmse, t.best.prediction.rmse[k]);
       best_bias = std::min(best_bias, std::abs(t.best.prediction.bias[k]));
     }
@@ -629,7 +669,7 @@ DesignResult RunDesign(const DesignSpec& spec, const std::function<void(int, int
                     kNames[k], spec.target[k] * scale, unit, spec.prediction_margin,
                     spec.max_duration_s, best_rmse * scale, unit);
     }
-    result.unreachable.push_back(text);
+    result.unreachable.push_back(text + (best_plan ? LimitingSource(*best_plan, k) : ""));
   }
   if (result.unreachable.empty()) {
     // Every target is reached by some template's best plan, but not all by one.

@@ -356,7 +356,7 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
   nlohmann::json budget_sources = nlohmann::json::array(), budget_sigma = nlohmann::json::array();
   for (int i = 0; i < kSigmaSourceCount; ++i) {
     budget_sources.push_back(SigmaSourceName(i));
-    budget_sigma.push_back(VectorJson(s.sigma_budget.variance[i].cwiseSqrt()));
+    budget_sigma.push_back(VectorJson(s.sigma_budget.variance[i].unaryExpr(&SigmaOfShare)));
   }
   j["sigma_budget"] = {{"sources", budget_sources}, {"sigma", budget_sigma}};
   j["covariance_method"] = {{"hac_batch_samples", s.covariance_report.hac_batch_samples},

@@ -69,8 +69,7 @@ TrialRow MakeTrialRow(std::int64_t point_index, std::int64_t trial_index, std::i
   for (int t = 0; t < kVehicleTermCount; ++t)
     row.vehicle_terms_source[t] = static_cast<std::int8_t>(summary.vehicle.source[t]);
   for (int i = 0; i < kSigmaSourceCount; ++i)
-    row.sigma_budget.row(i) =
-        summary.sigma_budget.variance[static_cast<std::size_t>(i)].transpose();
+    row.sigma_budget.row(i) = SigmaBudgetAlong(summary, i, truth.R_VB).transpose();
 
   // NEES over the determined parameters: e_d^T P_dd^-1 e_d, chi-square with |d| dof for a
   // consistent estimator.

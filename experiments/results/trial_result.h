@@ -53,9 +53,9 @@ struct TrialRow {
   VehicleTerms vehicle_terms = VehicleTerms::Zero();
   VehicleTerms vehicle_terms_sigma = VehicleTerms::Zero();
   std::array<std::int8_t, kVehicleTermCount> vehicle_terms_source{};
-  // The reported variance by source (vfe::SigmaBudget; rows: SigmaSourceName order, columns:
-  // roll, pitch, yaw rad^2, lever arm along the estimate's V axes m^2); each column sums to the
-  // reported variance.
+  // The reported variance by source (vfe::SigmaBudgetAlong; rows: SigmaSourceName order, columns:
+  // roll, pitch, yaw rad^2, lever arm along the true V axes m^2, as lever_arm_error_V); each
+  // column sums to the reported variance.
   Eigen::Matrix<double, kSigmaSourceCount, 6> sigma_budget =
       Eigen::Matrix<double, kSigmaSourceCount, 6>::Zero();
 

@@ -143,6 +143,9 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
       out.determined[j] = out.determined[j] && d.summary.observability.determined[j];
     if (i == centre) {
       out.reported_sigma = d.summary.sigma;
+      for (int k = 0; k < kSigmaSourceCount; ++k)
+        out.reported_sigma_budget[static_cast<std::size_t>(k)] =
+            SigmaBudgetAlong(d.summary, k, truth.R_VB);
       const Eigen::Matrix3d P_ll = d.summary.covariance.block<3, 3>(3, 3);
       if (P_ll.allFinite())
         out.reported_sigma.tail<3>() =

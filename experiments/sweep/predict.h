@@ -44,6 +44,9 @@ struct PointPrediction {
   // vehicle terms considered, as vfe estimate and the Monte Carlo's /trials/sigma); sigma_vs_time
   // is its curve.
   Vector6d reported_sigma = Vector6d::Zero();
+  // reported_sigma's variance by source (SigmaSourceName order; vfe::SigmaBudgetAlong the true V
+  // axes): what sets it, e.g. a vehicle term held at its prior.
+  std::array<Vector6d, kSigmaSourceCount> reported_sigma_budget{};
   // The predicted covariance of the error (noise_sigma's covariance plus the errors' scatter over
   // the roll error), same order and axes; +inf on the diagonal where not determined.
   Matrix6d covariance = Matrix6d::Zero();
