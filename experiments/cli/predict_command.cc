@@ -36,12 +36,6 @@ nlohmann::json PointJson(const experiments::PointPrediction& p) {
     times.push_back(c.drive_time_s);
     sigmas.push_back(VectorJson(c.sigma_V));
   }
-  nlohmann::json budget_sources = nlohmann::json::array(), budget_sigma = nlohmann::json::array();
-  for (int k = 0; k < kSigmaSourceCount; ++k) {
-    budget_sources.push_back(SigmaSourceName(k));
-    budget_sigma.push_back(
-        VectorJson(p.reported_sigma_budget[static_cast<std::size_t>(k)].unaryExpr(&SigmaOfShare)));
-  }
   return {{"label", p.label},
           {"values", p.values},
           {"drive_duration_s", p.drive_duration_s},
@@ -52,7 +46,7 @@ nlohmann::json PointJson(const experiments::PointPrediction& p) {
           {"drive_sigma", VectorJson(p.drive_sigma)},
           {"drives", p.drives},
           {"reported_sigma", VectorJson(p.reported_sigma)},
-          {"reported_sigma_budget", {{"sources", budget_sources}, {"sigma", budget_sigma}}},
+          {"reported_sigma_budget", SigmaBudgetJson(p.reported_sigma_budget)},
           {"bias", VectorJson(p.bias)},
           {"rmse", VectorJson(p.rmse)},
           {"determined", p.determined},

@@ -301,6 +301,15 @@ std::string FormatEstimateText(const EstimateRun& run) {
   return out;
 }
 
+nlohmann::json SigmaBudgetJson(const std::array<Vector6d, kSigmaSourceCount>& variance) {
+  nlohmann::json sources = nlohmann::json::array(), sigma = nlohmann::json::array();
+  for (int i = 0; i < kSigmaSourceCount; ++i) {
+    sources.push_back(SigmaSourceName(i));
+    sigma.push_back(VectorJson(variance[static_cast<std::size_t>(i)].unaryExpr(&SigmaOfShare)));
+  }
+  return {{"sources", sources}, {"sigma", sigma}};
+}
+
 nlohmann::json EstimateToJson(const EstimateRun& run) {
   const EstimatorSummary& s = run.summary;
   const Observability& obs = s.observability;
@@ -353,12 +362,7 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
                    {"implausible", s.outliers.implausible},
                    {"robust_sigma", s.outliers.robust_sigma},
                    {"time_ranges_s", ranges}};
-  nlohmann::json budget_sources = nlohmann::json::array(), budget_sigma = nlohmann::json::array();
-  for (int i = 0; i < kSigmaSourceCount; ++i) {
-    budget_sources.push_back(SigmaSourceName(i));
-    budget_sigma.push_back(VectorJson(s.sigma_budget.variance[i].unaryExpr(&SigmaOfShare)));
-  }
-  j["sigma_budget"] = {{"sources", budget_sources}, {"sigma", budget_sigma}};
+  j["sigma_budget"] = SigmaBudgetJson(s.sigma_budget.variance);
   j["covariance_method"] = {{"hac_batch_samples", s.covariance_report.hac_batch_samples},
                             {"hac_batches", s.covariance_report.hac_batches},
                             {"lag1_correlation", s.covariance_report.lag1_correlation},

@@ -23,6 +23,10 @@ double ExpectedResidualSigma(const NoiseModel& noise, const Eigen::Matrix3d& R_V
 // The human-readable report (several lines, ends in '\n').
 std::string FormatEstimateText(const EstimateRun& run);
 
+// {"sources": [names], "sigma": [[6] per source]}: a sigma budget's shares of the variance (per
+// source, roll, pitch, yaw, lever arm x, y, z) as sigmas (SigmaOfShare; null where not determined).
+nlohmann::json SigmaBudgetJson(const std::array<Vector6d, kSigmaSourceCount>& variance);
+
 // The JSON object of `--json`.
 nlohmann::json EstimateToJson(const EstimateRun& run);
 
