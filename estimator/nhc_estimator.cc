@@ -566,6 +566,21 @@ const char* SigmaSourceName(int source) {
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
+SigmaShare LargestSigmaSource(const std::array<Vector6d, kSigmaSourceCount>& variance, int k) {
+  double total = 0.0;
+  SigmaShare largest;
+  for (int i = 0; i < kSigmaSourceCount; ++i) {
+    const double v = variance[static_cast<std::size_t>(i)][k];
+    if (!std::isfinite(v)) return {};
+    total += v;
+    if (largest.source < 0 || v > variance[static_cast<std::size_t>(largest.source)][k])
+      largest.source = i;
+  }
+  if (!(total > 0.0)) return {};
+  largest.share = variance[static_cast<std::size_t>(largest.source)][k] / total;
+  return largest;
+}
+
 Vector6d SigmaBudgetAlong(const EstimatorSummary& summary, int source,
                           const Eigen::Matrix3d& R_VB) {
   const Matrix6d& c = summary.sigma_budget.covariance[static_cast<std::size_t>(source)];

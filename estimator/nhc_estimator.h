@@ -267,6 +267,8 @@ struct CovarianceReport {
 inline constexpr int kSigmaSourceCount = 4 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre"
 const char* SigmaSourceName(int source);
+// The sources that are vehicle terms held at their priors (K_y ... K_r).
+inline bool IsHeldTermSource(int source) { return source >= 3 && source < 3 + kVehicleTermCount; }
 struct SigmaBudget {
   // Per source, the variance of (e about V's axes, rad^2; the lever arm along V's axes, m^2, as
   // LeverArmInVehicleAxes: l_V = R_VB l_B with R_VB's uncertainty); NaN where not determined.
@@ -315,6 +317,15 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log);
 // The sigma of a share of the variance: its square root, a round-off below zero as 0, NaN (not
 // determined) kept.
 inline double SigmaOfShare(double variance) { return variance < 0.0 ? 0.0 : std::sqrt(variance); }
+
+// The source carrying the largest share of parameter k's variance in `variance` (a SigmaBudget's,
+// or SigmaBudgetAlong's per source) and that share; source -1 where the variance is not finite
+// or zero.
+struct SigmaShare {
+  int source = -1;
+  double share = 0.0;
+};
+SigmaShare LargestSigmaSource(const std::array<Vector6d, kSigmaSourceCount>& variance, int k);
 
 // Source `source`'s share of the variance of (e about V's axes; the lever arm along the axes of a
 // given R_VB, R_VB C_l R_VB^T without its uncertainty: the true V axes of a Monte Carlo, whose

@@ -70,11 +70,19 @@ void Print(const std::vector<experiments::PointPrediction>& points) {
         "\n%s: %.0f s drive%s, noise-free solve %s\n", p.label.c_str(), p.drive_duration_s,
         p.drives > 1 ? (" (" + std::to_string(p.drives) + " drives: a rough road)").c_str() : "",
         StatusName(p.status));
-    std::printf("  %-15s %10s %10s %10s\n", "", "sigma", "bias", "RMSE");
+    std::printf("  %-15s %10s %10s %10s   %s\n", "", "sigma", "bias", "RMSE",
+                "reported sigma set by (largest share of its variance)");
     for (int k = 0; k < 6; ++k) {
       const std::string name = std::string(kNamesV[k]) + (k < 3 ? " (deg)" : " (mm)");
-      std::printf("  %-19s %10s %10s %10s\n", name.c_str(), Cell(k, p.sigma[k]).c_str(),
-                  Cell(k, p.bias[k]).c_str(), Cell(k, p.rmse[k]).c_str());
+      const SigmaShare largest = LargestSigmaSource(p.reported_sigma_budget, k);
+      char set_by[64] = "";
+      if (largest.source >= 0) {
+        const bool held = IsHeldTermSource(largest.source);
+        std::snprintf(set_by, sizeof set_by, "%s%s %.0f %%", SigmaSourceName(largest.source),
+                      held ? " held" : "", 100.0 * largest.share);
+      }
+      std::printf("  %-19s %10s %10s %10s   %s\n", name.c_str(), Cell(k, p.sigma[k]).c_str(),
+                  Cell(k, p.bias[k]).c_str(), Cell(k, p.rmse[k]).c_str(), set_by);
     }
   }
 }

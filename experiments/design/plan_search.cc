@@ -558,16 +558,8 @@ namespace {
 // reasons a target is not reached: "; its reported sigma is 69 % K_z held at its prior: speed
 // changes (accelerate, brake) determine the squat".
 std::string LimitingSource(const PointPrediction& p, int k) {
-  double total = 0.0;
-  int largest = 0;
-  for (int i = 0; i < kSigmaSourceCount; ++i) {
-    const double v = p.reported_sigma_budget[static_cast<std::size_t>(i)][k];
-    if (!std::isfinite(v)) return "";
-    total += v;
-    if (v > p.reported_sigma_budget[static_cast<std::size_t>(largest)][k]) largest = i;
-  }
-  const double share = p.reported_sigma_budget[static_cast<std::size_t>(largest)][k] / total;
-  if (!(total > 0.0) || share < 1.0 / 3.0) return "";
+  const auto [largest, share] = LargestSigmaSource(p.reported_sigma_budget, k);
+  if (largest < 0 || share < 1.0 / 3.0) return "";
   static const char* kRemedy[kSigmaSourceCount] = {
       "more excitation or drive time",
       "the priors (roll's: a roll reference, not more driving)",
@@ -579,7 +571,7 @@ std::string LimitingSource(const PointPrediction& p, int k) {
       "turns at two speeds separate the cornering dive from the rise",
       "turns both ways, with straights between them, determine the roll-axis shift",
       "the roll-centre height's prior (a measured height, not more driving)"};
-  const bool held = largest >= 3 && largest < 3 + kVehicleTermCount;
+  const bool held = IsHeldTermSource(largest);
   char text[256];
   std::snprintf(text, sizeof text, "; its reported sigma is %.0f %% %s%s: %s", 100.0 * share,
                 SigmaSourceName(largest), held ? " held at its prior" : "", kRemedy[largest]);

@@ -57,8 +57,8 @@ std::string SigmaBudgetLine(const SigmaBudget& b, int k) {
   const char* sep = " ";
   for (const auto& [share, i] : parts) {
     if (share < 0.01) break;
-    line += Format("%s%s%s %.0f %%", sep, SigmaSourceName(i),
-                   i >= 3 && i < 3 + kVehicleTermCount ? " held" : "", 100.0 * share);
+    line += Format("%s%s%s %.0f %%", sep, SigmaSourceName(i), IsHeldTermSource(i) ? " held" : "",
+                   100.0 * share);
     sep = ", ";
   }
   return line + "\n";
