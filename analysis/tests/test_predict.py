@@ -27,16 +27,21 @@ def _run(args):
     assert r.returncode == 0, f"vfe {args[0]} failed ({r.returncode}):\n{r.stdout}\n{r.stderr}"
 
 
+def _usable_errors(h5):
+    """(n, 6) errors of the usable trials: angles about V's axes, lever arm along the true V axes."""
+    with h5py.File(h5, "r") as f:
+        t = f["trials"]
+        usable = t["status"][:] == 0
+        return np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+
+
 def test_predict_agrees_with_the_monte_carlo_of_the_kinematic_control(tmp_path):
     h5, js = tmp_path / "mc.h5", tmp_path / "predict.json"
     _run(["sweep", str(EXPERIMENT), "--trials", str(TRIALS), "-o", str(h5), "--threads", "1"])
     _run(["predict", str(EXPERIMENT), "--json", str(js), "--threads", "1"])
     point = json.loads(js.read_text())["points"][0]
     assert point["names"] == ["roll", "pitch", "yaw", "lever_arm_x_V", "lever_arm_y_V", "lever_arm_z_V"]
-    with h5py.File(h5, "r") as f:
-        t = f["trials"]
-        usable = t["status"][:] == 0
-        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    errors = _usable_errors(h5)
     assert errors.shape[0] == TRIALS
     for k, name in enumerate(point["names"]):
         assert point["determined"][k], name
@@ -72,10 +77,7 @@ def test_predict_holds_the_drive_to_drive_scatter_of_a_rough_road(tmp_path):
     _run(["predict", str(REPO_DIR / "experiments" / "configs" / "default.toml"), "--json", str(js)] + sets)
     point = json.loads(js.read_text())["points"][0]
     assert point["drives"] == 8
-    with h5py.File(h5, "r") as f:
-        t = f["trials"]
-        usable = t["status"][:] == 0
-        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    errors = _usable_errors(h5)
     assert errors.shape[0] >= 150
     for k in (2, 3, 4, 5):
         name = point["names"][k]
@@ -98,10 +100,7 @@ def test_predict_agrees_with_the_monte_carlo_of_the_default_experiment(tmp_path)
     _run(["sweep", default, "-o", str(h5)])
     _run(["predict", default, "--json", str(js)])
     point = json.loads(js.read_text())["points"][0]
-    with h5py.File(h5, "r") as f:
-        t = f["trials"]
-        usable = t["status"][:] == 0
-        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    errors = _usable_errors(h5)
     assert errors.shape[0] >= 295
     for k in range(1, 6):
         name = point["names"][k]
@@ -125,10 +124,7 @@ def test_predict_takes_the_nominal_roll_error_with_its_sign(tmp_path):
     _run(["sweep", default, "-o", str(h5)] + sets)
     _run(["predict", default, "--json", str(js)] + sets)
     point = json.loads(js.read_text())["points"][0]
-    with h5py.File(h5, "r") as f:
-        t = f["trials"]
-        usable = t["status"][:] == 0
-        errors = np.concatenate([t["error"][:, :3], t["lever_arm_error_V"][:]], axis=1)[usable]
+    errors = _usable_errors(h5)
     assert errors.shape[0] >= 95
     assert errors[:, 0].mean() == pytest.approx(np.radians(2.0), abs=np.radians(0.1))
     for k in (0, 4):
