@@ -972,7 +972,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   const ModelConstants model = Constants(options, s);
   Eigen::MatrixXd C_considered = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
-    ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W);
+    ParamVector h_roll = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, s.k, model, lin.W);
     h_roll[0] = 0.0;
     // per rad of roll error: through the solve, and through the roll-centre shift
     const Eigen::VectorXd sens =
@@ -984,17 +984,43 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     C_considered += var_roll * sens_others * sens_others.transpose();
     for (Eigen::Index j = 1; j < p; ++j)
       C_considered(0, j) = C_considered(j, 0) = C(0, j) + var_roll * sens[j];
+    // The roll error's move through the solve is linear in the terms (the roll column is), so a
+    // held term's prior spread sigma_t scales it: the product of the two independent errors adds
+    // var_roll sigma_t^2 s_t s_t^T, s_t the move per unit roll per unit of term t, uncorrelated
+    // with roll and with the term (the slip's share of the roll error's vertical velocity, delta
+    // K_y s^2 w_z, with K_y held at 0.005 +- 0.005 s^2/m: the linear part alone counts K_y at its
+    // mean; over a fleet drawn from the priors it took yaw's spread / sigma from 0.987 to 0.979,
+    // 1500 trials).
+    for (int t = 0; t < kVehicleTermCount; ++t) {
+      if (!held_terms[t] || !std::isfinite(k_sigma[t]) || !(k_sigma[t] > 0.0)) continue;
+      VehicleTerms unit = VehicleTerms::Zero();
+      unit[t] = 1.0;
+      ParamVector h_t = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, unit, model, lin.W);
+      h_t[0] = 0.0;
+      Eigen::VectorXd s_t = -A_inv * (B.transpose() * h_t);
+      s_t[0] = 0.0;
+      C_considered += var_roll * k_sigma[t] * k_sigma[t] * s_t * s_t.transpose();
+    }
   }
   const Eigen::MatrixXd roll_share = C_considered - C;
   // The drive resistance a_r of the squat term K_z s (a_x + a_r) is a model constant with an
   // uncertainty (VehicleDynamicsOptions): a resistance error moves the estimate by -A^-1 B^T h_a
-  // per m/s^2; consider it (at K_z = 0, e.g. held there, it moves nothing).
+  // per m/s^2, h_a linear in K_z; consider it. With K_z held too, the cruise's squat is the
+  // product K_z a_r of two independent uncertain constants, whose spread about the product of the
+  // means is, exactly, a_r's along K_z (in K_z's held share), K_z's along a_r (here) and sigma_K
+  // sigma_a (here as well, per unit of K_z a_r): without that last part a fleet drawn from the
+  // priors scattered pitch 1.083 times the reported sigma at one speed, with it 1.037 (1500 trials,
+  // nhc_estimator_test "Fleet"; sqrt(1 + sigma_K^2 sigma_a^2 / (mu_a^2 sigma_K^2 + mu_K^2
+  // sigma_a^2)) = 1.05 at the default priors).
   const double sigma_a = options.vehicle.drive_resistance_prior_sigma_mps2;
   if (sigma_a > 0.0) {
-    const ParamVector h_a =
-        DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W);
-    const Eigen::VectorXd sens = -A_inv * (B.transpose() * h_a);
-    C_considered += sigma_a * sigma_a * sens * sens.transpose();
+    const ParamVector h_a_per_K_z =
+        DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W, 1.0);
+    const Eigen::VectorXd sens_per_K_z = -A_inv * (B.transpose() * h_a_per_K_z);
+    const double K_z_spread2 =
+        held_terms[1] && std::isfinite(k_sigma[1]) ? k_sigma[1] * k_sigma[1] : 0.0;
+    C_considered += sigma_a * sigma_a * (s.k[1] * s.k[1] + K_z_spread2) * sens_per_K_z *
+                    sens_per_K_z.transpose();
   }
   const Eigen::MatrixXd resistance_share = C_considered - C - roll_share;
   Eigen::MatrixXd T(kParamDim, p + h);

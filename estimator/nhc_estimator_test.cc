@@ -235,6 +235,14 @@ struct MonteCarloCase {
   testing::KinematicDrive drive;
   testing::KinematicNoise noise{0.05, 2e-3, 0.05};
   bool check_roll = true;
+  // Each trial's car draws its slip K_y and squat K_z from the estimator's priors (a fleet, not one
+  // car), and the check requires them held: what the held terms' prior sigmas put into the
+  // others' reported sigma (the consider covariance) is then a spread the trials sample.
+  bool held_terms_from_prior = false;
+  // The share of trials allowed outside 3 sigma: Gaussian errors have 0.27 %; allow 1 % for the
+  // tails of finite samples. A fleet's errors carry products of independent normals (K_z a_r, the
+  // roll error times a held term), whose tails are heavier.
+  double max_outside_3_sigma = 0.01;
 };
 
 void ExpectConsistent(const MonteCarloCase& c) {
@@ -287,14 +295,22 @@ void ExpectConsistent(const MonteCarloCase& c) {
     double z_r = gauss(rng);
     while (std::abs(z_r) > 3.0) z_r = gauss(rng);
     drive.K_r = options.vehicle.K_r_prior_mean_s2 + options.vehicle.K_r_prior_sigma_s2 * z_r;
+    if (c.held_terms_from_prior) {
+      drive.K_y = options.vehicle.K_y_prior_mean + options.vehicle.K_y_prior_sigma * gauss(rng);
+      drive.K_z = options.vehicle.K_z_prior_mean + options.vehicle.K_z_prior_sigma * gauss(rng);
+    }
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, c.noise, 1000 + trial));
     ASSERT_EQ(s.status, Status::kConverged) << s.message;
+    if (c.held_terms_from_prior) {
+      ASSERT_NE(s.vehicle.source[0], VehicleTermSource::kFromData) << "trial " << trial;
+      ASSERT_NE(s.vehicle.source[1], VehicleTermSource::kFromData) << "trial " << trial;
+    }
     for (int t = 0; t < kVehicleTermCount; ++t)
       held[t] = held[t] || s.vehicle.source[t] != VehicleTermSource::kFromData;
     ParamErrors err, sigma;
-    err << RotationErrorAngles(s.R_VB, R_VB), s.l_B - l_B, s.vehicle.terms[0] - c.drive.K_y,
-        s.vehicle.terms[1] - c.drive.K_z, s.vehicle.terms[2] - c.drive.pitch_centre_x_m,
+    err << RotationErrorAngles(s.R_VB, R_VB), s.l_B - l_B, s.vehicle.terms[0] - drive.K_y,
+        s.vehicle.terms[1] - drive.K_z, s.vehicle.terms[2] - drive.pitch_centre_x_m,
         s.vehicle.terms[3] - drive.K_c, s.vehicle.terms[4] - drive.K_d,
         s.vehicle.terms[5] - drive.K_r;
     sigma << s.sigma, s.vehicle.sigma;
@@ -321,8 +337,7 @@ void ExpectConsistent(const MonteCarloCase& c) {
     // standard errors.
     EXPECT_NEAR(spread / reported, 1.0, 0.10) << kNames[k];
     EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(c.trials)) << kNames[k];
-    // Gaussian: 0.27 % outside 3 sigma; allow 1 % (3 of 300) for the tails of finite samples.
-    EXPECT_LE(outside3[k], 0.01 * c.trials) << kNames[k];
+    EXPECT_LE(outside3[k], c.max_outside_3_sigma * c.trials) << kNames[k];
   }
 }
 
@@ -347,6 +362,24 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   // the body rolls 5.7 deg/g in the turns: its yaw rate's share in the gyro's pitch rate is not
   // pitching (ModelConstants' gamma)
   c.drive.roll_gradient_radpmps2 = 0.01;
+  ExpectConsistent(c);
+}
+
+// One car's held terms are a bias the same in every trial, so one car cannot check what their
+// priors put into the reported sigma (the MuJoCo car's pitch ratios 0.23-0.60 where K_z is held
+// near its prior mean, README). A fleet can: at one constant speed the squat K_z is not excited
+// (only its share of the cruise's drive resistance, a pitch-like K_z a_r, reaches the data) and
+// the slip K_y is not told from the lever arm's x, so both are held, and each trial's car draws
+// them from the priors. The scatter of pitch and of the lever arm's x, which their held sigmas
+// dominate, then equals the reported sigma (measured over 1500 trials: pitch 1.037, x 1.036; the
+// linear consider analysis alone, without the product of the held K_z and the drive resistance,
+// gave pitch 1.083).
+TEST(NhcEstimatorTest, HeldTermsPriorsAreInsideTheReportedSigmaOverAFleet) {
+  MonteCarloCase c;
+  c.trials = 1000;
+  c.max_outside_3_sigma = 0.02;
+  c.drive.speed_amplitude_mps = 0.0;
+  c.held_terms_from_prior = true;
   ExpectConsistent(c);
 }
 

@@ -144,9 +144,10 @@ std::array<Eigen::Vector2d, kDataDim> ExpectedRollColumn(const Eigen::Matrix3d& 
 
 ParamVector RollCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                 const ModelConstants& model, const Eigen::Matrix2d& W) {
+                                 const VehicleTerms& k_roll, const ModelConstants& model,
+                                 const Eigen::Matrix2d& W) {
   return CrossInformation(S, Rbar_VB, lbar_B, k, model, W,
-                          ExpectedRollColumn(Rbar_VB, lbar_B, k, model));
+                          ExpectedRollColumn(Rbar_VB, lbar_B, k_roll, model));
 }
 
 ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& S,
@@ -156,7 +157,7 @@ ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& 
                                         const Eigen::Matrix2d& W) {
   const auto c = ExpectedRollColumn(Rbar_VB, lbar_B, k_roll, model);
   ParamMatrix out = H;
-  const ParamVector cross = CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
+  const ParamVector cross = RollCrossInformation(S, Rbar_VB, lbar_B, k, k_roll, model, W);
   out.row(0) = cross.transpose();
   out.col(0) = cross;
   double roll_roll = 0.0;  // sum_mn S_mn c_m^T W c_n
@@ -168,14 +169,15 @@ ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& 
 
 ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                             const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                            const ModelConstants& model, const Eigen::Matrix2d& W) {
+                                            const ModelConstants& model, const Eigen::Matrix2d& W,
+                                            double squat_K_z) {
   // d r_z / d a_r = -K_z a1, a1 = row x of Rbar_VB (v_B + w_B x lbar_B) the speed of Vo where the
   // NHC hold: linear in (v_B, w_B).
   Eigen::Matrix<double, 1, 6> a1;
   a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
   std::array<Eigen::Vector2d, kDataDim> c;
   for (auto& v : c) v.setZero();
-  for (int n = 0; n < 6; ++n) c[n] = Eigen::Vector2d(0.0, -k[1] * a1(n));
+  for (int n = 0; n < 6; ++n) c[n] = Eigen::Vector2d(0.0, -squat_K_z * a1(n));
   return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
 }
 

@@ -61,11 +61,14 @@ NormalEquations BuildNormalEquations(const DataMatrix& S, const Eigen::Matrix3d&
 // (c2 - gamma s w_z^2) + K_c s a_y^2 (beta's share in nhc_normal_equations.cc), i.e. [a3 - K_y b2,
 // K_y b3 - x_pc c3]: zero without vehicle terms (CONVENTIONS fact 1), but with tyre slip the
 // lateral velocity at Vo turns into the vertical under a roll error.
-// Returns sum J^T W J_roll over (e, l_B, k), J with the expected (zero) roll column: the cross
-// information through which a roll error moves the other parameters (consider analysis in Solve).
+// Returns sum J^T W J_roll over (e, l_B, k), J with the expected (zero) roll column at k and
+// J_roll the roll column with the terms k_roll: the cross information through which a roll error
+// moves the other parameters (consider analysis in Solve). J_roll is linear in k_roll, so a unit
+// k_roll gives the move per unit of one term.
 ParamVector RollCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                 const ModelConstants& model, const Eigen::Matrix2d& W);
+                                 const VehicleTerms& k_roll, const ModelConstants& model,
+                                 const Eigen::Matrix2d& W);
 
 // H (over (e, l_B, k), its roll column at the expected value zero) with roll's row and column
 // replaced by the information of the roll column where the model holds (RollCrossInformation),
@@ -77,12 +80,15 @@ ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& 
                                         const VehicleTerms& k_roll, const ModelConstants& model,
                                         const Eigen::Matrix2d& W);
 
-// The residual's sensitivity to the drive resistance a_r of the squat term: [0, -K_z a1] per
-// m/s^2. Returns sum J^T W J_a over (e, l_B, k), J with the expected (zero) roll column (consider
-// analysis in Solve: the resistance is a model constant with an uncertainty, not estimated).
+// The residual's sensitivity to the drive resistance a_r of the squat term: [0, -K a1] per m/s^2,
+// K = squat_K_z (the state's K_z, k[1], for the residual's own sensitivity; 1 for it per unit of
+// K_z: the product K_z a_r of a held K_z and the resistance). Returns sum J^T W J_a over (e, l_B,
+// k), J with the expected (zero) roll column and at k (consider analysis in Solve: the resistance
+// is a model constant with an uncertainty, not estimated).
 ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                             const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                            const ModelConstants& model, const Eigen::Matrix2d& W);
+                                            const ModelConstants& model, const Eigen::Matrix2d& W,
+                                            double squat_K_z);
 
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =
