@@ -132,8 +132,8 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   EXPECT_LT((ne.H - H).cwiseAbs().maxCoeff(), 1e-12 * H.cwiseAbs().maxCoeff());
   EXPECT_LT((ne.g - g).cwiseAbs().maxCoeff(), 1e-12 * g.cwiseAbs().maxCoeff());
   EXPECT_NEAR(ne.cost, cost, 1e-12 * cost);
-  const ParamVector h_a_moment = DriveResistanceCrossInformation(samples.SecondMoment(), at.Rbar_VB,
-                                                                 at.l_B, at.k, at.model, W, at.k[1]);
+  const ParamVector h_a_moment = DriveResistanceCrossInformation(
+      samples.SecondMoment(), at.Rbar_VB, at.l_B, at.k, at.model, W, at.k[1]);
   EXPECT_LT((h_a_moment - h_a).cwiseAbs().maxCoeff(), 1e-9 * h_a.cwiseAbs().maxCoeff());
 
   // The expected-information form differs only in the roll column: zero.
