@@ -984,23 +984,11 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     C_considered += var_roll * sens_others * sens_others.transpose();
     for (Eigen::Index j = 1; j < p; ++j)
       C_considered(0, j) = C_considered(j, 0) = C(0, j) + var_roll * sens[j];
-    // The roll error's move through the solve is linear in the terms (the roll column is), so a
-    // held term's prior spread sigma_t scales it: the product of the two independent errors adds
-    // var_roll sigma_t^2 s_t s_t^T, s_t the move per unit roll per unit of term t, uncorrelated
-    // with roll and with the term (the slip's share of the roll error's vertical velocity, delta
-    // K_y s^2 w_z, with K_y held at 0.005 +- 0.005 s^2/m: the linear part alone counts K_y at its
-    // mean; over a fleet drawn from the priors it took yaw's spread / sigma from 0.987 to 0.979,
-    // 1500 trials).
-    for (int t = 0; t < kVehicleTermCount; ++t) {
-      if (!held_terms[t] || !std::isfinite(k_sigma[t]) || !(k_sigma[t] > 0.0)) continue;
-      VehicleTerms unit = VehicleTerms::Zero();
-      unit[t] = 1.0;
-      ParamVector h_t = RollCrossInformation(S_fit, s.R_VB, s.l_B, s.k, unit, model, lin.W);
-      h_t[0] = 0.0;
-      Eigen::VectorXd s_t = -A_inv * (B.transpose() * h_t);
-      s_t[0] = 0.0;
-      C_considered += var_roll * k_sigma[t] * k_sigma[t] * s_t * s_t.transpose();
-    }
+    // The roll column takes the lateral and vertical velocities at their model values, which are
+    // the data's at the estimate wherever the free parameters absorb a held term's error (the
+    // lever arm's x a held slip's at one speed): a held term's prior spread does not widen the
+    // roll error's move there, and counting it as a product of the two errors (as for K_z a_r
+    // below) took the flat figure-eight's yaw sigma from 0.0040 to 0.0055 deg.
   }
   const Eigen::MatrixXd roll_share = C_considered - C;
   // The drive resistance a_r of the squat term K_z s (a_x + a_r) is a model constant with an

@@ -240,8 +240,8 @@ struct MonteCarloCase {
   // others' reported sigma (the consider covariance) is then a spread the trials sample.
   bool held_terms_from_prior = false;
   // The share of trials allowed outside 3 sigma: Gaussian errors have 0.27 %; allow 1 % for the
-  // tails of finite samples. A fleet's errors carry products of independent normals (K_z a_r, the
-  // roll error times a held term), whose tails are heavier.
+  // tails of finite samples. A fleet's errors carry the product of two independent normals (its
+  // held K_z times the drive resistance), whose tails are heavier.
   double max_outside_3_sigma = 0.01;
 };
 

@@ -63,8 +63,7 @@ NormalEquations BuildNormalEquations(const DataMatrix& S, const Eigen::Matrix3d&
 // lateral velocity at Vo turns into the vertical under a roll error.
 // Returns sum J^T W J_roll over (e, l_B, k), J with the expected (zero) roll column at k and
 // J_roll the roll column with the terms k_roll: the cross information through which a roll error
-// moves the other parameters (consider analysis in Solve). J_roll is linear in k_roll, so a unit
-// k_roll gives the move per unit of one term.
+// moves the other parameters (consider analysis in Solve).
 ParamVector RollCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                  const VehicleTerms& k_roll, const ModelConstants& model,
