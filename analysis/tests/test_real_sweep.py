@@ -149,8 +149,9 @@ def test_real_sweep_over_a_text_and_a_numeric_key(tmp_path):
 
 def test_report_tells_what_sets_the_sigma(tmp_path):
     """The sigma budget (/trials/sigma_budget) in the point paragraph: on the MuJoCo car's constant-speed slalom the
-    squat K_z is held at its prior and carries most of pitch's variance; the paragraph gives its share and the bias
-    in units of the held part's sigma, both as recomputed from the file."""
+    squat K_z is held at its prior and carries most of pitch's variance; the paragraph gives its share, the bias
+    in units of the held part's sigma and the trials' scatter in units of the sampled part's, all as recomputed from
+    the file."""
     from vfe_report import narrative, results as results_module
     h5 = tmp_path / "slalom.h5"
     sweep = subprocess.run([str(VFE), "sweep", str(REPO_DIR / "experiments" / "configs" / "default.toml"), "-o",
@@ -176,3 +177,6 @@ def test_report_tells_what_sets_the_sigma(tmp_path):
     text = " ".join(narrative.point_paragraph(results_module.load(h5), 0))
     assert f"{100 * share[kz]:.0f} % from K_z held at its prior" in text, text
     assert f"the bias is {z:.2g} times its sigma" in text, text
+    sampled = [i for i, n in enumerate(names) if n in narrative.SAMPLED_SOURCES]
+    scatter = error.std(ddof=1) / np.sqrt(variance[sampled].sum())
+    assert f"the trials' scatter is {scatter:.2g} times the sigma of the sampled part" in text, text

@@ -88,12 +88,14 @@ def budget_sentences(results, p):
     """What sets pitch's and yaw's reported sigma (docs/vehicle_terms.md, "Sigma budget"): the sources with at least
     10 % of the mean variance over the point's usable trials; where the car's own constants carry more than half,
     the bias in units of their part's sigma (the Monte Carlo of one car cannot sample them: their part of the
-    sigma shows as a bias, |bias| / sigma of about 1 or less when the priors fit the car)."""
+    sigma shows as a bias, |bias| / sigma of about 1 or less when the priors fit the car), and the trials' scatter
+    in units of the sampled part's sigma (data and priors: about 1 when that part is honest)."""
     if "sigma_budget" not in results.trials or len(results.sigma_sources) != results.trials["sigma_budget"].shape[1]:
         return []
     t, names = results.trials, results.sigma_sources
     mask = statistics.used_mask(t)
     held = [i for i, n in enumerate(names) if n not in SAMPLED_SOURCES]
+    sampled = [i for i, n in enumerate(names) if n in SAMPLED_SOURCES]
     sentences = []
     for k in (1, 2):
         rows = mask[:, k] & (t["point_index"] == p)
@@ -113,11 +115,18 @@ def budget_sentences(results, p):
         held_share = share[held].sum()
         if held_share > HELD_DOMINATES:
             held_sigma = math.sqrt(variance[held].sum())
-            bias = float(np.mean(t["error"][rows, k]))
+            errors = t["error"][rows, k]
+            bias = float(np.mean(errors))
             text += (f"; the car's own constants (terms held at their priors, drive resistance, roll centre: "
                      f"{fmt(100 * held_share, 2)} % of the variance) are the same in every trial, so in this Monte "
                      f"Carlo of one car that part is a bias, not spread: the bias is {fmt(bias / held_sigma, 2)} "
                      f"times its sigma")
+            sampled_variance = variance[sampled].sum()
+            if sampled_variance > 0 and rows.sum() > 2:
+                # the other part is what the trials sample: their scatter checks it
+                scatter = float(np.std(errors, ddof=1)) / math.sqrt(sampled_variance)
+                text += (f", and the trials' scatter is {fmt(scatter, 2)} times the sigma of the sampled part "
+                         f"(data and priors)")
         sentences.append(text + ".")
     return sentences
 
