@@ -681,6 +681,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   if (min_samples < 1) return fail("min samples must be >= 1");
   if (!(excitation_sigmas >= 0.0)) return fail("excitation sigmas must be >= 0");
   if (!(max_variance_inflation >= 1.0)) return fail("max variance inflation must be >= 1");
+  if (!(revisit_cell_m >= 0.0) || !std::isfinite(revisit_cell_m))
+    return fail("revisit cell must be finite and >= 0 m");
   if (!(weak_angle_sigma_rad > 0.0) || !(weak_lever_arm_sigma_m > 0.0))
     return fail("weak thresholds must be > 0");
   return true;
@@ -942,12 +944,15 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
             B;
   } else {
     hac = HacScoreCovariance(samples, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W,
-                             options.robust ? options.huber_threshold : 0.0, B);
+                             options.robust ? options.huber_threshold : 0.0, B,
+                             options.revisit_cell_m);
   }
   const Eigen::MatrixXd C = A_inv * (hac.B + B.transpose() * lin.prior.H * B) * A_inv;
   summary.covariance_report.hac_batch_samples = hac.batch_samples;
   summary.covariance_report.hac_batches = hac.batches;
   summary.covariance_report.lag1_correlation = hac.lag1_correlation;
+  summary.covariance_report.revisit_cells = hac.revisit_cells;
+  summary.covariance_report.revisited_cells = hac.revisited_cells;
 
   // Consider (Schmidt) analysis: a held direction with a finite prior sigma moves the estimate by
   // S = -A^-1 B^T H U_h per unit; its prior covariance P enters as S P S^T, cross terms S P.

@@ -30,6 +30,7 @@
 
 #include "estimator/imu_sample.h"
 #include "estimator/observability.h"
+#include "estimator/revisit_clusters.h"
 #include "estimator/sample_moments.h"
 
 namespace vfe {
@@ -197,6 +198,11 @@ struct EstimatorOptions {
   // (more: it is confounded with them, e.g. by turns in one direction at constant speed, and
   // systematic NHC violations would map into it many times over).
   double max_variance_inflation = 100.0;
+  // The HAC middle term clusters the scores by the ground they were recorded on as well as by time
+  // batch: cells of this side (m) on the dead-reckoned path, so that NHC violations tied to the
+  // road, which repeat on every lap of a closed course, count as correlated between laps
+  // (estimator/revisit_clusters.h). 0: by time batch only.
+  double revisit_cell_m = kDefaultRevisitCellM;
   // Directions reported weak (estimated, but poorly) when their sigma exceeds these.
   double weak_angle_sigma_rad = 0.0174532925199432957;
   double weak_lever_arm_sigma_m = 0.1;
@@ -256,6 +262,8 @@ struct CovarianceReport {
   int hac_batches = 0;
   double lag1_correlation = 0.0;  // largest lag-1 autocorrelation of the scores
   double residual_ratio = 0.0;    // RMS whitened residual per component (1: as the noise model)
+  int revisit_cells = 0;          // cells of the dead-reckoned path (0: not clustered by ground)
+  int revisited_cells = 0;        // of them, entered more than once
 };
 
 // Where the reported variance comes from (docs/vehicle_terms.md, "Sigma budget"): the data (the

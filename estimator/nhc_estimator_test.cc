@@ -206,26 +206,32 @@ TEST(NhcEstimatorTest, FailuresAreResults) {
   EXPECT_FALSE(Solve(options, log).IsSolutionUsable());
 }
 
+// 2 % wild samples (v_B off by 3.6 m/s every 50th sample) move the Huber estimate by a few sigma
+// from the clean log's, the plain one by hundreds (measured: yaw 1.1e-4 rad against 5.8e-3, sigma
+// 3e-5).
 TEST(NhcEstimatorTest, HuberResistsOutliers) {
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0, 2, -3) * kDeg);
   const Eigen::Vector3d l_B(0.6, 0.1, -0.2);
   testing::KinematicNoise noise{0.02, 1e-3, 0.02};
-  ImuLog log = testing::MakeKinematicLog({}, R_VB, l_B, noise, 9);
-  for (std::size_t i = 0; i < log.size(); i += 50)
-    log[i].v_B += Eigen::Vector3d(0, 3.0, -2.0);  // 2% wild samples
+  const ImuLog clean_log = testing::MakeKinematicLog({}, R_VB, l_B, noise, 9);
+  ImuLog log = clean_log;
+  for (std::size_t i = 0; i < log.size(); i += 50) log[i].v_B += Eigen::Vector3d(0, 3.0, -2.0);
   EstimatorOptions options;
   options.noise = {0.02, 1e-3, 0.02};
   options.nominal_R_VB = Eigen::Matrix3d::Identity();
   options.outliers.reject = false;  // Huber alone against the plain fit
   options.robust = true;
+  const EstimatorSummary clean = Solve(options, clean_log);
   const EstimatorSummary robust = Solve(options, log);
   options.robust = false;
   const EstimatorSummary plain = Solve(options, log);
+  ASSERT_TRUE(clean.IsSolutionUsable()) << clean.message;
   ASSERT_TRUE(robust.IsSolutionUsable()) << robust.message;
-  const double robust_yaw = RotationErrorAngles(robust.R_VB, R_VB)[2];
-  const double plain_yaw = RotationErrorAngles(plain.R_VB, R_VB)[2];
-  EXPECT_LT(std::abs(robust_yaw), 5 * robust.sigma[2]);
-  EXPECT_GT(std::abs(plain_yaw), 5 * std::abs(robust_yaw));
+  const double clean_yaw = RotationErrorAngles(clean.R_VB, R_VB)[2];
+  const double robust_moved = std::abs(RotationErrorAngles(robust.R_VB, R_VB)[2] - clean_yaw);
+  const double plain_moved = std::abs(RotationErrorAngles(plain.R_VB, R_VB)[2] - clean_yaw);
+  EXPECT_LT(robust_moved, 5 * robust.sigma[2]);
+  EXPECT_GT(plain_moved, 20 * robust_moved);
 }
 
 // Monte Carlo consistency (GTSAM-style): the scatter of seeded trials equals the reported

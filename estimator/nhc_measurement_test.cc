@@ -151,7 +151,7 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
   // n_b / (n_b - p).
   const Eigen::MatrixXd basis = ParamMatrix::Identity().rightCols<kRest>();
   const ScoreCovariance hac =
-      HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, at.model, W, 0.0, basis);
+      HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, at.model, W, 0.0, basis, 0.0);
   const std::size_t b = static_cast<std::size_t>(hac.batch_samples);
   ParamMatrix outer = ParamMatrix::Zero();
   ParamVector batch = ParamVector::Zero();
@@ -192,7 +192,7 @@ TEST(NhcMeasurementTest, HacBatchesCorrelatedScores) {
   const Eigen::MatrixXd basis = ParamMatrix::Identity().middleCols<2>(1);  // pitch, yaw
   const ScoreCovariance hac = HacScoreCovariance(
       samples, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), VehicleTerms::Zero(),
-      ModelConstants{}, Eigen::Matrix2d::Identity(), 0.0, basis);
+      ModelConstants{}, Eigen::Matrix2d::Identity(), 0.0, basis, 0.0);
   EXPECT_GT(hac.batch_samples, 10);
   EXPECT_GT(hac.lag1_correlation, 0.9);
   // Yaw score -r_y a1 = -10 lateral: batch sums of ~50 equal values give ~50x sum s s^T.

@@ -1,10 +1,12 @@
 #include "estimator/score_covariance.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "estimator/nhc_normal_equations.h"
+#include "estimator/revisit_clusters.h"
 #include "estimator/rotation.h"
 #include "estimator/uninitialized_vector.h"
 
@@ -22,7 +24,8 @@ constexpr int kChains = 4;  // independent accumulators per sum
 ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                    const ModelConstants& model, const Eigen::Matrix2d& W,
-                                   double huber_k, const Eigen::MatrixXd& basis) {
+                                   double huber_k, const Eigen::MatrixXd& basis,
+                                   double revisit_cell_m) {
   const std::size_t n = samples.size();
   const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
   const Eigen::Index p = basis.cols();
@@ -45,6 +48,10 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   // score[0] is never stored or read.
   UninitializedVector<double> score[kParamDim];
   for (int a = 1; a < kParamDim; ++a) score[a].resize(padded);
+  // the forward speed a1 and the yaw rate c3 of Vo, for the dead-reckoned path of the revisits
+  const bool revisits = revisit_cell_m > 0.0;
+  UninitializedVector<double> forward, yaw_rate;
+  if (revisits) forward.resize(padded), yaw_rate.resize(padded);
   const double* z[kDataDim];
   for (int q = 0; q < kDataDim; ++q) z[q] = samples.column(q);
   const double tiny = huber_k * huber_k * 1e-300;
@@ -80,6 +87,10 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     Lanes::Map(score[9].data() + i) = -gz * zl[11];
     Lanes::Map(score[10].data() + i) = -gz * zl[10];
     Lanes::Map(score[11].data() + i) = -gz * zl[12];
+    if (revisits) {
+      Lanes::Map(forward.data() + i) = a1;
+      Lanes::Map(yaw_rate.data() + i) = c3;
+    }
   }
 
   // Lag-1 autocorrelation of each component the basis touches, and Andrews' alpha(1). Padded
@@ -129,6 +140,23 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   const std::size_t b = std::clamp<std::size_t>(
       static_cast<std::size_t>(std::lround(std::min(bandwidth, 1e15))), 1, max_batch);
 
+  out.batch_samples = static_cast<int>(b);
+  // The correlation between visits of the same ground on different laps (revisit_clusters.h), from
+  // the per-sample scores before the batch sums overwrite them.
+  ParamMatrix cross_visits = ParamMatrix::Zero();
+  if (revisits) {
+    std::vector<double> t(n);
+    for (std::size_t i = 0; i < n; ++i) t[i] = samples.time(i);
+    const RevisitCells cells =
+        DeadReckonedCells(forward.data(), yaw_rate.data(), t.data(), n, revisit_cell_m);
+    out.revisit_cells = cells.cells;
+    out.revisited_cells = cells.revisited;
+    if (cells.revisited > 0) {
+      std::vector<const double*> columns(kParamDim, nullptr);  // roll's score is 0
+      for (int a = 1; a < kParamDim; ++a) columns[static_cast<std::size_t>(a)] = score[a].data();
+      cross_visits = CrossVisitOuter(columns, n, cells.cell);
+    }
+  }
   // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them. The
   // components are summed side by side: each batch sum is a chain of dependent additions, and
   // nine independent chains keep the adders busy where one column at a time waited on each add.
@@ -158,10 +186,15 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   ParamMatrix sum_outer = ParamMatrix::Zero();  // roll's score is 0 (expected roll)
   for (int a = 1; a < kParamDim; ++a)
     for (int c = a; c < kParamDim; ++c) sum_outer(a, c) = sum_outer(c, a) = acc[a][c].sum();
+  if (out.revisited_cells > 0) {
+    // the cross-visit terms can outweigh the batches' along a direction: cut what is negative
+    const Eigen::SelfAdjointEigenSolver<ParamMatrix> eigen(sum_outer + cross_visits);
+    sum_outer = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
+                eigen.eigenvectors().transpose();
+  }
   const double nb = static_cast<double>(batches);
   const double correction = nb > static_cast<double>(p) ? nb / (nb - static_cast<double>(p)) : 1.0;
   out.B = correction * (basis.transpose() * sum_outer * basis);
-  out.batch_samples = static_cast<int>(b);
   out.batches = static_cast<int>(batches);
   return out;
 }

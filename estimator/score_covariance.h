@@ -11,6 +11,11 @@
 // at least 1 and at most T / 20 (at least 20 batches). The batch sums S_b of the p estimated
 // directions obey p linear constraints (the scores sum to the prior's gradient at the optimum), so
 // sum_b S_b S_b^T is scaled by n_b / (n_b - p) (the degrees-of-freedom correction of HC1).
+//
+// With revisit_cell_m > 0 the correlation between visits of the same ground on different laps is
+// added (revisit_clusters.h: a sample's score counts as correlated with those of its batch and
+// with those recorded in the same cell of the dead-reckoned path on another visit), and the
+// negative eigenvalues the sum may then have are cut.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,15 +29,18 @@ struct ScoreCovariance {
   int batch_samples = 1;          // batch length b
   int batches = 0;                // n_b
   double lag1_correlation = 0.0;  // largest |rho_a| over the estimated directions
+  int revisit_cells = 0;          // cells of the dead-reckoned path (0: not clustered by ground)
+  int revisited_cells = 0;        // of them, entered more than once
 };
 
 // Scores of every sample at (Rbar_VB, lbar_B, k) and drive resistance a_r with weight W, expected
 // roll (roll entry 0), Huber weights rho_i = min(1, huber_k / m_i) when huber_k > 0 (else rho_i =
 // 1), projected on the columns of basis (kParamDim x p, orthonormal), and their HAC covariance as
-// above.
+// above, clustered by revisits of cells of side revisit_cell_m (m; 0: by time batch only).
 ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                    const ModelConstants& model, const Eigen::Matrix2d& W,
-                                   double huber_k, const Eigen::MatrixXd& basis);
+                                   double huber_k, const Eigen::MatrixXd& basis,
+                                   double revisit_cell_m);
 
 }  // namespace vfe

@@ -34,6 +34,7 @@ struct EstimateArgs {
   std::optional<double> nhc_sigma_mps;
   std::string roll_prior_deg;
   std::optional<double> min_speed_mps;
+  std::optional<double> revisit_cell_m;
   bool robust = false;
   std::string ky_prior;
   std::string kz_prior;
@@ -114,6 +115,7 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (a.min_speed_mps) {
     o.min_speed_mps = NonNegative(*a.min_speed_mps, "--min-speed-mps");
   }
+  if (a.revisit_cell_m) o.revisit_cell_m = NonNegative(*a.revisit_cell_m, "--revisit-cell-m");
   o.robust = a.robust;
   if (!a.ky_prior.empty())
     ParsePrior(a.ky_prior, "--ky-prior-s2pm", &o.vehicle.K_y_prior_mean,
@@ -237,6 +239,11 @@ void AddEstimateCommand(CLI::App& app) {
   cmd->add_option("--min-speed-mps", args->min_speed_mps,
                   "samples slower than this are not used, m/s")
       ->default_str(Num(defaults.min_speed_mps));
+  cmd->add_option("--revisit-cell-m", args->revisit_cell_m,
+                  "the covariance adds the correlation between visits of the same ground (laps "
+                  "over the same road), for cells of this side on the dead-reckoned path, m (0: "
+                  "time batches only)")
+      ->default_str(Num(defaults.revisit_cell_m));
   cmd->add_flag("--robust", args->robust,
                 "Huber loss (iteratively reweighted least squares) against outliers");
   cmd->add_option("--ky-prior-s2pm", args->ky_prior,

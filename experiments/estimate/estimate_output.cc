@@ -130,6 +130,7 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
   j["min_speed_mps"] = o.min_speed_mps;
   j["robust"] = o.robust;
   j["huber_threshold"] = o.huber_threshold;
+  j["revisit_cell_m"] = o.revisit_cell_m;
   j["max_iterations"] = o.max_iterations;
   j["min_samples"] = o.min_samples;
   return j;
@@ -269,8 +270,14 @@ std::string FormatEstimateText(const EstimateRun& run) {
     const CovarianceReport& c = s.covariance_report;
     out += Format(
         "Covariance: sandwich with a HAC middle term, batch means of %d samples (%d batches; "
-        "largest lag-1 score correlation %.3f)\n",
+        "largest lag-1 score correlation %.3f)",
         c.hac_batch_samples, c.hac_batches, c.lag1_correlation);
+    if (c.revisit_cells > 0)
+      out += Format(
+          ", with the correlation between visits of the same ground (%d cells of %g m on the "
+          "dead-reckoned path, %d entered more than once)",
+          c.revisit_cells, run.options.revisit_cell_m, c.revisited_cells);
+    out += "\n";
     out +=
         "  what sets each sigma (its variance by source; docs/vehicle_terms.md, \"Sigma "
         "budget\"):\n";
@@ -366,6 +373,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
   j["covariance_method"] = {{"hac_batch_samples", s.covariance_report.hac_batch_samples},
                             {"hac_batches", s.covariance_report.hac_batches},
                             {"lag1_correlation", s.covariance_report.lag1_correlation},
+                            {"revisit_cells", s.covariance_report.revisit_cells},
+                            {"revisited_cells", s.covariance_report.revisited_cells},
                             {"residual_ratio", s.covariance_report.residual_ratio}};
   j["converged"] = s.status == Status::kConverged;
   j["usable"] = s.IsSolutionUsable();

@@ -101,6 +101,9 @@ void VisitFields(Archive& a, PointConfig& c) {
              "lever-arm direction confounded with pitch/yaw (held) when estimating them alongside "
              "inflates "
              "its variance more than this");
+    a.Number("revisit_cell_m", o.revisit_cell_m, kMeters, kNonNegative,
+             "HAC: adds the correlation between visits of the same ground (laps over the same "
+             "road), for cells of this side on the dead-reckoned path (0: time batches only)");
     a.Number("weak_angle_sigma_deg", o.weak_angle_sigma_rad, kDeg, kPositiveOrInf,
              "angle reported weak above");
     a.Number("weak_lever_arm_sigma_m", o.weak_lever_arm_sigma_m, kMeters, kPositiveOrInf,

@@ -1,0 +1,100 @@
+#include "estimator/revisit_clusters.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <utility>
+
+namespace vfe {
+namespace {
+
+constexpr int kMaxColumns = 16;
+using Sum = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxColumns, 1>;  // no heap: p <= 16
+
+std::int64_t CellKey(double x, double y, double inv_cell) {
+  const auto cx = static_cast<std::int64_t>(std::floor(x * inv_cell));
+  const auto cy = static_cast<std::int64_t>(std::floor(y * inv_cell));
+  return cx * (std::int64_t{1} << 32) + (cy & 0xffffffff);
+}
+
+}  // namespace
+
+RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double* t, std::size_t n,
+                               double cell_m) {
+  RevisitCells out;
+  out.cell.resize(n);
+  if (n == 0) return out;
+  std::vector<double> steps;
+  const std::size_t stride = std::max<std::size_t>(1, (n - 1) / 1000);
+  for (std::size_t i = 1; i < n; i += stride) steps.push_back(t[i] - t[i - 1]);
+  double max_step = 0.0;
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
+                     steps.end());
+    max_step = 2.0 * steps[steps.size() / 2];
+  }
+  const double inv_cell = 1.0 / cell_m;
+  double x = 0.0, y = 0.0, c = 1.0, s = 0.0;  // position and (cos, sin) of the heading
+  std::unordered_map<std::int64_t, int> entries;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0) {
+      const double dt = std::min(t[i] - t[i - 1], max_step);
+      x += v[i - 1] * c * dt;
+      y += v[i - 1] * s * dt;
+      const double d = w_z[i - 1] * dt;
+      // the heading turned by d; a series to d^4 for the small steps of a log at 10 Hz or more
+      const double d2 = d * d;
+      const double cd = std::abs(d) < 0.1 ? 1.0 - d2 / 2.0 + d2 * d2 / 24.0 : std::cos(d);
+      const double sd = std::abs(d) < 0.1 ? d * (1.0 - d2 / 6.0) : std::sin(d);
+      const double c_next = c * cd - s * sd;
+      s = s * cd + c * sd;
+      c = c_next;
+      if (i % 1024 == 0) {  // keep (c, s) a unit vector against round-off
+        const double r = 1.0 / std::hypot(c, s);
+        c *= r, s *= r;
+      }
+    }
+    out.cell[i] = CellKey(x, y, inv_cell);
+    if (i == 0 || out.cell[i] != out.cell[i - 1]) ++entries[out.cell[i]];
+  }
+  out.cells = static_cast<int>(entries.size());
+  for (const auto& [key, count] : entries) out.revisited += count > 1;
+  return out;
+}
+
+Eigen::MatrixXd CrossVisitOuter(const std::vector<const double*>& columns, std::size_t n,
+                                const std::vector<std::int64_t>& cell) {
+  const auto p = static_cast<Eigen::Index>(columns.size());
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(p, p);
+  if (n == 0 || p == 0) return out;
+  struct CellSums {
+    Sum sum;
+    Eigen::MatrixXd visits_outer;  // sum over its visits of S_v S_v^T
+    int visits = 0;
+  };
+  std::unordered_map<std::int64_t, CellSums> cells;
+  Sum visit = Sum::Zero(p);
+  const auto close_visit = [&](std::int64_t key) {
+    const auto [it, inserted] = cells.try_emplace(key);
+    CellSums& c = it->second;
+    if (inserted) c.sum = Sum::Zero(p), c.visits_outer = Eigen::MatrixXd::Zero(p, p);
+    c.sum += visit;
+    c.visits_outer.noalias() += visit * visit.transpose();
+    ++c.visits;
+    visit.setZero();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && cell[i] != cell[i - 1]) close_visit(cell[i - 1]);
+    for (Eigen::Index a = 0; a < p; ++a)
+      if (columns[a]) visit[a] += columns[a][i];
+  }
+  close_visit(cell[n - 1]);
+  for (const auto& [key, c] : cells) {
+    if (c.visits < 2) continue;
+    out.noalias() += c.sum * c.sum.transpose();
+    out -= c.visits_outer;
+  }
+  return out;
+}
+
+}  // namespace vfe
