@@ -63,32 +63,61 @@ RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double*
 }
 
 Eigen::MatrixXd CrossVisitOuter(const std::vector<const double*>& columns, std::size_t n,
-                                const std::vector<std::int64_t>& cell) {
+                                std::size_t batch, const std::vector<std::int64_t>& cell) {
   const auto p = static_cast<Eigen::Index>(columns.size());
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(p, p);
   if (n == 0 || p == 0) return out;
+  batch = std::max<std::size_t>(1, batch);
   struct CellSums {
     Sum sum;
     Eigen::MatrixXd visits_outer;  // sum over its visits of S_v S_v^T
     int visits = 0;
   };
   std::unordered_map<std::int64_t, CellSums> cells;
-  Sum visit = Sum::Zero(p);
-  const auto close_visit = [&](std::int64_t key) {
+  const auto add_visit = [&](std::int64_t key, const Sum& visit) {
     const auto [it, inserted] = cells.try_emplace(key);
     CellSums& c = it->second;
     if (inserted) c.sum = Sum::Zero(p), c.visits_outer = Eigen::MatrixXd::Zero(p, p);
     c.sum += visit;
     c.visits_outer.noalias() += visit * visit.transpose();
     ++c.visits;
-    visit.setZero();
   };
+  // A piece is a visit's part in one batch. Two visits of a cell within one batch (the path
+  // wandering over a cell's edge) are already correlated through the batch: their cross terms,
+  // S_bc S_bc^T - sum over the pieces of P P^T per batch and cell, are taken out again.
+  std::vector<std::pair<std::int64_t, Sum>> batch_pieces;  // the current batch's pieces
+  const auto close_batch = [&] {
+    for (std::size_t q = 0; q < batch_pieces.size(); ++q) {
+      for (std::size_t r = q + 1; r < batch_pieces.size(); ++r) {
+        if (batch_pieces[r].first != batch_pieces[q].first) continue;
+        out.noalias() -= batch_pieces[q].second * batch_pieces[r].second.transpose() +
+                         batch_pieces[r].second * batch_pieces[q].second.transpose();
+      }
+    }
+    batch_pieces.clear();
+  };
+  Sum visit = Sum::Zero(p), piece = Sum::Zero(p);
   for (std::size_t i = 0; i < n; ++i) {
-    if (i > 0 && cell[i] != cell[i - 1]) close_visit(cell[i - 1]);
-    for (Eigen::Index a = 0; a < p; ++a)
-      if (columns[a]) visit[a] += columns[a][i];
+    const bool new_cell = i > 0 && cell[i] != cell[i - 1];
+    const bool new_batch = i > 0 && i % batch == 0;
+    if (new_cell || new_batch) {
+      batch_pieces.emplace_back(cell[i - 1], piece);
+      piece.setZero();
+    }
+    if (new_batch) close_batch();
+    if (new_cell) {
+      add_visit(cell[i - 1], visit);
+      visit.setZero();
+    }
+    for (Eigen::Index a = 0; a < p; ++a) {
+      if (!columns[a]) continue;
+      visit[a] += columns[a][i];
+      piece[a] += columns[a][i];
+    }
   }
-  close_visit(cell[n - 1]);
+  batch_pieces.emplace_back(cell[n - 1], piece);
+  close_batch();
+  add_visit(cell[n - 1], visit);
   for (const auto& [key, c] : cells) {
     if (c.visits < 2) continue;
     out.noalias() += c.sum * c.sum.transpose();

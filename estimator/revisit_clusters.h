@@ -50,10 +50,11 @@ RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double*
 
 // The cross-visit sum of outer products of the p score series columns[a][0..n) (a null column is
 // all zeros) over the cells `cell`: sum over cells entered more than once of S_c S_c^T - sum over
-// its visits of S_v S_v^T (S_c the score sum over the cell, S_v over a visit). Zero when no cell is
-// entered twice. Symmetric, not definite: added to the batches' sum it may need its negative
-// eigenvalues cut (score_covariance.cc).
+// its visits of S_v S_v^T (S_c the score sum over the cell, S_v over a visit), less the pairs of
+// visits that share a batch of `batch` consecutive samples (the batches hold them). Zero when no
+// cell is entered twice. Symmetric, not definite: added to the batches' sum it may need its
+// negative eigenvalues cut (score_covariance.cc).
 Eigen::MatrixXd CrossVisitOuter(const std::vector<const double*>& columns, std::size_t n,
-                                const std::vector<std::int64_t>& cell);
+                                std::size_t batch, const std::vector<std::int64_t>& cell);
 
 }  // namespace vfe

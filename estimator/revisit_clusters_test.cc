@@ -57,6 +57,17 @@ TEST(RevisitClustersTest, AGapInTimeIsNotADrive) {
   EXPECT_LT(c.cells, 15);  // half a lap; 600 s at 10 m/s would have crossed hundreds of cells
 }
 
+// The path wandering over a cell's edge enters the cell twice within one batch, which holds the
+// two visits' correlation already: nothing is added twice.
+TEST(RevisitClustersTest, VisitsWithinOneBatchAreNotCountedTwice) {
+  const std::vector<double> a = {1.0, 2.0, 3.0, 4.0, 5.0, 6.0};
+  const std::vector<std::int64_t> cell = {7, 7, 8, 7, 9, 9};  // cell 7 entered twice
+  // one batch of all six samples: no cross term; batches of three: the visits {1, 2} and {4} are
+  // in different batches, 2 (1 + 2) 4 of cross terms
+  EXPECT_EQ(CrossVisitOuter({a.data()}, a.size(), 6, cell)(0, 0), 0.0);
+  EXPECT_EQ(CrossVisitOuter({a.data()}, a.size(), 3, cell)(0, 0), 2.0 * 3.0 * 4.0);
+}
+
 TEST(RevisitClustersTest, NothingToAddWhereNoCellIsEnteredTwice) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> gauss;
@@ -65,7 +76,7 @@ TEST(RevisitClustersTest, NothingToAddWhereNoCellIsEnteredTwice) {
   std::vector<std::int64_t> cell(n);
   for (std::size_t i = 0; i < n; ++i)
     a[i] = gauss(rng), cell[i] = static_cast<std::int64_t>(i / 37);
-  EXPECT_EQ(CrossVisitOuter({a.data(), nullptr}, n, cell).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(CrossVisitOuter({a.data(), nullptr}, n, 10, cell).cwiseAbs().maxCoeff(), 0.0);
 }
 
 // Scores tied to the ground (a value per place on the lap, the same on every lap: the road's
@@ -98,7 +109,7 @@ TEST(RevisitClustersTest, CrossVisitsEstimateTheVarianceOfScoresTiedToTheGround)
       per_sample += s[i] * s[i];
     }
     sum_per_sample += per_sample;
-    sum_with_visits += per_sample + CrossVisitOuter({s.data()}, n, c.cell)(0, 0);
+    sum_with_visits += per_sample + CrossVisitOuter({s.data()}, n, 1, c.cell)(0, 0);
   }
   std::printf("with the cross-visit sum %.3f, per sample %.3f of the variance\n",
               sum_with_visits / draws / truth, sum_per_sample / draws / truth);

@@ -154,7 +154,7 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
     if (cells.revisited > 0) {
       std::vector<const double*> columns(kParamDim, nullptr);  // roll's score is 0
       for (int a = 1; a < kParamDim; ++a) columns[static_cast<std::size_t>(a)] = score[a].data();
-      cross_visits = CrossVisitOuter(columns, n, cells.cell);
+      cross_visits = CrossVisitOuter(columns, n, b, cells.cell);
     }
   }
   // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them. The
