@@ -186,15 +186,19 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   ParamMatrix sum_outer = ParamMatrix::Zero();  // roll's score is 0 (expected roll)
   for (int a = 1; a < kParamDim; ++a)
     for (int c = a; c < kParamDim; ++c) sum_outer(a, c) = sum_outer(c, a) = acc[a][c].sum();
-  if (out.revisited_cells > 0) {
-    // the cross-visit terms can outweigh the batches' along a direction: cut what is negative
-    const Eigen::SelfAdjointEigenSolver<ParamMatrix> eigen(sum_outer + cross_visits);
-    sum_outer = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
-                eigen.eigenvectors().transpose();
-  }
   const double nb = static_cast<double>(batches);
   const double correction = nb > static_cast<double>(p) ? nb / (nb - static_cast<double>(p)) : 1.0;
   out.B = correction * (basis.transpose() * sum_outer * basis);
+  if (out.revisited_cells > 0) {
+    // Only the positive part of the cross-visit terms (over the estimated directions) is added:
+    // revisits whose scores are anti-correlated (a figure-eight's centre, crossed turning left and
+    // right) would otherwise take variance from the batches' estimate, down to nothing along a
+    // direction (the default experiment's mean NEES 6.5 where 4.8 without revisits).
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(basis.transpose() * cross_visits *
+                                                               basis);
+    out.B += correction * eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).asDiagonal() *
+             eigen.eigenvectors().transpose();
+  }
   out.batches = static_cast<int>(batches);
   return out;
 }
