@@ -17,6 +17,18 @@ std::int64_t CellKey(double x, double y, double inv_cell) {
   return cx * (std::int64_t{1} << 32) + (cy & 0xffffffff);
 }
 
+// (c, s) = (cos, sin) of a heading, turned by d: a series to d^5 for the small turns of a segment
+// (exact functions above 0.1 rad).
+void Rotate(double d, double* c, double* s) {
+  const double d2 = d * d;
+  const bool small = std::abs(d) < 0.1;
+  const double cd = small ? 1.0 - d2 / 2.0 + d2 * d2 / 24.0 : std::cos(d);
+  const double sd = small ? d * (1.0 - d2 / 6.0 + d2 * d2 / 120.0) : std::sin(d);
+  const double c_next = *c * cd - *s * sd;
+  *s = *s * cd + *c * sd;
+  *c = c_next;
+}
+
 }  // namespace
 
 RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double* t, std::size_t n,
@@ -25,37 +37,45 @@ RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double*
   out.cell.resize(n);
   if (n == 0) return out;
   std::vector<double> steps;
-  const std::size_t stride = std::max<std::size_t>(1, (n - 1) / 1000);
-  for (std::size_t i = 1; i < n; i += stride) steps.push_back(t[i] - t[i - 1]);
-  double max_step = 0.0;
+  for (std::size_t i = 1; i < n; i += std::max<std::size_t>(1, (n - 1) / 1000))
+    steps.push_back(t[i] - t[i - 1]);
+  double median_step = 0.0;
   if (!steps.empty()) {
     std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
                      steps.end());
-    max_step = 2.0 * steps[steps.size() / 2];
+    median_step = steps[steps.size() / 2];
   }
+  const double max_step = 2.0 * median_step;
+  // Integrated over segments of about 0.1 s (1 m at 10 m/s, small beside a cell): each segment's
+  // distance sum(v dt) and turn sum(w_z dt), the segment moved along the heading at its middle;
+  // every sample of a segment takes the cell of the segment's start.
+  const std::size_t stride =
+      median_step > 0.0 ? std::max<std::size_t>(1, static_cast<std::size_t>(0.1 / median_step)) : 1;
   const double inv_cell = 1.0 / cell_m;
   double x = 0.0, y = 0.0, c = 1.0, s = 0.0;  // position and (cos, sin) of the heading
   std::unordered_map<std::int64_t, int> entries;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i > 0) {
-      const double dt = std::min(t[i] - t[i - 1], max_step);
-      x += v[i - 1] * c * dt;
-      y += v[i - 1] * s * dt;
-      const double d = w_z[i - 1] * dt;
-      // the heading turned by d; a series to d^4 for the small steps of a log at 10 Hz or more
-      const double d2 = d * d;
-      const double cd = std::abs(d) < 0.1 ? 1.0 - d2 / 2.0 + d2 * d2 / 24.0 : std::cos(d);
-      const double sd = std::abs(d) < 0.1 ? d * (1.0 - d2 / 6.0) : std::sin(d);
-      const double c_next = c * cd - s * sd;
-      s = s * cd + c * sd;
-      c = c_next;
-      if (i % 1024 == 0) {  // keep (c, s) a unit vector against round-off
-        const double r = 1.0 / std::hypot(c, s);
-        c *= r, s *= r;
-      }
+  std::int64_t last = 0;
+  for (std::size_t start = 0; start < n; start += stride) {
+    const std::size_t end = std::min(n, start + stride);
+    const std::int64_t key = CellKey(x, y, inv_cell);
+    std::fill(out.cell.begin() + static_cast<std::ptrdiff_t>(start),
+              out.cell.begin() + static_cast<std::ptrdiff_t>(end), key);
+    if (start == 0 || key != last) ++entries[key];
+    last = key;
+    double distance = 0.0, turn = 0.0;
+    for (std::size_t i = start; i < end && i + 1 < n; ++i) {
+      const double dt = std::min(t[i + 1] - t[i], max_step);
+      distance += v[i] * dt;
+      turn += w_z[i] * dt;
     }
-    out.cell[i] = CellKey(x, y, inv_cell);
-    if (i == 0 || out.cell[i] != out.cell[i - 1]) ++entries[out.cell[i]];
+    Rotate(0.5 * turn, &c, &s);
+    x += distance * c;
+    y += distance * s;
+    Rotate(0.5 * turn, &c, &s);
+    if ((start / stride) % 256 == 255) {  // (c, s) kept a unit vector against round-off
+      const double r = 1.0 / std::hypot(c, s);
+      c *= r, s *= r;
+    }
   }
   out.cells = static_cast<int>(entries.size());
   for (const auto& [key, count] : entries) out.revisited += count > 1;
