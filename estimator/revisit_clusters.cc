@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <unordered_map>
 #include <utility>
 
@@ -85,6 +86,7 @@ RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double*
 Eigen::MatrixXd CrossVisitOuter(const std::vector<const double*>& columns, std::size_t n,
                                 std::size_t batch, const std::vector<std::int64_t>& cell) {
   const auto p = static_cast<Eigen::Index>(columns.size());
+  if (p > kMaxColumns) throw std::invalid_argument("CrossVisitOuter: more than 16 score columns");
   Eigen::MatrixXd out = Eigen::MatrixXd::Zero(p, p);
   if (n == 0 || p == 0) return out;
   batch = std::max<std::size_t>(1, batch);

@@ -44,7 +44,8 @@ struct RevisitCells {
 // The cells of n samples with forward speed v (m/s, along V's x axis), yaw rate w_z (rad/s, about
 // V's z axis) and times t (s, increasing), for cells of side cell_m (> 0). A time step longer than
 // twice the median step (a gap: samples dropped while the car stood, or outliers) is integrated as
-// twice the median step.
+// twice the median step. The path is integrated over segments of about 0.1 s, and every sample of
+// a segment takes the cell of the segment's start.
 RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double* t, std::size_t n,
                                double cell_m);
 
@@ -53,7 +54,7 @@ RevisitCells DeadReckonedCells(const double* v, const double* w_z, const double*
 // its visits of S_v S_v^T (S_c the score sum over the cell, S_v over a visit), less the pairs of
 // visits that share a batch of `batch` consecutive samples (the batches hold them). Zero when no
 // cell is entered twice. Symmetric, not definite: added to the batches' sum it may need its
-// negative eigenvalues cut (score_covariance.cc).
+// negative eigenvalues cut (score_covariance.cc). At most 16 columns (std::invalid_argument).
 Eigen::MatrixXd CrossVisitOuter(const std::vector<const double*>& columns, std::size_t n,
                                 std::size_t batch, const std::vector<std::int64_t>& cell);
 
