@@ -15,9 +15,9 @@
 // time batches of score_covariance.h hold the correlation within a visit (and between visits close
 // in time); what they miss is the correlation between visits of the same cell on different laps,
 // sum over cells of sum over pairs of its visits v != v' of S_v S_v'^T (S the score sums over a
-// visit), which is added to them: two samples' scores count as correlated when they share a batch
-// or were recorded on the same ground on different visits (the pair indicator of a multiway
-// clustering: Cameron, Gelbach and Miller, "Robust inference with multiway clustering", J.
+// visit), whose positive part is added to them: two samples' scores count as correlated when they
+// share a batch or were recorded on the same ground on different visits (the pair indicator of a
+// multiway clustering: Cameron, Gelbach and Miller, "Robust inference with multiway clustering", J.
 // Business & Economic Statistics 29(2), 2011). A drive that enters no cell twice keeps its time
 // batches' estimate exactly. Dead reckoning drifts (a 1e-4 rad/s yaw-rate error turns a 300 m lap
 // by 0.03 rad, about 3 m at its far end), which cells of 10 m absorb.

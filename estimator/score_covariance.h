@@ -14,8 +14,8 @@
 //
 // With revisit_cell_m > 0 the correlation between visits of the same ground on different laps is
 // added (revisit_clusters.h: a sample's score counts as correlated with those of its batch and
-// with those recorded in the same cell of the dead-reckoned path on another visit), and the
-// negative eigenvalues the sum may then have are cut.
+// with those recorded in the same cell of the dead-reckoned path on another visit): the positive
+// part of those cross terms over the basis directions.
 #pragma once
 
 #include <Eigen/Core>
