@@ -249,6 +249,9 @@ struct MonteCarloCase {
   // tails of finite samples. A fleet's errors carry the product of two independent normals (its
   // held K_z times the drive resistance), whose tails are heavier.
   double max_outside_3_sigma = 0.01;
+  // |spread / reported sigma - 1| allowed: N trials estimate a sigma to 1/sqrt(2N) (3.2 % at 500,
+  // 4.1 % at 300, 2.2 % at 1000), so 10 % is 2.5-3 standard errors.
+  double spread_tolerance = 0.10;
 };
 
 void ExpectConsistent(const MonteCarloCase& c) {
@@ -339,9 +342,7 @@ void ExpectConsistent(const MonteCarloCase& c) {
     std::printf("%-12s spread/reported %.3f  mean/SE %+.2f  outside 3 sigma %.0f of %d\n",
                 kNames[k], spread / reported, mean / (spread / std::sqrt(c.trials)), outside3[k],
                 c.trials);
-    // N trials estimate a sigma to 1/sqrt(2N) (3.2 % at 500, 4.1 % at 300): 10 % is 2.5-3
-    // standard errors.
-    EXPECT_NEAR(spread / reported, 1.0, 0.10) << kNames[k];
+    EXPECT_NEAR(spread / reported, 1.0, c.spread_tolerance) << kNames[k];
     EXPECT_LT(std::abs(mean), 3.0 * spread / std::sqrt(c.trials)) << kNames[k];
     EXPECT_LE(outside3[k], c.max_outside_3_sigma * c.trials) << kNames[k];
   }
@@ -384,6 +385,9 @@ TEST(NhcEstimatorTest, HeldTermsPriorsAreInsideTheReportedSigmaOverAFleet) {
   MonteCarloCase c;
   c.trials = 1000;
   c.max_outside_3_sigma = 0.02;
+  // 2.7 standard errors: without the squat's product term pitch scattered 1.083 times its sigma
+  // here
+  c.spread_tolerance = 0.06;
   c.drive.speed_amplitude_mps = 0.0;
   c.held_terms_from_prior = true;
   ExpectConsistent(c);
