@@ -372,6 +372,49 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   ExpectConsistent(c);
 }
 
+// Laps of a circle with a vertical NHC violation tied to the place on the lap (the road's bumps):
+// the covariance counts the laps' correlation (estimator/revisit_clusters.h), so the data's part of
+// pitch's sigma is wider than the time batches alone give (measured: 0.0238 against 0.0096 deg);
+// with revisit_cell_m = 0 no cell is made.
+TEST(NhcEstimatorTest, LapsOverTheSameGroundWidenTheSigma) {
+  testing::KinematicDrive drive;
+  drive.speed_amplitude_mps = 0.0;
+  // turning 0.4 rad/s on average (a lap in 15.7 s, 3.8 laps) with a yaw-rate swing twice a lap,
+  // so that the path closes on every lap and the turns are not all of one rate
+  drive.yaw_rate_offset_radps = 0.4;
+  drive.yaw_rate_amplitude_radps = 0.2;
+  drive.yaw_rate_period_s = M_PI / 0.4;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.0}, 5);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> gauss;
+  std::vector<double> a(12), phase(12);
+  for (int k = 0; k < 12; ++k) a[k] = 0.02 * gauss(rng), phase[k] = 2.0 * M_PI * gauss(rng);
+  for (ImuSample& sample : log) {
+    const double theta = drive.yaw_rate_offset_radps * sample.t;  // the place on the lap
+    double v_z = 0.0;
+    for (int k = 0; k < 12; ++k) v_z += a[k] * std::sin((k + 4) * theta + phase[k]);
+    sample.v_B += R_VB.transpose() * Eigen::Vector3d(0.0, 0.0, v_z);
+  }
+  EstimatorOptions options;
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  const EstimatorSummary laps = Solve(options, log);
+  options.revisit_cell_m = 0.0;
+  const EstimatorSummary batches = Solve(options, log);
+  ASSERT_TRUE(laps.IsSolutionUsable()) << laps.message;
+  ASSERT_TRUE(batches.IsSolutionUsable()) << batches.message;
+  EXPECT_GT(laps.covariance_report.revisited_cells, 10);
+  EXPECT_EQ(batches.covariance_report.revisit_cells, 0);
+  // the data's share of pitch's variance (the held squat's share does not depend on it)
+  const double with_laps = std::sqrt(laps.sigma_budget.variance[0][1]),
+               without = std::sqrt(batches.sigma_budget.variance[0][1]);
+  std::printf("pitch sigma from the data %.3g deg with the laps' correlation, %.3g without\n",
+              with_laps / kDeg, without / kDeg);
+  EXPECT_GT(with_laps, 1.3 * without);
+}
+
 // One car's held terms are a bias the same in every trial, so one car cannot check what their
 // priors put into the reported sigma (the MuJoCo car's pitch ratios 0.23-0.60 where K_z is held
 // near its prior mean, README). A fleet can: at one constant speed the squat K_z is not excited
