@@ -6,6 +6,7 @@
 #include <random>
 
 #include "experiments/design/design_spec.h"
+#include "experiments/sweep/drive_segments_toml.h"
 #include "experiments/testing/source_tree.h"
 #include "sim/manoeuvre_kind.h"
 
@@ -57,6 +58,26 @@ TEST(PlanSearch, EveryProposedCruiseKeepsTheLateralAccelerationLimit) {
     }
   }
   EXPECT_GT(checked, 1000);
+}
+
+// The hand-designed serpentine weave course of lot_weave_plan.toml (README "Designing the drive")
+// is what its file says for the design on the lot: inside the 120 m x 80 m lot, every turn within
+// the lateral limit, every target predicted met, in under 62 s (its U-turns turn half a lap: the
+// passes are parallel, so the course is 100 m x 80 m, not wider).
+TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
+  const std::string configs = vfe::testing::SourceDir() + "/experiments/configs/";
+  const DesignSpec spec = LoadDesignSpec(configs + "design_default.toml");
+  const std::vector<sim::DriveSegment> segments =
+      LoadDriveSegments(configs + "lot_weave_plan.toml");
+  for (const sim::DriveSegment& s : segments)
+    EXPECT_LE(PeakLateralAccel(s), spec.limits.max_lateral_accel_mps2);
+  const Candidate c = EvaluatePlan(spec, segments);
+  ASSERT_TRUE(c.valid) << c.error;
+  EXPECT_EQ(c.area_excess_m, 0.0);
+  EXPECT_LE(c.worst_ratio, 1.0);
+  EXPECT_GT(c.worst_ratio, 0.9);  // yaw binds: the file says one pass fewer misses it
+  EXPECT_LT(c.duration_s, 62.0);
+  EXPECT_TRUE(c.Feasible(spec));
 }
 
 }  // namespace
