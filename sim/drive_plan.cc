@@ -38,6 +38,19 @@ double StartSpeed(const DriveSegment& first) {
   return IsCruise(first.manoeuvre) ? first.speed_mps : 0.0;
 }
 
+// The length of the clothoid that joins two shapes at a curvature step dk (1/m), entered at
+// speed_mps, before the cap at half the carved piece: what the joint covers in dk /
+// kJoinCurvatureRatePerMS seconds, at least at 5 m/s.
+double JoinClothoidM(double speed_mps, double dk) {
+  return std::max(speed_mps, 5.0) * dk / kJoinCurvatureRatePerMS;
+}
+
+// Whether a manoeuvre's path starts and ends straight (curvature 0 at its joins): the lines, and
+// slalom and lane-change, which fade in and out.
+bool JoinsStraight(ManoeuvreKind kind) {
+  return !TurnsOnRadius(kind) && kind != ManoeuvreKind::kRandom;
+}
+
 // Timing of one segment.
 struct SegmentTiming {
   double entry_speed_mps = 0.0, speed_mps = 0.0;  // at entry, after the ramp
@@ -182,12 +195,67 @@ void ValidateSegmentFields(std::size_t i, const DriveSegment& s, const VehicleLi
     Fail(i, s, "duration_s", Num(s.duration_s), "must be in (0, 3600] s");
 }
 
+// A u-turn turns by exactly half a lap from the straight before it to the straight after it, its
+// join clothoids (BuildDrivePlan) included: each replaces the arc it is carved from by a turn of
+// half as much. The entry clothoid L_e is carved from the u-turn; the exit clothoid L_x from the
+// u-turn when the next segment is a slalom or lane-change (local paths), else from the next
+// segment. With curvature k = 1 / R, the turn over the u-turn's length L and its clothoids is
+// k (L - L_e / 2 - L_x / 2) or k (L - L_e / 2 + L_x / 2); L follows from turn = pi. Neither
+// clothoid carved from the u-turn may take more than half the piece it is carved from (the cap of
+// BuildDrivePlan), else the radius is too small for the speed.
+void UTurnLengths(const std::vector<DriveSegment>& segments, std::vector<SegmentTiming>& timings) {
+  const std::size_t n = segments.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const DriveSegment& s = segments[i];
+    if (s.manoeuvre != ManoeuvreKind::kUTurn) continue;
+    const std::string joins =
+        "a u-turn joins two segments that end and begin straight (straight, accelerate, brake, "
+        "stop, slalom, lane-change)";
+    if (i == 0 || !JoinsStraight(segments[i - 1].manoeuvre)) {
+      Fail(i, s, "manoeuvre", "\"u-turn\"",
+           joins + (i == 0 ? "; it is the first segment"
+                           : "; the one before is a " +
+                                 std::string(ManoeuvreName(segments[i - 1].manoeuvre))));
+    }
+    if (i + 1 == n || !JoinsStraight(segments[i + 1].manoeuvre)) {
+      Fail(i, s, "manoeuvre", "\"u-turn\"",
+           joins + (i + 1 == n ? "; it is the last segment"
+                               : "; the one after is a " +
+                                     std::string(ManoeuvreName(segments[i + 1].manoeuvre))));
+    }
+    SegmentTiming& t = timings[i];
+    const double k = 1.0 / s.radius_m;
+    const double entry_m = JoinClothoidM(t.entry_speed_mps, k);
+    const double exit_m = JoinClothoidM(t.speed_mps, k);
+    const bool exit_carved_here = HasLateralOffset(segments[i + 1].manoeuvre);
+    // the next segment's line, at least the 100 m of the tail when it is the last
+    const double next_m = timings[i + 1].length_m + (i + 2 == n ? 100.0 : 0.0);
+    const double exit_taken = exit_carved_here ? exit_m : std::min(exit_m, 0.5 * next_m);
+    const double length =
+        kPi * s.radius_m + 0.5 * entry_m + (exit_carved_here ? 0.5 : -0.5) * exit_taken;
+    if (entry_m > 0.5 * length || (exit_carved_here && exit_m > 0.5 * (length - entry_m))) {
+      Fail(i, s, "radius_m", Num(s.radius_m),
+           "too small for a u-turn at " + Num(s.speed_mps) + " m/s: its join clothoids (" +
+               Num(entry_m) + " m, " + Num(exit_m) + " m at " + Num(kJoinCurvatureRatePerMS) +
+               " 1/(m s)) would take more than half its arc; a larger radius_m or a lower "
+               "speed_mps");
+    }
+    if (length < t.ramp_m) {
+      Fail(i, s, "speed_mps", Num(s.speed_mps),
+           "the speed change into the u-turn (" + Num(t.ramp_m) +
+               " m) is longer than the u-turn (" + Num(length) + " m)");
+    }
+    t.length_m = length;
+    t.duration_s = t.ramp_s + (length - t.ramp_m) / t.speed_mps;
+  }
+}
+
 // Validates every segment and times them in order.
 std::vector<SegmentTiming> TimeSegments(const std::vector<DriveSegment>& segments,
                                         const VehicleLimits& limits) {
   if (segments.empty()) throw DriveSegmentError(0, "", "segments: a plan needs a segment");
   std::vector<SegmentTiming> timings;
-  double v_in = 0.0, total_s = 0.0;
+  double v_in = 0.0;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const DriveSegment& s = segments[i];
     ValidateSegmentFields(i, s, limits);
@@ -217,6 +285,9 @@ std::vector<SegmentTiming> TimeSegments(const std::vector<DriveSegment>& segment
     if (!IsCruise(s.manoeuvre)) {
       t.length_m = t.ramp_m;
       t.duration_s = t.ramp_s + (s.manoeuvre == ManoeuvreKind::kStop ? s.duration_s : 0.0);
+    } else if (s.manoeuvre == ManoeuvreKind::kUTurn) {
+      t.length_m = kPi * s.radius_m;  // lengthened for its join clothoids below (UTurnLengths)
+      t.duration_s = t.ramp_s + (t.length_m - t.ramp_m) / t.speed_mps;
     } else if (s.count != 0) {
       t.length_m = CountLengthM(s);
       if (t.length_m < t.ramp_m) {
@@ -231,13 +302,17 @@ std::vector<SegmentTiming> TimeSegments(const std::vector<DriveSegment>& segment
       t.duration_s = s.duration_s;
       t.length_m = t.ramp_m + t.speed_mps * (s.duration_s - t.ramp_s);
     }
-    total_s += t.duration_s;
-    if (total_s > kMaxPlanDurationS) {
-      Fail(i, s, "duration_s", Num(t.duration_s),
-           "makes the plan last " + Num(total_s) + " s, more than 3600 s");
-    }
     timings.push_back(t);
     v_in = t.speed_mps;
+  }
+  UTurnLengths(segments, timings);
+  double total_s = 0.0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    total_s += timings[i].duration_s;
+    if (total_s > kMaxPlanDurationS) {
+      Fail(i, segments[i], "duration_s", Num(timings[i].duration_s),
+           "makes the plan last " + Num(total_s) + " s, more than 3600 s");
+    }
   }
   return timings;
 }
@@ -245,8 +320,9 @@ std::vector<SegmentTiming> TimeSegments(const std::vector<DriveSegment>& segment
 // A segment's shape on the path: arcs and lines, or a local offset path; with the clothoids of its
 // joins.
 struct Shape {
-  std::vector<PathSegment> pieces;                       // arc-and-line shapes
-  std::optional<ManoeuvrePath> local;                    // slalom, lane-change
+  std::vector<PathSegment> pieces;     // arc-and-line shapes
+  std::optional<ManoeuvrePath> local;  // slalom, lane-change
+  double lead_line_m = 0.0;  // a line before the local path: the lead-in when it is the first
   double entry_clothoid_m = 0.0, entry_curvature = 0.0;  // from entry_curvature to the shape's
   double exit_clothoid_m = 0.0, exit_curvature = 0.0;    // from the shape's to exit_curvature
   double length_m = 0.0;
@@ -300,6 +376,10 @@ SegmentKeys DriveSegmentKeys(ManoeuvreKind kind) {
       keys.required = {"manoeuvre", "speed_mps", "radius_m"};
       keys.optional = {"direction", "accel_mps2"};
       keys.count_or_duration = true;
+      break;
+    case ManoeuvreKind::kUTurn:
+      keys.required = {"manoeuvre", "speed_mps", "radius_m"};
+      keys.optional = {"direction", "accel_mps2"};
       break;
     case ManoeuvreKind::kMultiLine:
       keys.required = {"manoeuvre", "speed_mps", "radius_m", "line_length_m"};
@@ -376,6 +456,8 @@ DrivePlan BuildDrivePlan(const std::vector<DriveSegment>& segments, const Vehicl
     const bool last = i + 1 == n;
     if (HasLateralOffset(s.manoeuvre)) {
       shape.local = OffsetShape(s);
+      // The lead-in on a line, so that the drive holds the whole count.
+      if (i == 0) shape.lead_line_m = plan.lead_in_m;
       if (last) shape.pieces = {{tail_m, 0.0}};  // drawn after the local path
       continue;
     }
@@ -399,8 +481,7 @@ DrivePlan BuildDrivePlan(const std::vector<DriveSegment>& segments, const Vehicl
       const double kb = b.BeginCurvature();
       const double dk = std::abs(kb - ka);
       if (dk > 1e-6) {
-        const double v = std::max(plan.spans[i].entry_speed_mps, 5.0);
-        double length = v * dk / kJoinCurvatureRatePerMS;
+        double length = JoinClothoidM(plan.spans[i].entry_speed_mps, dk);
         if (!b.local) {
           length = std::min(length, 0.5 * b.pieces.front().length_m);
           TrimPieces(b.pieces, length, true);
@@ -428,6 +509,7 @@ DrivePlan BuildDrivePlan(const std::vector<DriveSegment>& segments, const Vehicl
       builder.AddClothoid(shape.entry_clothoid_m, shape.entry_curvature, shape.BeginCurvature(),
                           kPathStepM);
     }
+    if (shape.lead_line_m > 0.0) builder.AddArcs({{shape.lead_line_m, 0.0}}, kPathStepM);
     if (shape.local) builder.AddLocalPath(*shape.local);
     builder.AddArcs(shape.pieces, kPathStepM);
     if (shape.exit_clothoid_m > 0.0) {
@@ -544,6 +626,7 @@ std::string DescribeSegment(const DriveSegment& s) {
     text +=
         " A " + Num(s.amplitude_m) + " m " + side + ", wavelength " + Num(s.wavelength_m) + " m";
   }
+  if (s.manoeuvre == ManoeuvreKind::kUTurn) return text;
   if (s.count != 0) {
     const char* unit = s.manoeuvre == ManoeuvreKind::kSlalom       ? " wavelength"
                        : s.manoeuvre == ManoeuvreKind::kLaneChange ? " double lane change"

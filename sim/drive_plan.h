@@ -23,7 +23,13 @@
 //
 // Time: t = 0 at the start of the first segment; the drive is [0, duration_s]. The path starts
 // kDriveLeadInS earlier (W's origin, heading +x) with the first segment's shape, so a one-segment
-// cruise plan has the path of the single manoeuvre with the same parameters.
+// cruise plan has the path of the single manoeuvre with the same parameters; a plan that starts
+// with a slalom or lane-change leads in on a line (the single manoeuvre weaves in its lead-in), so
+// that the drive holds the whole count and every later segment is driven in its own time span.
+//
+// U-turn: half a lap on radius_m between two segments that end and begin straight (lines, slalom,
+// lane-change); its length is half the lap plus what its join clothoids take from the turn, so the
+// passes it joins are parallel (test DrivePlanTest.UTurnsTurnHalfALapBetweenTheirNeighbours).
 #pragma once
 
 #include <cstddef>
@@ -61,7 +67,8 @@ struct DriveSegmentError : DriveConfigError {
 
 // The keys of a DriveSegment a manoeuvre uses ("manoeuvre" first), required or optional:
 // straight: speed_mps, duration_s, accel_mps2?; circle, figure-eight: speed_mps, radius_m,
-// count | duration_s, direction?, accel_mps2?; multi-line: those and line_length_m; slalom,
+// count | duration_s, direction?, accel_mps2?; u-turn: speed_mps, radius_m, direction?,
+// accel_mps2?; multi-line: those of circle and line_length_m; slalom,
 // lane-change: speed_mps, amplitude_m, wavelength_m, count, direction?, accel_mps2?; stop:
 // duration_s, accel_mps2?; accelerate, brake: speed_mps, accel_mps2.
 struct SegmentKeys {

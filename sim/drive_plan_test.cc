@@ -403,6 +403,99 @@ TEST(DrivePlanTest, CruiseEnteredAtAnotherSpeedRampsAtItsStart) {
   ExpectSegmentError({straight, circle}, 1, "duration_s", "too short for the speed change");
 }
 
+// A u-turn turns by half a lap, its join clothoids included, between lines (straight, accelerate,
+// brake) and slaloms on either side: the passes it joins are parallel. Without the clothoids'
+// share in its length a half lap on R 18.6 m at 8.5 m/s turned 124 deg between two slaloms.
+TEST(DrivePlanTest, UTurnsTurnHalfALapBetweenTheirNeighbours) {
+  DriveSegment line = Segment(ManoeuvreKind::kStraight);
+  line.speed_mps = 8.5;
+  line.duration_s = 5.0;
+  DriveSegment weave = Segment(ManoeuvreKind::kSlalom);
+  weave.speed_mps = 8.5;
+  weave.amplitude_m = 0.15;
+  weave.wavelength_m = 11.0;
+  weave.count = 3;
+  DriveSegment left = Segment(ManoeuvreKind::kUTurn);
+  left.speed_mps = 8.5;
+  left.radius_m = 18.6;
+  DriveSegment right = left;
+  right.direction = -1;
+  DriveSegment faster = Segment(ManoeuvreKind::kAccelerate);
+  faster.speed_mps = 13.0;
+  faster.accel_mps2 = 2.0;
+  DriveSegment slower = Segment(ManoeuvreKind::kBrake);
+  slower.speed_mps = 8.5;
+  slower.accel_mps2 = 2.0;
+  const auto heading = [](const DrivePlan& plan, double arc) { return plan.path.At(arc).heading; };
+  const auto turn = [&](const DrivePlan& plan, std::size_t i) {
+    const SegmentSpan& next = plan.spans[i + 1];
+    // a line's clothoid is carved from its start, a slalom's own path begins straight
+    const double after = heading(
+        plan, HasLateralOffset(next.manoeuvre) ? next.begin_arc_m + 1e-6 : next.end_arc_m - 1e-6);
+    const double d = after - heading(plan, plan.spans[i - 1].end_arc_m - 1e-6);
+    return std::atan2(std::sin(d), std::cos(d));
+  };
+  const std::vector<std::vector<DriveSegment>> plans = {
+      {line, left, line},
+      {weave, right, weave},
+      {weave, left, faster, slower, right, weave, right, line}};
+  for (const std::vector<DriveSegment>& segments : plans) {
+    const DrivePlan plan = BuildDrivePlan(segments);
+    for (std::size_t i = 0; i < segments.size(); ++i) {
+      if (segments[i].manoeuvre != ManoeuvreKind::kUTurn) continue;
+      SCOPED_TRACE(DescribeSegment(segments[i]) + " after " + DescribeSegment(segments[i - 1]) +
+                   ", before " + DescribeSegment(segments[i + 1]));
+      EXPECT_NEAR(std::abs(turn(plan, i)), kPi, 2e-3);
+      // towards its side: half-way along its span it has turned 0.3-0.7 of the half lap that way
+      // (an exit clothoid carved from the next line turns after the span)
+      const double mid = 0.5 * (plan.spans[i].begin_arc_m + plan.spans[i].end_arc_m);
+      const double d = heading(plan, mid) - heading(plan, plan.spans[i - 1].end_arc_m - 1e-6);
+      const double half_way = std::atan2(std::sin(d), std::cos(d)) * segments[i].direction;
+      EXPECT_GT(half_way, 0.3 * kPi);
+      EXPECT_LT(half_way, 0.7 * kPi);
+    }
+  }
+  EXPECT_EQ(DescribeSegment(left), "u-turn 8.5 m/s R 18.6 m left");
+  ExpectSegmentError({left, line}, 0, "manoeuvre", "it is the first segment");
+  ExpectSegmentError({line, left}, 1, "manoeuvre", "it is the last segment");
+  DriveSegment circle = Segment(ManoeuvreKind::kCircle);
+  circle.speed_mps = 8.5;
+  circle.radius_m = 20.0;
+  circle.count = 1;
+  ExpectSegmentError({circle, left, line}, 1, "manoeuvre", "the one before is a circle");
+  DriveSegment tight = left;
+  tight.radius_m = 9.1;  // 7.9 m/s^2, within the 8 m/s^2 limit, but 37 m clothoids on a 29 m arc
+  ExpectSegmentError({weave, tight, weave}, 1, "radius_m", "too small for a u-turn at 8.5 m/s");
+}
+
+// A plan that starts with a slalom leads in on a line and weaves its whole count within its span:
+// its local path once began at the lead-in's start, so the drive lost the first 2 s of weave and
+// every later shape was driven 2 s early against its span.
+TEST(DrivePlanTest, AFirstSlalomLeadsInOnALine) {
+  DriveSegment weave = Segment(ManoeuvreKind::kSlalom);
+  weave.speed_mps = 10.0;
+  weave.amplitude_m = 0.5;
+  weave.wavelength_m = 20.0;
+  weave.count = 3;
+  DriveSegment line = Segment(ManoeuvreKind::kStraight);
+  line.speed_mps = 10.0;
+  line.duration_s = 5.0;
+  const DrivePlan plan = BuildDrivePlan({weave, line});
+  const SegmentSpan& span = plan.spans[0];
+  EXPECT_NEAR(span.begin_arc_m, 20.0, 1e-12);
+  double largest_in_lead = 0.0, largest_in_span = 0.0, largest_after = 0.0;
+  for (const PathPoint& p : plan.path.points()) {
+    const double k = std::abs(p.curvature);
+    if (p.s < span.begin_arc_m) largest_in_lead = std::max(largest_in_lead, k);
+    if (p.s > span.begin_arc_m && p.s < span.end_arc_m)
+      largest_in_span = std::max(largest_in_span, k);
+    if (p.s > span.end_arc_m) largest_after = std::max(largest_after, k);
+  }
+  EXPECT_EQ(largest_in_lead, 0.0);
+  EXPECT_GT(largest_in_span, 0.5 * 0.5 * std::pow(2.0 * kPi / 20.0, 2));  // A k^2 = 0.049 / m
+  EXPECT_LT(largest_after, 1e-9);
+}
+
 TEST(DrivePlanTest, SampledPathCarriesTheSegments) {
   const DrivePlan plan = BuildDrivePlan(FivePartPlan());
   const std::vector<PlanSample> samples = SamplePlan(plan, 0.5);

@@ -15,6 +15,7 @@ std::vector<PathSegment> ManoeuvrePattern(ManoeuvreKind kind, double radius_m, i
   const double d = direction;
   switch (kind) {
     case ManoeuvreKind::kCircle:
+    case ManoeuvreKind::kUTurn:  // cut at its length (sim/drive_plan.cc)
       return {{2.0 * kPi * radius_m, d / radius_m}};
     case ManoeuvreKind::kFigureEight:
       return {{2.0 * kPi * radius_m, d / radius_m}, {2.0 * kPi * radius_m, -d / radius_m}};

@@ -7,9 +7,9 @@ namespace vfe::sim {
 namespace {
 
 // In enum order.
-constexpr std::array<const char*, 10> kNames = {
-    "straight",   "circle", "figure-eight", "slalom",     "lane-change",
-    "multi-line", "random", "stop",         "accelerate", "brake"};
+constexpr std::array<const char*, 11> kNames = {
+    "straight", "circle", "figure-eight", "slalom", "lane-change", "multi-line",
+    "random",   "stop",   "accelerate",   "brake",  "u-turn"};
 
 }  // namespace
 
@@ -47,7 +47,7 @@ std::string JoinNames(const std::vector<const char*>& names) {
 
 bool TurnsOnRadius(ManoeuvreKind kind) {
   return kind == ManoeuvreKind::kCircle || kind == ManoeuvreKind::kFigureEight ||
-         kind == ManoeuvreKind::kMultiLine;
+         kind == ManoeuvreKind::kMultiLine || kind == ManoeuvreKind::kUTurn;
 }
 
 bool HasLateralOffset(ManoeuvreKind kind) {

@@ -20,16 +20,18 @@ enum class ManoeuvreKind {
   kStop,
   kAccelerate,
   kBrake,
+  kUTurn,  // half a lap between two straight-joined segments (sim/drive_plan.h)
 };
 
 // The file name of a manoeuvre: "straight", "circle", "figure-eight", "slalom", "lane-change",
-// "multi-line", "random", "stop", "accelerate", "brake".
+// "multi-line", "random", "stop", "accelerate", "brake", "u-turn".
 const char* ManoeuvreName(ManoeuvreKind kind);
 
 // The manoeuvre named `name`, or nothing for an unknown name.
 std::optional<ManoeuvreKind> ParseManoeuvreKind(const std::string& name);
 
-// Names allowed in ManoeuvreConfig::name (every manoeuvre except stop, accelerate and brake).
+// Names allowed in ManoeuvreConfig::name (every manoeuvre except stop, accelerate, brake and
+// u-turn).
 const std::vector<const char*>& SingleManoeuvreNames();
 
 // Names allowed in a drive-plan segment (every manoeuvre except random).
@@ -38,7 +40,7 @@ const std::vector<const char*>& SegmentManoeuvreNames();
 // "a, b, c": the names joined for messages and help texts.
 std::string JoinNames(const std::vector<const char*>& names);
 
-// The manoeuvres that turn on radius_m (circle, figure-eight, multi-line).
+// The manoeuvres that turn on radius_m (circle, figure-eight, multi-line, u-turn).
 bool TurnsOnRadius(ManoeuvreKind kind);
 
 // The manoeuvres shaped by amplitude_m and wavelength_m (slalom, lane-change).

@@ -62,7 +62,7 @@ TEST(PlanSearch, EveryProposedCruiseKeepsTheLateralAccelerationLimit) {
 
 // The hand-designed serpentine weave course of lot_weave_plan.toml (README "Designing the drive")
 // is what its file says for the design on the lot: inside the 120 m x 80 m lot, every turn within
-// the lateral limit, every target predicted met, in under 62 s (its U-turns turn half a lap: the
+// the lateral limit, every target predicted met, in 62 s (its U-turns turn half a lap: the
 // passes are parallel, so the course is 100 m x 80 m, not wider).
 TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
   const std::string configs = vfe::testing::SourceDir() + "/experiments/configs/";
@@ -76,7 +76,7 @@ TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
   EXPECT_EQ(c.area_excess_m, 0.0);
   EXPECT_LE(c.worst_ratio, 1.0);
   EXPECT_GT(c.worst_ratio, 0.9);  // yaw binds: the file says one pass fewer misses it
-  EXPECT_LT(c.duration_s, 62.0);
+  EXPECT_LT(c.duration_s, 62.5);
   EXPECT_TRUE(c.Feasible(spec));
 }
 

@@ -81,7 +81,7 @@ TEST(DriveSegmentsTomlTest, BadPlansNameFileLineSegmentAndKey) {
   EXPECT_EQ(ErrorOf(replace("\"figure-eight\"", "\"donut\"")),
             "plan.toml:11:13: drive.segments[1].manoeuvre: unknown manoeuvre \"donut\"; expected "
             "one of straight, circle, figure-eight, slalom, lane-change, multi-line, stop, "
-            "accelerate, brake");
+            "accelerate, brake, u-turn");
   EXPECT_EQ(ErrorOf(replace("radius_m = 20\n", "")),
             "plan.toml:10:1: drive.segments[1].radius_m: missing (figure-eight)");
   EXPECT_EQ(ErrorOf(replace("radius_m = 20", "radius_m = 2")),
