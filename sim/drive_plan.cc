@@ -14,6 +14,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kPathStepM = 0.1;  // as single manoeuvres (sim/manoeuvre.cc)
 constexpr double kMaxPlanDurationS = 3600.0;
 constexpr int kMaxCount = 10000;
+constexpr double kSameSpeedMps = 1e-9;
 
 bool Given(double value) { return !std::isnan(value); }
 
@@ -264,13 +265,16 @@ std::vector<SegmentTiming> TimeSegments(const std::vector<DriveSegment>& segment
     t.entry_speed_mps = v_in;
     t.speed_mps = s.manoeuvre == ManoeuvreKind::kStop ? 0.0 : s.speed_mps;
     const double a = AccelOf(s), dv = t.speed_mps - v_in;
-    t.ramp_s = std::abs(dv) / a;
+    // Speeds that differ in the last bits only (9.2 written as 9.2000000000000011 and as
+    // 9.1999999999999993) are one speed: a ramp of 1e-15 s put two speed knots at one time, and
+    // the arc length through them was NaN.
+    t.ramp_s = std::abs(dv) > kSameSpeedMps ? std::abs(dv) / a : 0.0;
     t.ramp_m = 0.5 * (v_in + t.speed_mps) * t.ramp_s;
     const std::string change = "from " + Num(v_in) + " to " + Num(t.speed_mps) + " m/s at " +
                                Num(a) + " m/s^2 (" + Num(t.ramp_s) + " s, " + Num(t.ramp_m) + " m)";
-    if (s.manoeuvre == ManoeuvreKind::kAccelerate && !(dv > 0.0))
+    if (s.manoeuvre == ManoeuvreKind::kAccelerate && !(dv > kSameSpeedMps))
       Fail(i, s, "speed_mps", Num(s.speed_mps), "must be above the entry speed " + Num(v_in));
-    if (s.manoeuvre == ManoeuvreKind::kBrake && !(dv < 0.0))
+    if (s.manoeuvre == ManoeuvreKind::kBrake && !(dv < -kSameSpeedMps))
       Fail(i, s, "speed_mps", Num(s.speed_mps), "must be below the entry speed " + Num(v_in));
     if (TurnsOnRadius(s.manoeuvre)) {
       const double v_max = std::max(v_in, t.speed_mps);

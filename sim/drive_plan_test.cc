@@ -455,6 +455,20 @@ TEST(DrivePlanTest, UTurnsTurnHalfALapBetweenTheirNeighbours) {
       EXPECT_LT(half_way, 0.7 * kPi);
     }
   }
+  // A u-turn entered at its speed written two ways (9.2 after a brake, 9.1999999999999993 as a
+  // turn rounds it): one speed, no ramp, a finite path (the ramp of 1e-15 s made every position
+  // after it NaN, which the design's area check then passed).
+  DriveSegment to_9_2 = slower;
+  to_9_2.speed_mps = 9.2000000000000011;
+  DriveSegment at_9_2 = left;
+  at_9_2.speed_mps = 9.1999999999999993;
+  at_9_2.radius_m = 21.2;
+  DriveSegment long_line = line;
+  long_line.duration_s = 30.0;  // a ramp of 1e-15 s after 34 s is below the time's resolution
+  const DrivePlan rounded = BuildDrivePlan({long_line, faster, to_9_2, at_9_2, line});
+  for (const PlanSample& p : SamplePlan(rounded, 0.5)) {
+    ASSERT_TRUE(std::isfinite(p.x_m) && std::isfinite(p.y_m)) << p.t;
+  }
   EXPECT_EQ(DescribeSegment(left), "u-turn 8.5 m/s R 18.6 m left");
   ExpectSegmentError({left, line}, 0, "manoeuvre", "it is the first segment");
   ExpectSegmentError({line, left}, 1, "manoeuvre", "it is the last segment");

@@ -199,7 +199,7 @@ DesignSpec LoadDesignSpec(const std::string& path) {
       sim::ManoeuvreKind::kFigureEight, sim::ManoeuvreKind::kCircle,
       sim::ManoeuvreKind::kSlalom,      sim::ManoeuvreKind::kLaneChange,
       sim::ManoeuvreKind::kStraight,    sim::ManoeuvreKind::kAccelerate,
-      sim::ManoeuvreKind::kBrake};
+      sim::ManoeuvreKind::kBrake,       sim::ManoeuvreKind::kUTurn};
   spec.manoeuvres = all;
   if (const toml::table* t = r.Table(root, "search")) {
     r.Known(*t, "search.", {"manoeuvres", "max_evaluations"});
@@ -213,7 +213,7 @@ DesignSpec LoadDesignSpec(const std::string& path) {
         if (!kind || std::find(all.begin(), all.end(), *kind) == all.end())
           r.Fail(item, "search.manoeuvres",
                  "unknown or not designable; one of figure-eight, circle, slalom, lane-change, "
-                 "straight, accelerate, brake");
+                 "straight, accelerate, brake, u-turn");
         spec.manoeuvres.push_back(*kind);
       }
     }

@@ -23,8 +23,9 @@ constexpr double kPi = M_PI;
 constexpr double kAreaToleranceM = 0.5;
 constexpr double kMinBlockS = 5.0;
 constexpr double kMinSlalomAmplitudeM = 0.1;
-constexpr double kMaxWeaveHz = 1.0;   // slalom: at most one steering cycle a second
-constexpr double kEdgeMarginM = 2.0;  // kept free at the lot's edges
+constexpr double kMaxWeaveHz = 1.0;       // slalom: at most one steering cycle a second
+constexpr double kMinWavelengthM = 10.0;  // a plan's shortest slalom (sim/drive_plan.h)
+constexpr double kEdgeMarginM = 2.0;      // kept free at the lot's edges
 constexpr int kShortenSteps = 8;
 constexpr double kLengthenFactors[] = {1.25, 1.5, 2.0, 3.0};
 
@@ -48,8 +49,98 @@ int BlockParameters(BlockKind kind) {
       return 4;
     case BlockKind::kStraight:
       return 2;
+    case BlockKind::kWeaveCourse:
+      return 6;
   }
   return 0;
+}
+
+// The smallest u-turn radius at speed v: the lateral limit, and room for its join clothoids
+// (sim/drive_plan.h: each covers 40 max(v, 5) / R m, and may take at most half of the u-turn's arc
+// beside a slalom, pi R / 2).
+double UTurnRadius(const DesignSpec& spec, double v) {
+  const double clothoid = std::sqrt(80.0 * std::max(v, 5.0) / kPi) * 1.01;
+  return std::max({5.0, v * v / spec.limits.max_lateral_accel_mps2, clothoid});
+}
+
+// A slalom's wavelength and amplitude at its speed from two normalised parameters. Peak lateral
+// acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v / lambda)^2. Wavelengths from
+// the shortest a driver weaves (one a second, and at least a plan's 10 m) or the smallest amplitude
+// keeps within the limit, to 100 m, on a log scale: short, small weaves (9-15 m, 0.1-0.2 m at 9-10
+// m/s) excite roll rate, and with it the lever arm's y, most.
+void WeaveShape(const DesignSpec& spec, double u_wavelength, double u_amplitude,
+                sim::DriveSegment* s) {
+  const double v = s->speed_mps, a_lat = spec.limits.max_lateral_accel_mps2;
+  const double lambda_lo = std::max(
+      {kMinWavelengthM, v / kMaxWeaveHz, 2.0 * kPi * v * std::sqrt(kMinSlalomAmplitudeM / a_lat)});
+  const double lambda_hi = std::max(lambda_lo, 100.0);
+  s->wavelength_m = lambda_lo * std::pow(lambda_hi / lambda_lo, u_wavelength);
+  const double a_max = a_lat * std::pow(s->wavelength_m / (2.0 * kPi * v), 2);
+  const double lateral_room = (spec.area.road ? spec.area.lane_width_m : spec.area.width_m / 4.0);
+  s->amplitude_m =
+      Lerp(kMinSlalomAmplitudeM,
+           std::max(kMinSlalomAmplitudeM, std::min({a_max, lateral_room, 5.0})), u_amplitude);
+}
+
+// A weave course at speed v from u[0..4] (wavelength, amplitude, cycles per weave pass, the speed
+// passes' top speed, their acceleration): five passes joined by u-turns turning left, right,
+// right, left, so the turns balance (yaw apart from the lever arm's x, CONVENTIONS fact 2) and the
+// passes lie 0, 2, 4, 2 and 0 u-turn radii across. The first, third and fifth weave (the body's
+// roll rate: the lever arm's y); the second and fourth accelerate to the top speed and brake back
+// (yaw's information grows with the speed squared, and braking pitches the body). The speed is in
+// whole tenths, so that the driver's rounding (RoundedForDriver) keeps every pass and u-turn at one
+// speed. The u-turns are the smallest the speed allows (UTurnRadius): the lot's shorter side
+// holds four of them.
+void WeaveCourseSegments(const DesignSpec& spec, double v, const double* u,
+                         std::vector<sim::DriveSegment>* out) {
+  v = std::max(std::floor(v * 10.0) / 10.0, std::ceil(spec.min_speed_mps * 10.0) / 10.0);
+  sim::DriveSegment weave;
+  weave.manoeuvre = sim::ManoeuvreKind::kSlalom;
+  weave.speed_mps = v;
+  WeaveShape(spec, u[0], u[1], &weave);
+  weave.count = 2 + static_cast<int>(std::lround(6.0 * std::clamp(u[2], 0.0, 1.0)));
+  sim::DriveSegment u_turn;
+  u_turn.manoeuvre = sim::ManoeuvreKind::kUTurn;
+  u_turn.speed_mps = v;
+  u_turn.radius_m = UTurnRadius(spec, v);
+  const double top =
+      Lerp(std::min(v + 1.0, spec.limits.max_speed_mps), spec.limits.max_speed_mps, u[3]);
+  const double accel = Lerp(0.5, spec.limits.max_longitudinal_accel_mps2, u[4]);
+  std::vector<sim::DriveSegment> speed_pass;
+  if (top >= v + 0.5) {
+    sim::DriveSegment faster;
+    faster.manoeuvre = sim::ManoeuvreKind::kAccelerate;
+    faster.speed_mps = top;
+    faster.accel_mps2 = accel;
+    sim::DriveSegment slower = faster;
+    slower.manoeuvre = sim::ManoeuvreKind::kBrake;
+    slower.speed_mps = v;
+    speed_pass = {faster, slower};
+  } else {  // no room above v: a straight
+    sim::DriveSegment line;
+    line.manoeuvre = sim::ManoeuvreKind::kStraight;
+    line.speed_mps = v;
+    line.duration_s = 3.0;
+    speed_pass = {line};
+  }
+  const int turns[] = {1, -1, -1, 1};
+  for (int pass = 0; pass < 5; ++pass) {
+    if (pass % 2 == 0) {
+      out->push_back(weave);
+    } else {
+      out->insert(out->end(), speed_pass.begin(), speed_pass.end());
+    }
+    if (pass < 4) {
+      u_turn.direction = turns[pass];
+      out->push_back(u_turn);
+    }
+  }
+}
+
+// The speed whose weave course (five passes, 4 u-turn radii across) fills the lot's shorter side.
+double CourseFitSpeed(const DesignSpec& spec) {
+  const double across = std::min(spec.area.length_m, spec.area.width_m) - 2.0 * kEdgeMarginM - 2.0;
+  return std::sqrt(spec.limits.max_lateral_accel_mps2 * std::max(across / 4.0, 5.0));
 }
 
 // The largest turn radius the lot holds for a figure-eight (4 R x 2 R) or a circle (2 R x 2 R).
@@ -111,6 +202,12 @@ void Score(const DesignSpec& spec, Candidate* c) {
 // steps; road: along the road).
 void FitArea(const DesignSpec& spec, const sim::DrivePlan& plan, Candidate* c) {
   const std::vector<sim::PlanSample> path = sim::SamplePlan(plan, 0.5);
+  for (const sim::PlanSample& s : path) {
+    if (!std::isfinite(s.x_m) || !std::isfinite(s.y_m)) {  // not a path: never inside
+      c->area_excess_m = kInf;
+      return;
+    }
+  }
   const double length = spec.area.road ? spec.area.straight_length_m : spec.area.length_m;
   const double width = spec.area.road ? 2.0 * spec.area.lane_width_m : spec.area.width_m;
   c->area_excess_m = kInf;
@@ -258,11 +355,20 @@ void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
 // proving ground whose straight holds the weave; from here the first run ends at 77 s in the
 // release build and 113 s in the sanitizer build, whose rounding differs (docs/design.md, "Where
 // the search starts").
-std::vector<double> StartPoint(const std::vector<BlockKind>& blocks) {
+//
+// A weave course starts at the speed whose u-turns fill the lot's shorter side, short weaves at the
+// lateral limit, 2 cycles a pass, speed passes half-way to the top speed at the longitudinal limit
+// (on the lot: 8.6 m/s, 2 cycles of 11 m, 12 m/s; docs/design.md, "Weave courses").
+std::vector<double> StartPoint(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
   std::vector<double> u;
   for (BlockKind b : blocks) {
     if (b == BlockKind::kSlalom) {
       u.insert(u.end(), {0.5, 0.18, 1.0, 0.25});  // speed, wavelength, amplitude, duration
+    } else if (b == BlockKind::kWeaveCourse) {
+      const double v = (CourseFitSpeed(spec) - spec.min_speed_mps) /
+                       std::max(spec.limits.max_speed_mps - spec.min_speed_mps, 1e-9);
+      // speed, wavelength, amplitude, cycles per pass, speed-pass speed, its acceleration
+      u.insert(u.end(), {std::clamp(v, 0.0, 1.0), 0.18, 1.0, 0.0, 0.5, 1.0});
     } else {
       u.insert(u.end(), static_cast<std::size_t>(BlockParameters(b)), 0.5);
     }
@@ -283,7 +389,7 @@ void RunCobyla(const DesignSpec& spec, SearchState* state) {
   nlopt_set_maxeval(opt, spec.max_evaluations);
   nlopt_set_xtol_abs1(opt, 1e-3);
   nlopt_set_initial_step(opt, step.data());
-  std::vector<double> u = StartPoint(*state->blocks);
+  std::vector<double> u = StartPoint(spec, *state->blocks);
   double value = 0.0;
   nlopt_optimize(opt, u.data(), &value);
   nlopt_destroy(opt);
@@ -337,6 +443,13 @@ bool BlockAllowed(const DesignSpec& spec, BlockKind kind) {
     case BlockKind::kBrakeCycle:
       return Allowed(spec, ManoeuvreKind::kStraight) && Allowed(spec, ManoeuvreKind::kBrake) &&
              Allowed(spec, ManoeuvreKind::kAccelerate);
+    case BlockKind::kWeaveCourse:
+      return turns_fit && Allowed(spec, ManoeuvreKind::kSlalom) &&
+             Allowed(spec, ManoeuvreKind::kUTurn) && Allowed(spec, ManoeuvreKind::kBrake) &&
+             Allowed(spec, ManoeuvreKind::kAccelerate) &&
+             CourseFitSpeed(spec) >= spec.min_speed_mps &&
+             4.0 * UTurnRadius(spec, spec.min_speed_mps) <=
+                 std::min(spec.area.length_m, spec.area.width_m);
   }
   return false;
 }
@@ -357,6 +470,8 @@ const char* BlockName(BlockKind kind) {
       return "straight";
     case BlockKind::kBrakeCycle:
       return "brake-accelerate cycle";
+    case BlockKind::kWeaveCourse:
+      return "weave course";
   }
   return "";
 }
@@ -394,6 +509,7 @@ std::vector<std::vector<BlockKind>> DesignTemplates(const DesignSpec& spec) {
       {B::kSlalom, B::kBrakeCycle},
       {B::kLaneChange, B::kBrakeCycle},
       {B::kFigureEight, B::kSlalom},
+      {B::kWeaveCourse},
   };
   std::vector<std::vector<B>> out;
   for (const std::vector<B>& t : all) {
@@ -448,20 +564,8 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
       }
       case BlockKind::kSlalom: {
         s.manoeuvre = sim::ManoeuvreKind::kSlalom;
-        // Peak lateral acceleration of y = A sin(2 pi x / lambda) at speed v: A (2 pi v /
-        // lambda)^2. Wavelengths from the shortest a driver weaves (one a second) or the smallest
-        // amplitude keeps within the limit, to 100 m, on a log scale: short, small weaves (9-15 m,
-        // 0.1-0.2 m at 9-10 m/s) excite roll rate, and with it the lever arm's y, most.
-        const double lambda_lo =
-            std::max(v / kMaxWeaveHz, 2.0 * kPi * v * std::sqrt(kMinSlalomAmplitudeM / a_lat));
-        const double lambda_hi = std::max(lambda_lo, 100.0);
-        s.wavelength_m = lambda_lo * std::pow(lambda_hi / lambda_lo, u[i++]);
-        const double a_max = a_lat * std::pow(s.wavelength_m / (2.0 * kPi * v), 2);
-        const double lateral_room =
-            (spec.area.road ? spec.area.lane_width_m : spec.area.width_m / 4.0);
-        s.amplitude_m =
-            Lerp(kMinSlalomAmplitudeM,
-                 std::max(kMinSlalomAmplitudeM, std::min({a_max, lateral_room, 5.0})), u[i++]);
+        WeaveShape(spec, u[i], u[i + 1], &s);
+        i += 2;
         const double d = Lerp(kMinBlockS, d_hi, u[i++]);
         s.count = std::max(2, static_cast<int>(std::lround(d * v / s.wavelength_m)));
         s.direction = turn++ % 2 == 0 ? 1 : -1;
@@ -483,6 +587,10 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
         s.manoeuvre = sim::ManoeuvreKind::kStraight;
         s.duration_s = Lerp(kMinBlockS, d_hi, u[i++]);
         out.push_back(s);
+        break;
+      case BlockKind::kWeaveCourse:
+        WeaveCourseSegments(spec, v, &u[i], &out);
+        i += 5;
         break;
       case BlockKind::kBrakeCycle: {
         // 3 s straight at v, brake to the low speed, accelerate back: pitch under braking

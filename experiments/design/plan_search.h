@@ -1,14 +1,14 @@
 // The search of `vfe design` (docs/design.md): drive-plan templates (a sequence of blocks: a
 // figure-eight, a left-right circle pair, a slalom, lane changes, a straight, a brake-and-
-// accelerate cycle) whose continuous parameters (speeds, radii, amplitudes, wavelengths, durations)
-// NLopt's COBYLA (derivative-free, with inequality constraints; Powell 1994) searches, every
-// candidate scored by vfe predict (experiments/sweep/predict.h) as the driver will drive it
-// (RoundedForDriver: scoring the unrounded plan let the search settle on plans that rounding took
-// off the targets, and gave shorter plans at 10 evaluations than at 40). Shortest mode: minimise
-// the drive time subject to RMSE <= target for every targeted parameter and the path inside the
-// area; budget mode: minimise the criterion subject to the time budget and the area. Templates are
-// searched in parallel (OpenMP); each search is deterministic, so the design does not depend on
-// the thread count.
+// accelerate cycle, a weave course folded by u-turns) whose continuous parameters (speeds, radii,
+// amplitudes, wavelengths, durations) NLopt's COBYLA (derivative-free, with inequality constraints;
+// Powell 1994) searches, every candidate scored by vfe predict (experiments/sweep/predict.h) as the
+// driver will drive it (RoundedForDriver: scoring the unrounded plan let the search settle on plans
+// that rounding took off the targets, and gave shorter plans at 10 evaluations than at 40).
+// Shortest mode: minimise the drive time subject to RMSE <= target for every targeted parameter and
+// the path inside the area; budget mode: minimise the criterion subject to the time budget and the
+// area. Templates are searched in parallel (OpenMP); each search is deterministic, so the design
+// does not depend on the thread count.
 #pragma once
 
 #include <functional>
@@ -21,7 +21,15 @@
 
 namespace vfe::experiments {
 
-enum class BlockKind { kFigureEight, kCirclePair, kSlalom, kLaneChange, kStraight, kBrakeCycle };
+enum class BlockKind {
+  kFigureEight,
+  kCirclePair,
+  kSlalom,
+  kLaneChange,
+  kStraight,
+  kBrakeCycle,
+  kWeaveCourse,
+};
 const char* BlockName(BlockKind kind);
 
 // One scored plan.

@@ -22,6 +22,7 @@ double PeakLateralAccel(const sim::DriveSegment& s) {
   switch (s.manoeuvre) {
     case sim::ManoeuvreKind::kCircle:
     case sim::ManoeuvreKind::kFigureEight:
+    case sim::ManoeuvreKind::kUTurn:
       return v * v / s.radius_m;
     case sim::ManoeuvreKind::kSlalom:
       return s.amplitude_m * std::pow(2.0 * kPi * v / s.wavelength_m, 2);
@@ -60,10 +61,49 @@ TEST(PlanSearch, EveryProposedCruiseKeepsTheLateralAccelerationLimit) {
   EXPECT_GT(checked, 1000);
 }
 
-// The hand-designed serpentine weave course of lot_weave_plan.toml (README "Designing the drive")
-// is what its file says for the design on the lot: inside the 120 m x 80 m lot, every turn within
-// the lateral limit, every target predicted met, in 62 s (its U-turns turn half a lap: the
-// passes are parallel, so the course is 100 m x 80 m, not wider).
+// Every weave course the search can propose, rounded for the driver, is a plan (its u-turns fit
+// their speed) whose turns balance and whose five passes are parallel: the first, third and fifth
+// one way, the second and fourth the other, each pass and u-turn at one speed.
+TEST(PlanSearch, AWeaveCourseFoldsItsPassesBesideEachOther) {
+  const DesignSpec spec =
+      LoadDesignSpec(vfe::testing::SourceDir() + "/experiments/configs/design_default.toml");
+  const std::vector<BlockKind> course = {BlockKind::kWeaveCourse};
+  ASSERT_EQ(ParameterCount(course), 6);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int draw = 0; draw < 100; ++draw) {
+    std::vector<double> u(6);
+    for (double& x : u) x = draw < 2 ? static_cast<double>(draw) : unit(rng);
+    const std::vector<sim::DriveSegment> segments =
+        RoundedForDriver(TemplateSegments(spec, course, u));
+    int turn_sum = 0, u_turns = 0;
+    for (const sim::DriveSegment& s : segments) {
+      if (s.manoeuvre != sim::ManoeuvreKind::kUTurn) continue;
+      turn_sum += s.direction;
+      ++u_turns;
+      EXPECT_EQ(s.speed_mps, segments.front().speed_mps);
+    }
+    EXPECT_EQ(u_turns, 4);
+    EXPECT_EQ(turn_sum, 0);
+    const sim::DrivePlan plan = sim::BuildDrivePlan(segments, spec.limits);
+    std::vector<double> pass_heading;  // at the end of each weave pass (its base direction)
+    for (const sim::SegmentSpan& span : plan.spans) {
+      if (span.manoeuvre == sim::ManoeuvreKind::kSlalom)
+        pass_heading.push_back(plan.path.At(span.end_arc_m - 1e-6).heading);
+      EXPECT_NEAR(span.entry_speed_mps, segments.front().speed_mps,
+                  span.manoeuvre == sim::ManoeuvreKind::kBrake ? 20.0 : 1e-9);
+    }
+    ASSERT_EQ(pass_heading.size(), 3u);
+    for (const double h : pass_heading) {
+      // the weave passes run one way (u-turns rounded to 0.1 m turn within 0.5 deg of a half lap)
+      EXPECT_NEAR(std::remainder(h - pass_heading[0], 2.0 * kPi), 0.0, 0.02) << draw;
+    }
+  }
+}
+
+// The plan `vfe design` finds on the lot, shipped as lot_weave_plan.toml (README "Designing the
+// drive"), is still what README says of it: inside the 120 m x 80 m lot, every turn within the
+// lateral limit, every target predicted met with the design's margin, in 48 s; yaw binds.
 TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
   const std::string configs = vfe::testing::SourceDir() + "/experiments/configs/";
   const DesignSpec spec = LoadDesignSpec(configs + "design_default.toml");
@@ -73,10 +113,10 @@ TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
     EXPECT_LE(PeakLateralAccel(s), spec.limits.max_lateral_accel_mps2);
   const Candidate c = EvaluatePlan(spec, segments);
   ASSERT_TRUE(c.valid) << c.error;
-  EXPECT_EQ(c.area_excess_m, 0.0);
+  EXPECT_LT(c.area_excess_m, 0.5);  // the design's tolerance (its path is sampled every 0.5 s)
   EXPECT_LE(c.worst_ratio, 1.0);
-  EXPECT_GT(c.worst_ratio, 0.9);  // yaw binds: the file says one pass fewer misses it
-  EXPECT_LT(c.duration_s, 62.5);
+  EXPECT_GT(c.worst_ratio, 0.9);  // yaw
+  EXPECT_LT(c.duration_s, 48.5);
   EXPECT_TRUE(c.Feasible(spec));
 }
 
