@@ -137,10 +137,15 @@ void WeaveCourseSegments(const DesignSpec& spec, double v, const double* u,
   }
 }
 
-// The speed whose weave course (five passes, 4 u-turn radii across) fills the lot's shorter side.
+// The fastest weave course across the lot's shorter side: four u-turn radii at the lateral limit,
+// and the 2.4 m its path reaches beyond them (the weaves' amplitude, the clothoids; measured on
+// the lot at 8.8 m/s: 80.1 m for 77.6) less the area check's 0.5 m tolerance. A weave course's
+// speed ranges up to it, so every course fits across; COBYLA, free to go faster, ended outside
+// the lot (9.3 m/s, 4 R = 87 m) where the course at 8.8 m/s reaches every target.
 double CourseFitSpeed(const DesignSpec& spec) {
-  const double across = std::min(spec.area.length_m, spec.area.width_m) - 2.0 * kEdgeMarginM - 2.0;
-  return std::sqrt(spec.limits.max_lateral_accel_mps2 * std::max(across / 4.0, 5.0));
+  const double across = std::min(spec.area.length_m, spec.area.width_m) - 2.0;
+  return std::min(spec.limits.max_speed_mps,
+                  std::sqrt(spec.limits.max_lateral_accel_mps2 * std::max(across / 4.0, 5.0)));
 }
 
 // The largest turn radius the lot holds for a figure-eight (4 R x 2 R) or a circle (2 R x 2 R).
@@ -358,17 +363,15 @@ void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
 //
 // A weave course starts at the speed whose u-turns fill the lot's shorter side, short weaves at the
 // lateral limit, 2 cycles a pass, speed passes half-way to the top speed at the longitudinal limit
-// (on the lot: 8.6 m/s, 2 cycles of 11 m, 12 m/s; docs/design.md, "Weave courses").
+// (on the lot: 8.8 m/s, 2 cycles of 10 m, 12 m/s; docs/design.md, "Weave courses").
 std::vector<double> StartPoint(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
   std::vector<double> u;
   for (BlockKind b : blocks) {
     if (b == BlockKind::kSlalom) {
       u.insert(u.end(), {0.5, 0.18, 1.0, 0.25});  // speed, wavelength, amplitude, duration
     } else if (b == BlockKind::kWeaveCourse) {
-      const double v = (CourseFitSpeed(spec) - spec.min_speed_mps) /
-                       std::max(spec.limits.max_speed_mps - spec.min_speed_mps, 1e-9);
       // speed, wavelength, amplitude, cycles per pass, speed-pass speed, its acceleration
-      u.insert(u.end(), {std::clamp(v, 0.0, 1.0), 0.18, 1.0, 0.0, 0.5, 1.0});
+      u.insert(u.end(), {1.0, 0.18, 1.0, 0.0, 0.5, 1.0});
     } else {
       u.insert(u.end(), static_cast<std::size_t>(BlockParameters(b)), 0.5);
     }
@@ -588,8 +591,9 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
         s.duration_s = Lerp(kMinBlockS, d_hi, u[i++]);
         out.push_back(s);
         break;
-      case BlockKind::kWeaveCourse:
-        WeaveCourseSegments(spec, v, &u[i], &out);
+      case BlockKind::kWeaveCourse:  // at most the speed that fits across (CourseFitSpeed)
+        WeaveCourseSegments(spec, Lerp(spec.min_speed_mps, CourseFitSpeed(spec), u[i - 1]), &u[i],
+                            &out);
         i += 5;
         break;
       case BlockKind::kBrakeCycle: {
