@@ -56,10 +56,11 @@ int BlockParameters(BlockKind kind) {
 }
 
 // The smallest u-turn radius at speed v: the lateral limit, and room for its join clothoids
-// (sim/drive_plan.h: each covers 40 max(v, 5) / R m, and may take at most half of the u-turn's arc
-// beside a slalom, pi R / 2).
+// (sim/drive_plan.h: each covers max(v, 5) / (R kJoinCurvatureRatePerMS) m, and may take at most
+// half of the u-turn's arc beside a slalom, pi R / 2).
 double UTurnRadius(const DesignSpec& spec, double v) {
-  const double clothoid = std::sqrt(80.0 * std::max(v, 5.0) / kPi) * 1.01;
+  const double clothoid =
+      std::sqrt(2.0 * std::max(v, 5.0) / (sim::kJoinCurvatureRatePerMS * kPi)) * 1.01;
   return std::max({5.0, v * v / spec.limits.max_lateral_accel_mps2, clothoid});
 }
 
