@@ -462,7 +462,7 @@ int ScreenOutliers(const EstimatorOptions& options, const State& s, SampleSet* s
       ResidualCovariance(options.noise.velocity_sigma_mps, options.noise.gyro_sigma_radps,
                          options.noise.nhc_sigma_mps, s.R_VB, s.l_B)
           .inverse();
-  std::vector<double> m2;
+  UninitializedVector<double> m2;
   samples->Mahalanobis2(ResidualMap(s.R_VB, s.l_B, s.k, Constants(options, s)), W, &m2);
   const std::size_t n = m2.size();
   const std::size_t stride = std::max<std::size_t>(1, n / kMedianSubsample);
@@ -702,13 +702,11 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   if (options.outliers.reject) {
     const double v_max2 = options.outliers.max_speed_mps * options.outliers.max_speed_mps;
     const double w_max2 = options.outliers.max_rate_radps * options.outliers.max_rate_radps;
-    // Non-finite samples are bad input (SampleSet::Assign names them), not outliers.
-    // Component-wise too: |v|^2 of a row of 1e308 overflows (to inf, which the component-wise test
-    // has flagged already). Branch-free: almost every sample is plausible.
+    // Non-finite samples are bad input (SampleSet::Assign names them), not outliers. |v_B|^2 of a
+    // row of 1e308 overflows to inf, which is above the limit too. Branch-free: almost every sample
+    // is plausible.
     const auto implausible = [&](const ImuSample& sample) {
-      const bool large = (sample.v_B.cwiseAbs().maxCoeff() > options.outliers.max_speed_mps) |
-                         (sample.w_B.cwiseAbs().maxCoeff() > options.outliers.max_rate_radps) |
-                         (sample.v_B.squaredNorm() > v_max2) | (sample.w_B.squaredNorm() > w_max2);
+      const bool large = (sample.v_B.squaredNorm() > v_max2) | (sample.w_B.squaredNorm() > w_max2);
       return RatesAndVelocityFinite(sample) & large;
     };
     for (const ImuSample& sample : log) {

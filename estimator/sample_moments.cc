@@ -476,7 +476,7 @@ WeightedMoments SampleSet::HuberMoments(const ResidualMatrix& Tyz, const Eigen::
 }
 
 void SampleSet::Mahalanobis2(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,
-                             std::vector<double>* out) const {
+                             UninitializedVector<double>* out) const {
   const std::size_t padded = columns_[0].size();
   out->resize(padded);
   const double w00 = W(0, 0), w01 = 2.0 * W(0, 1), w11 = W(1, 1);

@@ -130,7 +130,7 @@ class SampleSet {
 
   // m_i^2 = r_i^T W r_i, r_i = Tyz z_i, for every sample, into *out (resized to size()).
   void Mahalanobis2(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,
-                    std::vector<double>* out) const;
+                    UninitializedVector<double>* out) const;
 
  private:
   // noise_sums_ over the kept samples.

@@ -365,7 +365,7 @@ void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
 // A weave course starts at the speed whose u-turns fill the lot's shorter side, short weaves at the
 // lateral limit, 2 cycles a pass, speed passes half-way to the top speed at the longitudinal limit
 // (on the lot: 8.8 m/s, 2 cycles of 10 m, 12 m/s; docs/design.md, "Weave courses").
-std::vector<double> StartPoint(const DesignSpec& spec, const std::vector<BlockKind>& blocks) {
+std::vector<double> StartPoint(const std::vector<BlockKind>& blocks) {
   std::vector<double> u;
   for (BlockKind b : blocks) {
     if (b == BlockKind::kSlalom) {
@@ -393,7 +393,7 @@ void RunCobyla(const DesignSpec& spec, SearchState* state) {
   nlopt_set_maxeval(opt, spec.max_evaluations);
   nlopt_set_xtol_abs1(opt, 1e-3);
   nlopt_set_initial_step(opt, step.data());
-  std::vector<double> u = StartPoint(spec, *state->blocks);
+  std::vector<double> u = StartPoint(*state->blocks);
   double value = 0.0;
   nlopt_optimize(opt, u.data(), &value);
   nlopt_destroy(opt);
