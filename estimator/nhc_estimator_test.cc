@@ -372,6 +372,23 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   ExpectConsistent(c);
 }
 
+// An NHC violation that oscillates (a lightly damped body mode at 1.5 Hz, as bumps excite the
+// body's roll and pitch) beside white noise: batches shorter than a few of its periods count the
+// oscillation, which cancels over the drive, as variance. The batch length doubles while
+// consecutive batch sums are anti-correlated (score_covariance.h), and the reported sigma is the
+// trials' scatter (measured: 0.91-1.04; with the AR(1) plug-in's batches alone 0.61-0.83). The
+// sigmas then rest on fewer batches, whose t-like tails put up to 1.3 % of the trials beyond 3
+// sigma.
+TEST(NhcEstimatorTest, AnOscillatingViolationIsNotCountedAsVariance) {
+  MonteCarloCase c;
+  c.trials = 300;
+  c.noise.nhc_oscillation_sigma_mps = 0.1;
+  c.noise.nhc_oscillation_damping = 0.1;
+  c.drive.duration_s = 120.0;
+  c.max_outside_3_sigma = 0.02;
+  ExpectConsistent(c);
+}
+
 // Laps of a circle with a vertical NHC violation tied to the place on the lap (the road's bumps):
 // the covariance counts the laps' correlation (estimator/revisit_clusters.h), so the data's part of
 // pitch's sigma is wider than the time batches alone give (measured: 0.0238 against 0.0096 deg);

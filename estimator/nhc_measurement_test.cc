@@ -148,7 +148,7 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
 
   // The HAC scores: sums over batches of b samples (b as the estimator chose it) of the scores
   // J^T W r (roll entry 0), their sum of outer products times the degrees-of-freedom correction
-  // n_b / (n_b - p).
+  // n_b / (n_b - 1).
   const Eigen::MatrixXd basis = ParamMatrix::Identity().rightCols<kRest>();
   const ScoreCovariance hac =
       HacScoreCovariance(samples, at.Rbar_VB, at.l_B, at.k, at.model, W, 0.0, basis, 0.0);
@@ -169,8 +169,7 @@ TEST(NhcMeasurementTest, MomentNormalEquationsEqualStackedJacobians) {
     }
   }
   ASSERT_EQ(hac.batches, batches);
-  const Eigen::MatrixXd want =
-      outer.bottomRightCorner<kRest, kRest>() * batches / (batches - static_cast<double>(kRest));
+  const Eigen::MatrixXd want = outer.bottomRightCorner<kRest, kRest>() * batches / (batches - 1.0);
   EXPECT_LT((hac.B - want).cwiseAbs().maxCoeff(), 1e-12 * want.cwiseAbs().maxCoeff());
 }
 

@@ -18,6 +18,9 @@ using Lanes = Eigen::Array<double, kLanes, 1>;
 constexpr double kMaxRho = 0.9999;  // keeps the plug-in finite for a (near) unit-root series
 constexpr int kMinBatches = 20;
 constexpr int kChains = 4;  // independent accumulators per sum
+// Consecutive batch sums less correlated than this count as uncorrelated (the variance estimate
+// off by at most this fraction).
+constexpr double kMaxBatchCorrelation = 0.05;
 
 }  // namespace
 
@@ -137,15 +140,75 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
   const double alpha = den > 0.0 ? num / den : 0.0;
   const double bandwidth = 1.1447 * std::cbrt(alpha * static_cast<double>(n));
   const std::size_t max_batch = std::max<std::size_t>(1, n / kMinBatches);
-  const std::size_t b = std::clamp<std::size_t>(
+  std::size_t b = std::clamp<std::size_t>(
       static_cast<std::size_t>(std::lround(std::min(bandwidth, 1e15))), 1, max_batch);
 
+  // Batch sums of each component (batch j in entry j, zero-padded to whole lanes; roll's score is
+  // 0): at b = 1 the scores themselves, else sums of b consecutive scores in batch_sum.
+  std::size_t batches = n;
+  const double* sums[kParamDim] = {};
+  for (int a = 1; a < kParamDim; ++a) sums[a] = score[a].data();
+  UninitializedVector<double> batch_sum[kParamDim];
+  // Replaces the sums by sums of k consecutive ones (in place once they are batch_sum's). The
+  // components are summed side by side: each sum is a chain of dependent additions, and eleven
+  // independent chains keep the adders busy where one column at a time waited on each add.
+  const auto group = [&](std::size_t k) {
+    const std::size_t groups = (batches + k - 1) / k;
+    const std::size_t rows = (groups + kLanes - 1) / kLanes * kLanes;
+    if (batch_sum[1].empty()) {
+      for (int a = 1; a < kParamDim; ++a) batch_sum[a].resize(rows);
+    }
+    for (std::size_t j = 0; j < groups; ++j) {
+      double acc[kParamDim] = {};
+      const std::size_t end = std::min(batches, (j + 1) * k);
+      for (std::size_t i = j * k; i < end; ++i)
+        for (int a = 1; a < kParamDim; ++a) acc[a] += sums[a][i];
+      for (int a = 1; a < kParamDim; ++a) batch_sum[a][j] = acc[a];
+    }
+    for (int a = 1; a < kParamDim; ++a) {
+      std::fill(batch_sum[a].begin() + static_cast<std::ptrdiff_t>(groups),
+                batch_sum[a].begin() + static_cast<std::ptrdiff_t>(rows), 0.0);
+      sums[a] = batch_sum[a].data();
+    }
+    batches = groups;
+  };
+  if (b > 1) group(b);
+  // Batch means hold once the batch sums are uncorrelated. The AR(1) plug-in assumes a score whose
+  // correlation decays; one that oscillates (the body's roll and pitch over bumps, at 1-2 Hz) it
+  // can match to half a period: on the bumpy road b = 0.34 s, consecutive batch sums of opposite
+  // sign, and the oscillation, which cancels over the drive, counted as variance (yaw's sigma 2.1
+  // times its Monte Carlo spread on the bumpy slalom). Var(S at 2b) = 2 Var(S at b) (1 + rho_b),
+  // rho_b the lag-1 correlation of the batch sums at b: b doubles (the sums of pairs of batches)
+  // while a component the basis touches has rho_b below -max(kMaxBatchCorrelation, 2 /
+  // sqrt(n_b)) (2 / sqrt(n_b): the noise of rho_b over n_b uncorrelated batches) and at least
+  // kMinBatches remain. Positive correlation does not double it: the plug-in is built for it, and
+  // on the flat road it is the manoeuvre's own pattern repeating lap after lap (a bias of this car
+  // on this drive, the revisits' business below), which longer batches would count as variance
+  // (flat figure-eight yaw 0.96 -> 0.73 times sigma, measured).
+  const auto correlated = [&] {
+    if (batches < 3) return false;
+    const double limit =
+        std::max(kMaxBatchCorrelation, 2.0 / std::sqrt(static_cast<double>(batches)));
+    const auto nb = static_cast<Eigen::Index>(batches);
+    for (int a = 1; a < kParamDim; ++a) {
+      if (basis.row(a).norm() < 1e-12) continue;
+      const Eigen::Map<const Eigen::VectorXd> c(sums[a], nb);
+      const double c0 = c.squaredNorm();
+      const double c1 = c.head(nb - 1).dot(c.tail(nb - 1));
+      if (c0 > 0.0 && c1 / c0 < -limit) return true;
+    }
+    return false;
+  };
+  while (2 * b <= max_batch && correlated()) {
+    group(2);
+    b *= 2;
+  }
   out.batch_samples = static_cast<int>(b);
   // The correlation between visits of the same ground on different laps (revisit_clusters.h), from
-  // the per-sample scores before the batch sums overwrite them.
+  // the per-sample scores.
   ParamMatrix cross_visits = ParamMatrix::Zero();
   if (revisits) {
-    std::vector<double> t(n);
+    UninitializedVector<double> t(n);
     for (std::size_t i = 0; i < n; ++i) t[i] = samples.time(i);
     const RevisitCells cells =
         DeadReckonedCells(forward.data(), yaw_rate.data(), t.data(), n, revisit_cell_m);
@@ -157,37 +220,26 @@ ScoreCovariance HacScoreCovariance(const SampleSet& samples, const Eigen::Matrix
       cross_visits = CrossVisitOuter(columns, n, b, cells.cell);
     }
   }
-  // Batch sums in place (batch j of b samples into row j), then sum_j S_j S_j^T over them. The
-  // components are summed side by side: each batch sum is a chain of dependent additions, and
-  // nine independent chains keep the adders busy where one column at a time waited on each add.
-  std::size_t batches = n;
-  if (b > 1) {
-    batches = (n + b - 1) / b;
-    for (std::size_t j = 0; j < batches; ++j) {
-      double acc[kParamDim] = {};
-      const std::size_t end = std::min(n, (j + 1) * b);
-      for (std::size_t i = j * b; i < end; ++i)
-        for (int a = 1; a < kParamDim; ++a) acc[a] += score[a][i];
-      for (int a = 1; a < kParamDim; ++a) score[a][j] = acc[a];
-    }
-    for (int a = 1; a < kParamDim; ++a)
-      std::fill(score[a].begin() + static_cast<std::ptrdiff_t>(batches), score[a].end(), 0.0);
-  }
   const std::size_t rows = (batches + kLanes - 1) / kLanes * kLanes;
   Lanes acc[kParamDim][kParamDim];
   for (auto& row : acc)
     for (auto& a : row) a.setZero();
   for (std::size_t i = 0; i < rows; i += kLanes) {
     Lanes x[kParamDim];
-    for (int a = 1; a < kParamDim; ++a) x[a] = Lanes::Map(score[a].data() + i);
+    for (int a = 1; a < kParamDim; ++a) x[a] = Lanes::Map(sums[a] + i);
     for (int a = 1; a < kParamDim; ++a)
       for (int c = a; c < kParamDim; ++c) acc[a][c] += x[a] * x[c];
   }
   ParamMatrix sum_outer = ParamMatrix::Zero();  // roll's score is 0 (expected roll)
   for (int a = 1; a < kParamDim; ++a)
     for (int c = a; c < kParamDim; ++c) sum_outer(a, c) = sum_outer(c, a) = acc[a][c].sum();
+  // The residual scores' batch sums sum to the prior's gradient: the fit takes from each batch its
+  // share A_j A^-1 of the total score, 1 / n_b when the batches carry equal information, so the
+  // sum of their squares is scaled by n_b / (n_b - 1). HC1's n_b / (n_b - p) over-corrects once the
+  // batches are few: on the kinematic control with its batches doubled down to 20-50 (a check) and
+  // p = 12 the scatter was 0.76-0.97 times the reported sigma, with n_b / (n_b - 1) 0.97-1.07.
   const double nb = static_cast<double>(batches);
-  const double correction = nb > static_cast<double>(p) ? nb / (nb - static_cast<double>(p)) : 1.0;
+  const double correction = nb > 1.0 ? nb / (nb - 1.0) : 1.0;
   out.B = correction * (basis.transpose() * sum_outer * basis);
   if (out.revisited_cells > 0) {
     // Only the positive part of the cross-visit terms (over the estimated directions) is added:

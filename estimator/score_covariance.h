@@ -8,9 +8,11 @@
 // ((1 - rho_a)^6 (1 + rho_a)^2) / sum_a sigma_a^4 / (1 - rho_a)^4 over the score components a the
 // estimate moves (rho_a their lag-1 autocorrelation, sigma_a^2 the AR(1) innovation variance).
 // Batch means with batch length b is the Bartlett estimator with bandwidth b; b = round(S_T),
-// at least 1 and at most T / 20 (at least 20 batches). The batch sums S_b of the p estimated
-// directions obey p linear constraints (the scores sum to the prior's gradient at the optimum), so
-// sum_b S_b S_b^T is scaled by n_b / (n_b - p) (the degrees-of-freedom correction of HC1).
+// at least 1 and at most T / 20 (at least 20 batches). A score that oscillates (bumps exciting the
+// body's roll and pitch) the AR(1) plug-in can match to half its period, where consecutive batch
+// sums are anti-correlated and the oscillation counts as variance: b then doubles while the batch
+// sums' lag-1 correlation is significantly negative (score_covariance.cc). The batch sums sum to
+// the prior's gradient at the optimum, so sum_b S_b S_b^T is scaled by n_b / (n_b - 1).
 //
 // With revisit_cell_m > 0 the correlation between visits of the same ground on different laps is
 // added (revisit_clusters.h: a sample's score counts as correlated with those of its batch and

@@ -51,6 +51,12 @@ struct KinematicNoise {
   double velocity_sigma_mps = 0.0;  // white, per axis of v_B
   double gyro_sigma_radps = 0.0;    // white, per axis of w_B
   double nhc_sigma_mps = 0.0;       // white NHC violation on v_V y and z
+  // An oscillating NHC violation on v_V y and z, independent on each: the response of a body mode
+  // of this frequency and damping ratio to white forcing (a road's bumps exciting the body's roll
+  // and pitch), an AR(2) process of this standard deviation.
+  double nhc_oscillation_sigma_mps = 0.0;
+  double nhc_oscillation_hz = 1.5;
+  double nhc_oscillation_damping = 0.3;
 };
 
 inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R_VB,
@@ -62,6 +68,16 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
   const double two_pi = 2.0 * M_PI;
   ImuLog log(n);
   double a_y_lagged = 0.0;
+  // x_i = phi1 x_(i-1) + phi2 x_(i-2) + e_i with poles r exp(+-i w dt), r = exp(-zeta w dt); e's
+  // sigma from the process's stationary variance sigma_e^2 (1 - phi2) / ((1 + phi2) ((1 - phi2)^2 -
+  // phi1^2)).
+  const double w_osc = two_pi * noise.nhc_oscillation_hz / d.rate_hz;
+  const double r = std::exp(-noise.nhc_oscillation_damping * w_osc);
+  const double phi1 = 2.0 * r * std::cos(w_osc), phi2 = -r * r;
+  const double e_sigma =
+      noise.nhc_oscillation_sigma_mps *
+      std::sqrt((1.0 + phi2) * ((1.0 - phi2) * (1.0 - phi2) - phi1 * phi1) / (1.0 - phi2));
+  Eigen::Vector2d osc = Eigen::Vector2d::Zero(), osc_last = Eigen::Vector2d::Zero();
   for (int i = 0; i < n; ++i) {
     const double t = i / d.rate_hz;
     const double speed =
@@ -89,6 +105,13 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
                d.K_c * speed * a_y * a_y + d.K_d * speed * w_V.z() * w_V.z() +
                d.K_r * a_y * w_V.x();
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);
+    if (noise.nhc_oscillation_sigma_mps > 0.0) {
+      const Eigen::Vector2d next =
+          phi1 * osc + phi2 * osc_last + e_sigma * Eigen::Vector2d(gauss(rng), gauss(rng));
+      osc_last = osc;
+      osc = next;
+      v_V.tail<2>() += osc;
+    }
     ImuSample& s = log[i];
     s.t = t;
     // the body's angular velocity: its suspension pitching w_V plus the rolled body's yaw share
