@@ -592,7 +592,9 @@ std::vector<sim::DriveSegment> TemplateSegments(const DesignSpec& spec,
         s.duration_s = Lerp(kMinBlockS, d_hi, u[i++]);
         out.push_back(s);
         break;
-      case BlockKind::kWeaveCourse:  // at most the speed that fits across (CourseFitSpeed)
+      case BlockKind::kWeaveCourse:
+        // the block's speed parameter (u[i - 1], v above) over the speeds whose u-turns fit across
+        // the area (CourseFitSpeed), not up to the limit
         WeaveCourseSegments(spec, Lerp(spec.min_speed_mps, CourseFitSpeed(spec), u[i - 1]), &u[i],
                             &out);
         i += 5;

@@ -90,8 +90,9 @@ TEST(PlanSearch, AWeaveCourseFoldsItsPassesBesideEachOther) {
     for (const sim::SegmentSpan& span : plan.spans) {
       if (span.manoeuvre == sim::ManoeuvreKind::kSlalom)
         pass_heading.push_back(plan.path.At(span.end_arc_m - 1e-6).heading);
-      EXPECT_NEAR(span.entry_speed_mps, segments.front().speed_mps,
-                  span.manoeuvre == sim::ManoeuvreKind::kBrake ? 20.0 : 1e-9);
+      // every span but the brakes (entered at the top speed) is entered at the course's speed
+      if (span.manoeuvre != sim::ManoeuvreKind::kBrake)
+        EXPECT_NEAR(span.entry_speed_mps, segments.front().speed_mps, 1e-9);
     }
     ASSERT_EQ(pass_heading.size(), 3u);
     for (const double h : pass_heading) {
