@@ -326,6 +326,26 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
   std::remove(path.c_str());
 }
 
+// A straight on a rough road (ISO 8608 class B, brake/accelerate): the road's kicks yaw the car by
+// 0.006 rad/s RMS, about a point nearer its centre of mass than the rear axle, so the yaw rate does
+// not determine the lever arm's x (CONVENTIONS fact 3: straight driving leaves the lever arm
+// unobservable). Before the cornering floor on the yaw rate's excitation x was "determined" 0.98 m
+// off with a 0.23 m sigma (ratio 4.3, manoeuvres.toml on iso-b, 100 trials).
+TEST(MonteCarloTest, MujocoRoughStraightLeavesTheLeverArmUndetermined) {
+  const Experiment e =
+      LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
+                     {"trials=10", "trials_per_drive=10", "drive.duration_s=120",
+                      "drive.terrain=\"iso-b\"", "drive.manoeuvre.name=\"straight\""});
+  const std::string path = TempPath("rough_straight.h5");
+  ASSERT_TRUE(RunTrials(e, path, 0).complete);
+  for (const TrialRow& row : ReadResults(path).rows) {
+    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+    for (int i = 3; i < 6; ++i)
+      EXPECT_FALSE(row.determined[i]) << "trial " << row.trial_index << " " << kParameterNames[i];
+  }
+  std::remove(path.c_str());
+}
+
 // The MuJoCo case: a short figure-eight of the car. The NHC are violated (tyre slip, suspension),
 // so a bias is expected; it must be computed and stored, not hidden. The stored statistics are
 // checked against numpy's own computation from the stored trial errors.
