@@ -284,14 +284,19 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
   // times the yaw rate in every band from 0.1 to 10 Hz, and x_V came out 1.0 m off with sigma 0.19
   // m). A drive whose lateral acceleration stays below the cornering floor (sum s^2 w_z(V)^2 <=
   // kCorneringFloorMps2^2 sum s^2, the slip's test in VehicleRegressorExcited) has its yaw rate's
-  // share in the threshold: the yaw rate determines nothing there.
+  // share, times max_variance_inflation, in the threshold: x is determined there only where the
+  // yaw rate's (biased) share of its information is below 1 / max_variance_inflation. With the
+  // share alone in the threshold, the pitch rate's last 1 % beyond the pitch centre's (x_pc w_y(V)
+  // is x's vertical regressor) passed it, and the fit, which uses the yaw rate, put x 1.0 m off
+  // with its sigma 0.19 m in 67 of 100 trials of the class C straight.
   {
     const Eigen::Vector3d zbar_B = s.R_VB.row(2).transpose();
     const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
     if (zbar_B.transpose() * S.block<3, 3>(6, 6) * zbar_B <=
         sum_v2 * kCorneringFloorMps2 * kCorneringFloorMps2) {
       const double yaw_moment = zbar_B.transpose() * S.block<3, 3>(3, 3) * zbar_B;
-      S_threshold.block<3, 3>(3, 3) += yaw_moment * zbar_B * zbar_B.transpose();
+      S_threshold.block<3, 3>(3, 3) +=
+          options.max_variance_inflation * yaw_moment * zbar_B * zbar_B.transpose();
     }
   }
   const ParamMatrix H_threshold =
