@@ -12,10 +12,13 @@ namespace {
 // rad/s: enough yaw-rate content for the gyro axis to define V's z
 constexpr double kTurningRateRms = 0.05;
 
-// The rotation about V's x axis that brings R_VB closest to the identity (largest trace), applied
-// on the left: trace(R1(a) R) = R00 + cos(a)(R11 + R22) + sin(a)(R21 - R12).
-Eigen::Matrix3d RollClosestToIdentity(const Eigen::Matrix3d& R_VB) {
-  return R1(std::atan2(R_VB(2, 1) - R_VB(1, 2), R_VB(1, 1) + R_VB(2, 2))) * R_VB;
+// The rotation about V's x axis that turns V's z axis closest to B's (the IMU upright), applied on
+// the left: (R1(a) R)(2, 2) = cos(a) R22 - sin(a) R12 is largest at a = atan2(-R12, R22). Closest
+// to the identity (largest trace) is not upright for an IMU mounted backwards: there the upright
+// and the upside-down starts both have trace -1, and a degree of pitch chose the upside-down one
+// (initial_error.toml without a nominal: roll 180 deg off in all 50 trials).
+Eigen::Matrix3d RollToUpright(const Eigen::Matrix3d& R_VB) {
+  return R1(std::atan2(-R_VB(1, 2), R_VB(2, 2))) * R_VB;
 }
 
 Eigen::Matrix3d FromForwardAndUp(const Eigen::Vector3d& x_B, const Eigen::Vector3d& z_B) {
@@ -55,15 +58,15 @@ InitialAttitude InitialR_VB(double n, const Matrix6d& second_moment, const Eigen
   if (l1 / n > kTurningRateRms * kTurningRateRms && l1 > 4.0 * l2) {
     const Eigen::Vector3d z = rate_axes.eigenvectors().col(2).normalized();
     const Eigen::Matrix3d up = FromForwardAndUp(f, z), down = FromForwardAndUp(f, -z);
-    init.R_VB = up.trace() >= down.trace() ? up : down;
+    init.R_VB = up(2, 2) >= down(2, 2) ? up : down;  // V's z closest to B's: the IMU upright
     init.roll_source = "gyro yaw axis (sign: IMU assumed upright)";
     return init;
   }
-  // Any axis across f, then the rotation about f closest to the identity.
+  // Any axis across f, then the rotation about f that puts the IMU upright.
   const Eigen::Vector3d seed_axis =
       std::abs(f.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d z = (across * seed_axis).normalized();
-  init.R_VB = RollClosestToIdentity(FromForwardAndUp(f, z));
+  init.R_VB = RollToUpright(FromForwardAndUp(f, z));
   init.roll_source = "IMU assumed upright (no turns to find the yaw axis)";
   return init;
 }

@@ -20,8 +20,8 @@ struct InitialAttitude {
 // drive forward: the distance driven forward exceeds the distance reversed). With a nominal, the
 // start is the nominal turned by the smallest rotation that puts forward_B on V's x axis. Without
 // one, V's z axis is the principal axis of the gyro rate across forward_B when the drive turns
-// (sign and otherwise the rotation about forward_B chosen closest to R_VB = I, i.e. the IMU
-// upright).
+// (its sign, and otherwise the rotation about forward_B, chosen so that V's z axis is closest to
+// B's z axis: the IMU upright).
 InitialAttitude InitialR_VB(double n, const Matrix6d& second_moment, const Eigen::Vector3d& sum_v_B,
                             const std::optional<Eigen::Matrix3d>& nominal_R_VB);
 

@@ -50,11 +50,11 @@ double AngleBetween(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B) {
   return RotationVector(A.transpose() * B).norm();
 }
 
-// Yaw 180 deg itself is left out: there the upright and the upside-down candidates are equally
-// close to the identity (trace -1 each), so "closest to R_VB = I" cannot tell them apart and a
-// degree of tilt decides (a limitation of the heuristic, reported with this test).
+// Yaw 180 deg included: there the upright and the upside-down candidates are equally close to the
+// identity (trace -1 each), and "closest to R_VB = I" started it upside down (a degree of tilt
+// decided); the start now puts V's z axis closest to B's.
 TEST(InitialR_VB, FindsAnUprightMountingInAnyYawFromTheTurns) {
-  for (double yaw_deg : {0.0, 90.0, -135.0, 170.0}) {
+  for (double yaw_deg : {0.0, 90.0, -135.0, 170.0, 180.0}) {
     const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1.0, -2.0, yaw_deg) * kDeg);
     const Moments m = Drive(R_VB, 0.2);
     const InitialAttitude init = InitialR_VB(m.n, m.S, m.sum_v_B, std::nullopt);
@@ -66,12 +66,14 @@ TEST(InitialR_VB, FindsAnUprightMountingInAnyYawFromTheTurns) {
 }
 
 TEST(InitialR_VB, WithoutTurnsAssumesTheImuUpright) {
-  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.0, 0.0, 60.0) * kDeg);
-  const Moments m = Drive(R_VB, 0.0);
-  const InitialAttitude init = InitialR_VB(m.n, m.S, m.sum_v_B, std::nullopt);
-  EXPECT_LT((init.R_VB * init.forward_B - Eigen::Vector3d::UnitX()).norm(), 1e-9);
-  EXPECT_LT(AngleBetween(init.R_VB, R_VB), 1e-6);
-  EXPECT_NE(init.roll_source.find("upright"), std::string::npos) << init.roll_source;
+  for (double yaw_deg : {60.0, 180.0}) {
+    const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.0, 0.0, yaw_deg) * kDeg);
+    const Moments m = Drive(R_VB, 0.0);
+    const InitialAttitude init = InitialR_VB(m.n, m.S, m.sum_v_B, std::nullopt);
+    EXPECT_LT((init.R_VB * init.forward_B - Eigen::Vector3d::UnitX()).norm(), 1e-9) << yaw_deg;
+    EXPECT_LT(AngleBetween(init.R_VB, R_VB), 1e-6) << yaw_deg;
+    EXPECT_NE(init.roll_source.find("upright"), std::string::npos) << init.roll_source;
+  }
 }
 
 TEST(InitialR_VB, UpsideDownNeedsTheNominalAndKeepsItsRoll) {

@@ -52,18 +52,26 @@ Eigen::Matrix3d R_VB_FromMountingRpy(const Eigen::Vector3d& rpy_rad) {
   return Euler312(rpy_rad).transpose();
 }
 
-Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB) {
-  const Eigen::Vector3d e = Euler312Angles(R_VB.transpose());
+namespace {
+
+// Euler312Angles' triple, or its twin where that has |e2| > pi/2: R2(p) R1(r) R3(y) = R2(p - pi)
+// R1(pi - r) R3(y + pi) (rotation_test checks the round trip).
+Eigen::Vector3d Euler312AnglesPitchWithin90(const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d e = Euler312Angles(R);
   if (std::abs(e[1]) <= M_PI / 2) return e;
-  // The twin triple: R2(p) R1(r) R3(y) = R2(p - pi) R1(pi - r) R3(y + pi) (rotation_test checks the
-  // round trip).
   const auto wrap = [](double a) { return std::remainder(a, 2.0 * M_PI); };
   return Eigen::Vector3d(wrap(M_PI - e[0]), wrap(e[1] - M_PI), wrap(e[2] + M_PI));
 }
 
+}  // namespace
+
+Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB) {
+  return Euler312AnglesPitchWithin90(R_VB.transpose());
+}
+
 Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est,
                                     const Eigen::Matrix3d& R_AB_true) {
-  return Euler312Angles(R_AB_est * R_AB_true.transpose());
+  return Euler312AnglesPitchWithin90(R_AB_est * R_AB_true.transpose());
 }
 
 Eigen::Matrix3d RotationFromMujocoQuat(const double q_wxyz[4]) {

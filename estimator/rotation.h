@@ -34,7 +34,9 @@ Eigen::Vector3d MountingRpyFromR_VB(const Eigen::Matrix3d& R_VB);
 
 // Small rotation angles e about the axes of frame A with R_AB_est = Euler312(e) * R_AB_true, i.e.
 // the error of an estimate expressed as the seed's correction (e = Euler312Angles(R_AB_est *
-// R_AB_true^T)).
+// R_AB_true^T)), of the two triples the one with |e2| <= pi/2: a roll error of 180 deg (an IMU
+// upside down that the NHC, blind to roll, took for upright: CONVENTIONS fact 1) reads (pi, 0, 0),
+// not (0, pi, pi), which had reported pitch and yaw 180 deg off.
 Eigen::Vector3d RotationErrorAngles(const Eigen::Matrix3d& R_AB_est,
                                     const Eigen::Matrix3d& R_AB_true);
 

@@ -91,6 +91,20 @@ TEST(RotationTest, RotationErrorAnglesIsTheSeedsCorrection) {
   EXPECT_TRUE(RotationErrorAngles(Euler312(e) * R_true, R_true).isApprox(e, 1e-13));
 }
 
+// An estimate rolled 180 deg from the truth (upside down taken for upright), with small pitch and
+// yaw errors: the error reads as the roll flip plus those errors, not as pitch and yaw 180 deg off.
+TEST(RotationTest, RotationErrorAnglesReadARollFlipAsRoll) {
+  const Eigen::Matrix3d R_true = R_VB_FromMountingRpy(Eigen::Vector3d(0.0, -5.0, 180.0) * kDeg);
+  const Eigen::Vector3d small(0.0, 0.01 * kDeg, -0.02 * kDeg);
+  const Eigen::Matrix3d R_est = Euler312(Eigen::Vector3d(M_PI, small[1], small[2])) * R_true;
+  const Eigen::Vector3d e = RotationErrorAngles(R_est, R_true);
+  EXPECT_NEAR(std::abs(e[0]), M_PI, 1e-12);
+  EXPECT_NEAR(e[1], small[1], 1e-12);
+  EXPECT_NEAR(e[2], small[2], 1e-12);
+  // and small errors are as before: the seed's correction itself
+  EXPECT_LT((RotationErrorAngles(Euler312(small) * R_true, R_true) - small).norm(), 1e-12);
+}
+
 TEST(RotationTest, MujocoQuaternionIsActiveWxyz) {
   // MuJoCo's (w, x, y, z) for +90 deg about z: a child whose x axis points along the parent's y
   // axis.
