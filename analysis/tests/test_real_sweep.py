@@ -152,7 +152,7 @@ def test_report_tells_what_sets_the_sigma(tmp_path):
     squat K_z is held at its prior and carries most of pitch's variance; the paragraph gives its share, the bias
     in units of the held part's sigma and the trials' scatter in units of the sampled part's, all as recomputed from
     the file."""
-    from vfe_report import narrative, results as results_module
+    from vfe_report import display, narrative, results as results_module
     h5 = tmp_path / "slalom.h5"
     sweep = subprocess.run([str(VFE), "sweep", str(REPO_DIR / "experiments" / "configs" / "default.toml"), "-o",
                             str(h5), "--set", "drive.manoeuvre.name=slalom", "--set", "trials=40"],
@@ -176,7 +176,7 @@ def test_report_tells_what_sets_the_sigma(tmp_path):
     z = error.mean() / np.sqrt(variance[held].sum())
     text = " ".join(narrative.point_paragraph(results_module.load(h5), 0))
     assert f"{100 * share[kz]:.0f} % from K_z held at its prior" in text, text
-    assert f"the bias is {z:.2g} times its sigma" in text, text
+    assert f"the bias is {display.fmt(z, 2)} times its sigma" in text, text
     sampled = [i for i, n in enumerate(names) if n in narrative.SAMPLED_SOURCES]
     scatter = error.std(ddof=1) / np.sqrt(variance[sampled].sum())
-    assert f"the trials' scatter is {scatter:.2g} times the sigma of the sampled part" in text, text
+    assert f"the trials' scatter is {display.fmt(scatter, 2)} times the sigma of the sampled part" in text, text

@@ -37,8 +37,8 @@ struct MountingConfig {
 };
 
 // The nominal given to the estimator (also the centre of its priors), per trial (stream kNominal):
-//   "truth_plus_error": R_VB_nominal = euler312(e) R_VB_true with e = (roll, pitch, yaw errors)
-//   about the V axes,
+//   "truth_plus_error": R_VB_nominal = R3(e3) R2(e2) R1(e1) R_VB_true with e = (roll, pitch, yaw
+//                       errors) about the V axes (-e the truth's prior angles, prior_angles.h),
 //                       l_B_nominal = l_B_true + lever-arm errors;
 //   "truth_mean":       the mean of the mounting distributions (the errors are ignored);
 //   "none":             no nominal rotation: the estimator initialises itself from the data, l_B

@@ -251,14 +251,18 @@ std::optional<sim::Mounting> DrawNominal(const PointConfig& c, const sim::Mounti
   if (n.mode == NominalMode::kNone) return std::nullopt;
   if (n.mode == NominalMode::kTruthMean) return MeanMounting(c.mounting);
   sim::Mounting nominal;
-  // truth_plus_error: R_VB_nominal = euler312(e) R_VB_true (e about the V axes, the seed's
-  // correction).
+  // truth_plus_error: R_VB_nominal = R3(e3) R2(e2) R1(e1) R_VB_true, e about the V axes: the truth
+  // is then R1(-e1) R2(-e2) R3(-e3) R_VB_nominal, so -e are exactly its prior angles
+  // (prior_angles.h) and e1 is the roll the estimator's roll prior holds. With euler312(e)
+  // R_VB_true (roll between pitch and yaw) the nominal's pitch and yaw errors left a second-order
+  // roll about V's x beside e1: about e2 e3, 4-6 deg of roll for initial_error.toml's 10 and 30 deg
+  // against its roll prior's 2 deg, and yaw scattered 1.6-2.2 times its sigma.
   sim::RandomEngine rng = sim::MakeStream(master_seed, point, trial, sim::RandomPurpose::kNominal);
   Eigen::Vector3d e;
   e.x() = n.roll_error.Sample(rng);
   e.y() = n.pitch_error.Sample(rng);
   e.z() = n.yaw_error.Sample(rng);
-  nominal.R_VB = Euler312(e) * truth.R_VB;
+  nominal.R_VB = R3(e.z()) * R2(e.y()) * R1(e.x()) * truth.R_VB;
   nominal.l_B.x() = truth.l_B.x() + n.lever_arm_x_error.Sample(rng);
   nominal.l_B.y() = truth.l_B.y() + n.lever_arm_y_error.Sample(rng);
   nominal.l_B.z() = truth.l_B.z() + n.lever_arm_z_error.Sample(rng);
