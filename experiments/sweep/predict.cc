@@ -56,9 +56,8 @@ std::vector<RollErrorNode> RollErrorNodes(const Experiment& experiment, std::siz
   const PointConfig& config = experiment.points[point].config;
   if (config.nominal.mode == NominalMode::kNone) return {{0.0, 1.0}};
   // The roll the estimator holds (prior_angles.h: the left rotation about V's x between the truth
-  // and the nominal) of the Monte Carlo's trials 0, 1, ...: the nominal's roll error, and the
-  // second-order roll its pitch and yaw errors leave (a 5 deg pitch and yaw error: a few tenths
-  // of a degree).
+  // and the nominal) of the Monte Carlo's trials 0, 1, ...: minus the nominal's roll error (the
+  // Monte Carlo draws the nominal in prior angles, DrawNominal).
   std::vector<double> roll_rad(kRollErrorDraws);
   for (std::size_t k = 0; k < roll_rad.size(); ++k) {
     const sim::Mounting truth = DrawTrueMounting(config.mounting, experiment.seed, point, k);
