@@ -176,7 +176,11 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
         confounded = true;
         break;
       case LeverArmCause::kNoYawOrPitchRate:
-        reason += "no yaw- or pitch-rate excitation";
+        // The yaw rate counts only in turns (Linearise: the cornering floor), the pitch rate only
+        // beyond the pitch centre's regressor when x_pc is free.
+        reason +=
+            "no yaw- or pitch-rate excitation (the yaw rate counts only in turns, the pitch rate "
+            "only beyond the pitch centre's share)";
         break;
       case LeverArmCause::kNoRollRate:
         reason += "no roll-rate excitation";
