@@ -186,6 +186,20 @@ DataMatrix NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n,
   return N;
 }
 
+// Whether the drive's lateral acceleration stays below the cornering floor: sum u_z(V)^2 <=
+// kCorneringFloorMps2^2 sum s^2, u_z(V) = zbar_B . u_B ~ s a_y the slip regressor's (u = s L[s
+// w_B]), sum |v_B|^2 ~ sum s^2. The rear axle is the point without lateral velocity when the tyres
+// corner; under the yaw a rough road's kicks give a straight the car turns about a point nearer its
+// centre of mass (ISO 8608 class C straight, a_y 0.06 m/s^2 RMS: the rear axle's lateral velocity
+// is 0.8-1.9 m times the yaw rate in every band from 0.1 to 10 Hz, where the car's K_y v^2 is 0.6
+// m; docs/vehicle_terms.md, "Realistic drives"). Below the floor neither the slip nor the lever
+// arm's x is determined by the yaw rate.
+bool BelowCorneringFloor(const DataMatrix& S, const Eigen::Vector3d& zbar_B) {
+  const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);
+  return zbar_B.transpose() * S.block<3, 3>(6, 6) * zbar_B <=
+         sum_v2 * kCorneringFloorMps2 * kCorneringFloorMps2;
+}
+
 // Whether the regressor of vehicle term t carries more signal than noise: its measured second
 // moment exceeds twice the noise's expected share (NoiseMoment), i.e. the noise does not reach the
 // cap. A noise-free input (EstimatorOptions::noise_free_input) is all signal: its moment is
@@ -195,23 +209,18 @@ DataMatrix NoiseMoment(const NoiseModel& noise, const NoiseSums& sums, double n,
 // pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test, and
 // the roll-axis shift's is left to ClassifyVehicleTerm; the cornering terms', s a_y^2 and s w_z^2,
 // against a floor (kCorneringFloorMps2: their noise share is negligible). The slip's regressor is
-// also held to that floor: K_y v a_y is the tyres' steady-state cornering compliance, and the yaw a
-// rough road's kicks give a straight is not cornering (on an ISO 8608 class C straight, a_y 0.06
-// m/s^2 RMS, the rear axle's lateral velocity is 0.8-1.9 m times the yaw rate in every frequency
-// band from 0.1 to 10 Hz, where the car's K_y v^2 is 0.6 m: K_y came out 0.0014 s^2/m "from the
-// data" and x_V 1.1 m off with sigma 0.07 m; docs/vehicle_terms.md, "Known limits").
+// also held to that floor (BelowCorneringFloor): K_y v a_y is the tyres' steady-state cornering
+// compliance, and the yaw a rough road's kicks give a straight is not cornering (on an ISO 8608
+// class C straight K_y came out 0.0014 s^2/m "from the data" and x_V 1.1 m off with sigma 0.07 m).
 bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
                              const DataMatrix& S, const Eigen::Vector3d& zbar_B, int t) {
   if (t == 2 || t == 5) return true;
-  const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
   if (t >= 3) {
+    const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
     const double a4 = std::pow(kCorneringFloorMps2, 4);
     return S(11, 11) > sum_v2 * a4;  // K_d's s w_z^2 is excited by the same turns
   }
-  // sum u_z(V)^2 ~ sum s^2 a_y^2 (u = s L[s w_B], u_z(V) = zbar_B . u_B)
-  if (t == 0 && zbar_B.transpose() * S.block<3, 3>(6, 6) * zbar_B <=
-                    sum_v2 * kCorneringFloorMps2 * kCorneringFloorMps2)
-    return false;
+  if (t == 0 && BelowCorneringFloor(S, zbar_B)) return false;
   const double sv2 = options.noise.velocity_sigma_mps * options.noise.velocity_sigma_mps;
   const double sw2 = options.noise.gyro_sigma_radps * options.noise.gyro_sigma_radps;
   double moment = 0.0, share = 0.0;
@@ -277,27 +286,18 @@ Linearisation Linearise(const EstimatorOptions& options, const Eigen::Matrix3d& 
   S_threshold.block<3, 3>(3, 3).diagonal().setConstant(
       options.excitation_sigmas * std::sqrt(2.0 * n) * sw2 +
       n * kExcitationFloorRadps * kExcitationFloorRadps);
-  // The yaw rate excites the lever arm's x (lateral velocity x w_z(V), CONVENTIONS fact 2) only in
-  // turns: the rear axle is the point without lateral velocity when the tyres corner, not in the
-  // yaw a rough road's kicks give a straight, about which the car turns nearer its centre of mass
-  // (ISO 8608 class C straight, a_y 0.06 m/s^2 RMS: the rear axle's lateral velocity is 0.8-1.9 m
-  // times the yaw rate in every band from 0.1 to 10 Hz, and x_V came out 1.0 m off with sigma 0.19
-  // m). A drive whose lateral acceleration stays below the cornering floor (sum s^2 w_z(V)^2 <=
-  // kCorneringFloorMps2^2 sum s^2, the slip's test in VehicleRegressorExcited) has its yaw rate's
-  // share, times max_variance_inflation, in the threshold: x is determined there only where the
-  // yaw rate's (biased) share of its information is below 1 / max_variance_inflation. With the
-  // share alone in the threshold, the pitch rate's last 1 % beyond the pitch centre's (x_pc w_y(V)
-  // is x's vertical regressor) passed it, and the fit, which uses the yaw rate, put x 1.0 m off
-  // with its sigma 0.19 m in 67 of 100 trials of the class C straight.
-  {
-    const Eigen::Vector3d zbar_B = s.R_VB.row(2).transpose();
-    const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
-    if (zbar_B.transpose() * S.block<3, 3>(6, 6) * zbar_B <=
-        sum_v2 * kCorneringFloorMps2 * kCorneringFloorMps2) {
-      const double yaw_moment = zbar_B.transpose() * S.block<3, 3>(3, 3) * zbar_B;
-      S_threshold.block<3, 3>(3, 3) +=
-          options.max_variance_inflation * yaw_moment * zbar_B * zbar_B.transpose();
-    }
+  // The yaw rate excites the lever arm's x (lateral velocity x w_z(V), CONVENTIONS fact 3) only in
+  // turns (BelowCorneringFloor): below the floor its share, times max_variance_inflation, is in the
+  // threshold, so x is determined there only where the yaw rate's (biased) share of its
+  // information is below 1 / max_variance_inflation. With the share alone in the threshold, the
+  // pitch rate's last 1 % beyond the pitch centre's (x_pc w_y(V) is x's vertical regressor) passed
+  // it, and the fit, which uses the yaw rate, put x_V 1.0 m off with its sigma 0.19 m in 67 of 100
+  // trials of a class C straight.
+  const Eigen::Vector3d zbar_B = s.R_VB.row(2).transpose();
+  if (BelowCorneringFloor(S, zbar_B)) {
+    const double yaw_moment = zbar_B.transpose() * S.block<3, 3>(3, 3) * zbar_B;
+    S_threshold.block<3, 3>(3, 3) +=
+        options.max_variance_inflation * yaw_moment * zbar_B * zbar_B.transpose();
   }
   const ParamMatrix H_threshold =
       BuildNormalEquations(S_threshold, s.R_VB, s.l_B, s.k, Constants(options, s), lin.W, true).H;
