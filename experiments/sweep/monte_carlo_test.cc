@@ -298,6 +298,27 @@ TEST(MonteCarloTest, MujocoSlipStaysHeldAtANominalRollThreePriorSigmasOff) {
   }
 }
 
+// Ten trials on one 120 s drive of the default car on `terrain` with `manoeuvre`: each converged
+// with no lever-arm axis determined; the rows are returned.
+std::vector<TrialRow> TrialsWithoutLeverArm(const std::string& terrain,
+                                            const std::string& manoeuvre) {
+  const Experiment e = LoadExperiment(
+      SourceDir() + "/experiments/configs/default.toml",
+      {"trials=10", "trials_per_drive=10", "drive.duration_s=120",
+       "drive.terrain=\"" + terrain + "\"", "drive.manoeuvre.name=\"" + manoeuvre + "\""});
+  const std::string path = TempPath(terrain + "_" + manoeuvre + ".h5");
+  EXPECT_TRUE(RunTrials(e, path, 0).complete);
+  std::vector<TrialRow> rows = ReadResults(path).rows;
+  std::remove(path.c_str());
+  EXPECT_EQ(rows.size(), 10u);
+  for (const TrialRow& row : rows) {
+    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+    for (int i = 3; i < 6; ++i)
+      EXPECT_FALSE(row.determined[i]) << "trial " << row.trial_index << " " << kParameterNames[i];
+  }
+  return rows;
+}
+
 // A one-way circle at one speed on the bumpy road: the lateral channel cannot tell the lever arm's
 // x (x w_z, constant) from yaw (v yaw), and in the vertical the bumps' pitch rate is the pitch
 // centre's regressor as well as x's. The lever arm's excitation is analysed net of the terms
@@ -308,22 +329,12 @@ TEST(MonteCarloTest, MujocoSlipStaysHeldAtANominalRollThreePriorSigmasOff) {
 // earlier linearisation's move of x (1.8 m on manoeuvres.toml) left the yaw 2.4-2.7 sigma off in
 // every trial here (ratio 2.55; now 0.63).
 TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
-  const Experiment e =
-      LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
-                     {"trials=10", "trials_per_drive=10", "drive.duration_s=120",
-                      "drive.terrain=\"bumpy\"", "drive.manoeuvre.name=\"circle\""});
-  const std::string path = TempPath("bumpy_circle.h5");
-  ASSERT_TRUE(RunTrials(e, path, 0).complete);
   double yaw_error2 = 0.0, yaw_sigma2 = 0.0;
-  for (const TrialRow& row : ReadResults(path).rows) {
-    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
-    for (int i = 3; i < 6; ++i)
-      EXPECT_FALSE(row.determined[i]) << "trial " << row.trial_index << " " << kParameterNames[i];
+  for (const TrialRow& row : TrialsWithoutLeverArm("bumpy", "circle")) {
     yaw_error2 += row.error[2] * row.error[2];
     yaw_sigma2 += row.sigma[2] * row.sigma[2];
   }
   EXPECT_LT(std::sqrt(yaw_error2 / yaw_sigma2), 1.5);
-  std::remove(path.c_str());
 }
 
 // A straight on a rough road (ISO 8608 class B, brake/accelerate): the road's kicks yaw the car by
@@ -332,18 +343,7 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
 // unobservable). Before the cornering floor on the yaw rate's excitation x was "determined" 0.98 m
 // off with a 0.23 m sigma (ratio 4.3, manoeuvres.toml on iso-b, 100 trials).
 TEST(MonteCarloTest, MujocoRoughStraightLeavesTheLeverArmUndetermined) {
-  const Experiment e =
-      LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
-                     {"trials=10", "trials_per_drive=10", "drive.duration_s=120",
-                      "drive.terrain=\"iso-b\"", "drive.manoeuvre.name=\"straight\""});
-  const std::string path = TempPath("rough_straight.h5");
-  ASSERT_TRUE(RunTrials(e, path, 0).complete);
-  for (const TrialRow& row : ReadResults(path).rows) {
-    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
-    for (int i = 3; i < 6; ++i)
-      EXPECT_FALSE(row.determined[i]) << "trial " << row.trial_index << " " << kParameterNames[i];
-  }
-  std::remove(path.c_str());
+  TrialsWithoutLeverArm("iso-b", "straight");
 }
 
 // The MuJoCo case: a short figure-eight of the car. The NHC are violated (tyre slip, suspension),
