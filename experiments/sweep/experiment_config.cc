@@ -61,29 +61,27 @@ void VisitFields(Archive& a, PointConfig& c) {
         a.Dist("lever_arm_y_m", m.lever_arm_y, kMeters, kAnyFinite, "lever arm, y component in B");
         a.Dist("lever_arm_z_m", m.lever_arm_z, kMeters, kAnyFinite, "lever arm, z component in B");
       });
-  a.Table(
-      "nominal", "the nominal mounting given to the estimator (also the centre of its priors)",
-      [&] {
-        NominalConfig& n = c.nominal;
-        EnumChoice(
-            a, "mode", n.mode, kNominalModeNames,
-            "truth_plus_error: R_VB_nominal = R3(e3) R2(e2) R1(e1) R_VB_true (-e the truth's prior "
-            "angles), l_B_nominal = "
-            "l_B_true + error; truth_mean: "
-            "the mounting distributions' means; none: the estimator initialises itself "
-            "(l_B from 0)");
-        a.Dist("roll_error_deg", n.roll_error, kDeg, kAngleDeg,
-               "nominal error e1 about V's x axis");
-        a.Dist("pitch_error_deg", n.pitch_error, kDeg, kAngleDeg,
-               "nominal error e2 about V's y axis");
-        a.Dist("yaw_error_deg", n.yaw_error, kDeg, kAngleDeg, "nominal error e3 about V's z axis");
-        a.Dist("lever_arm_x_error_m", n.lever_arm_x_error, kMeters, kAnyFinite,
-               "nominal lever-arm error, x in B");
-        a.Dist("lever_arm_y_error_m", n.lever_arm_y_error, kMeters, kAnyFinite,
-               "nominal lever-arm error, y in B");
-        a.Dist("lever_arm_z_error_m", n.lever_arm_z_error, kMeters, kAnyFinite,
-               "nominal lever-arm error, z in B");
-      });
+  a.Table("nominal", "the nominal mounting given to the estimator (also the centre of its priors)",
+          [&] {
+            NominalConfig& n = c.nominal;
+            EnumChoice(a, "mode", n.mode, kNominalModeNames,
+                       "truth_plus_error: R_VB_nominal = R3(e3) R2(e2) R1(e1) R_VB_true, "
+                       "l_B_nominal = l_B_true + error; truth_mean: "
+                       "the mounting distributions' means; none: the estimator initialises itself "
+                       "(l_B from 0)");
+            a.Dist("roll_error_deg", n.roll_error, kDeg, kAngleDeg,
+                   "nominal error e1 about V's x axis");
+            a.Dist("pitch_error_deg", n.pitch_error, kDeg, kAngleDeg,
+                   "nominal error e2 about V's y axis");
+            a.Dist("yaw_error_deg", n.yaw_error, kDeg, kAngleDeg,
+                   "nominal error e3 about V's z axis");
+            a.Dist("lever_arm_x_error_m", n.lever_arm_x_error, kMeters, kAnyFinite,
+                   "nominal lever-arm error, x in B");
+            a.Dist("lever_arm_y_error_m", n.lever_arm_y_error, kMeters, kAnyFinite,
+                   "nominal lever-arm error, y in B");
+            a.Dist("lever_arm_z_error_m", n.lever_arm_z_error, kMeters, kAnyFinite,
+                   "nominal lever-arm error, z in B");
+          });
   a.Table("estimator", "vfe::EstimatorOptions (estimator/nhc_estimator.h)", [&] {
     EstimatorOptions& o = c.estimator.options;
     a.Number("min_speed_mps", o.min_speed_mps, kMps, kNonNegative,
