@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "estimator/observability.h"
+#include "estimator/prior_angles.h"
 #include "estimator/rotation.h"
 #include "experiments/results/point_statistics.h"
 #include "experiments/results/whole_results_file.h"
@@ -208,11 +209,15 @@ TEST(MonteCarloTest, NominalModesAndMountingDraws) {
   c.nominal.mode = NominalMode::kNone;
   EXPECT_FALSE(DrawNominal(c, truth, 1, 0, 0).has_value());
   c.nominal.mode = NominalMode::kTruthPlusError;
-  c.nominal.roll_error = Distribution::Fixed(0.0);
-  c.nominal.yaw_error = Distribution::Fixed(0.1);
+  // Large pitch and yaw errors beside the roll error: the truth's prior angles relative to the
+  // nominal are exactly minus the drawn errors, so the roll the estimator's roll prior holds is the
+  // drawn roll error (with euler312(e) R_true the pitch and yaw errors added about e2 e3 = 5 deg).
+  const Eigen::Vector3d e(2.0 * kDeg, 10.0 * kDeg, 30.0 * kDeg);
+  c.nominal.roll_error = Distribution::Fixed(e.x());
+  c.nominal.pitch_error = Distribution::Fixed(e.y());
+  c.nominal.yaw_error = Distribution::Fixed(e.z());
   const auto plus = DrawNominal(c, truth, 1, 0, 0);
-  // The nominal error is the seed's correction about the V axes: R_nominal = euler312(e) R_true.
-  EXPECT_NEAR((plus->R_VB - Euler312(Eigen::Vector3d(0, 0, 0.1)) * truth.R_VB).norm(), 0.0, 1e-15);
+  EXPECT_LT((PriorAngles(truth.R_VB, plus->R_VB) + e).norm(), 1e-12);
 }
 
 using testing::SourceDir;
