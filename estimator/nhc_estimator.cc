@@ -680,6 +680,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   if (!(vehicle.tyre_relaxation_length_m >= 0.0) ||
       !std::isfinite(vehicle.tyre_relaxation_length_m))
     return fail("tyre relaxation length must be finite and >= 0 m");
+  if (!(vehicle.tyre_saturation >= 0.0) || !std::isfinite(vehicle.tyre_saturation))
+    return fail("tyre saturation must be finite and >= 0");
   if (!std::isfinite(vehicle.roll_centre_height_prior_mean_m) ||
       !(vehicle.roll_centre_height_prior_sigma_m >= 0.0) ||
       !std::isfinite(vehicle.roll_centre_height_prior_sigma_m))
@@ -763,7 +765,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
                                        : Eigen::Vector3d::UnitX();
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                       options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
-                      feature_zbar_B, feature_xbar_B))
+                      feature_zbar_B, feature_xbar_B, options.vehicle.tyre_saturation))
     return Failure(Status::kBadInput, error, summary);
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;

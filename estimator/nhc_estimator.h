@@ -130,6 +130,15 @@ struct VehicleDynamicsOptions {
   // 0: no lag. Passenger-car tyres: 0.3-0.7 m at rated load (Pacejka, Tyre and Vehicle Dynamics,
   // 2012, ch. 7).
   double tyre_relaxation_length_m = 0.5;
+  // The tyres' saturation kappa: the slip angle grows faster than the lateral force near the grip
+  // limit, alpha = (F / C_alpha) (1 + kappa (a_y / g)^2), and the slip regressor's input is s w_B
+  // (1 + kappa (s w_z(V) / g)^2) (sample_moments.h). The Magic Formula F = D sin(C atan(B alpha))
+  // inverted to third order gives kappa = (1/3 + C^2/6) / (C^2 mu^2): 0.45 for the lateral shape
+  // factor C = 1.3 and mu = 0.9 (Pacejka, Tyre and Vehicle Dynamics, 2012, ch. 4); the MuJoCo car
+  // regresses to 0.59 (docs/vehicle_terms.md). Without it, turns at two speeds and lateral
+  // accelerations took the slip's 10 % rise at 0.66 g for speed and put x_V 0.13 m off against a
+  // 20 mm sigma (plan_example.toml). 0: a linear tyre.
+  double tyre_saturation = 0.45;
   // The rear roll centre's height above Vo: under body roll the point without lateral velocity is
   // the roll axis, which the NHC cannot tell from the lever arm along V's z axis (only roll rate
   // excites it, CONVENTIONS fact 3). The estimate is moved down by the mean along the determined

@@ -363,6 +363,7 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   c.drive.K_y = 0.006;
   c.drive.K_z = -0.004;
   c.drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
+  c.drive.tyre_saturation = VehicleDynamicsOptions().tyre_saturation;
   // the body's squat/dive follows the acceleration averaged as the estimator's regressor does
   c.drive.accel_half_window_s = VehicleDynamicsOptions().accel_half_window_s;
   c.drive.pitch_centre_x_m = 1.2;
@@ -572,6 +573,43 @@ TEST(NhcEstimatorTest, SlipIsNotToldFromTheLeverArmByTheLagAlone) {
       Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3));
   ASSERT_EQ(varied.status, Status::kConverged) << varied.message;
   EXPECT_EQ(varied.vehicle.source[0], VehicleTermSource::kFromData);
+}
+
+// Turns at two lateral accelerations (7 to 17 m/s at a yaw rate up to 0.4 rad/s: up to 0.7 g) on
+// tyres that saturate, the truth's slip -K_y v L[a_y (1 + kappa (a_y / g)^2)] with kappa 0.45
+// (derivation item 12): with the saturating regressor the lever arm along V's x is within 3 sigma;
+// a linear tyre's regressor (kappa 0) reads the slip's rise with a_y as a rise with speed, which
+// K_y v^2 and x w_z share, and puts x more than 3 sigma off (as on plan_example.toml's MuJoCo car;
+// measured: -0.18 and -11.1 sigma).
+TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) {
+  testing::KinematicDrive drive;
+  drive.speed_mps = 12.0;
+  drive.speed_amplitude_mps = 5.0;
+  drive.yaw_rate_amplitude_radps = 0.4;
+  drive.K_y = 0.006;
+  drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
+  drive.tyre_saturation = 0.45;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3);
+  const auto x_error_in_sigmas = [&](double kappa) {
+    EstimatorOptions options;
+    options.nominal_R_VB = R_VB;
+    options.nominal_l_B = l_B;
+    options.vehicle.tyre_saturation = kappa;
+    const EstimatorSummary s = Solve(options, log);
+    EXPECT_EQ(s.status, Status::kConverged) << s.message;
+    EXPECT_EQ(s.vehicle.source[0], VehicleTermSource::kFromData);
+    const Eigen::Vector3d error_V = s.R_VB * (s.l_B - l_B);
+    const Eigen::Matrix3d C_V =
+        s.R_VB * s.covariance.bottomRightCorner<3, 3>() * s.R_VB.transpose();
+    return error_V[0] / std::sqrt(C_V(0, 0));
+  };
+  const double saturating = x_error_in_sigmas(0.45), linear = x_error_in_sigmas(0.0);
+  std::printf("lever arm x_V error: %+.2f sigma (kappa 0.45), %+.2f sigma (kappa 0)\n", saturating,
+              linear);
+  EXPECT_LT(std::abs(saturating), 3.0);
+  EXPECT_GT(std::abs(linear), 3.0);
 }
 
 // The feature rounds are a fixed-point iteration (the features at the lever arm and axes they were

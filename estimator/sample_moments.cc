@@ -10,6 +10,7 @@ namespace vfe {
 namespace {
 
 constexpr int kLanes = 4;  // samples per SIMD register (AVX2: 4 doubles)
+constexpr double kGravityMps2 = 9.80665;
 constexpr int kGroupSize = 7;
 constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 13x13 moment: 91
 constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 13 groups of 7
@@ -110,32 +111,34 @@ void AccumulateColumns(const UninitializedVector<double> (&columns)[kDataDim], L
 
 void SampleSet::ComputeNoiseSums() {
   // White gyro noise n_i of variance sigma_w^2 enters u_i = s_i y_i through y_i = (1 - g_i) y_{i-1}
-  // + g_i s_i (w_i + n_i): E[n_i u_i] = g_i s_i^2 sigma_w^2 and, for a slowly varying gain, E[(s_i
-  // y_i)^2] from the noise = s_i^4 sigma_w^2 g_i / (2 - g_i) (g = 1: s^2 and s^4, no lag); a_x
-  // over a window dt_i has noise variance 2 sigma_v^2 / dt_i^2 (NoiseSums).
+  // + g_i s_i f_i (w_i + n_i) (f_i the saturation factor, taken as given): E[n_i u_i] = g_i f_i
+  // s_i^2 sigma_w^2 and, for a slowly varying gain, E[(s_i y_i)^2] from the noise = s_i^4 f_i^2
+  // sigma_w^2 g_i / (2 - g_i) (g = 1: f s^2 and f^2 s^4, no lag); a_x over a window dt_i has noise
+  // variance 2 sigma_v^2 / dt_i^2 (NoiseSums).
   noise_sums_ = {};
   const bool lag = log_.relaxation_length_m > 0.0;
   if (size_ == log_.size) {  // every sample kept: one vectorised pass over the log's arrays
     const auto n = static_cast<Eigen::Index>(size_);
     const Eigen::Map<const Eigen::ArrayXd> s(speed_.data(), n),
         inv_dt(log_.inv_window_dt.data(), n);
+    const Eigen::Map<const Eigen::ArrayXd> f(saturation_.data(), n);
     if (lag) {
       const Eigen::Map<const Eigen::ArrayXd> g(gain_.data(), n);
-      noise_sums_.sum_s2 = (g * s.square()).sum();
-      noise_sums_.sum_s4 = (s.square().square() * g / (2.0 - g)).sum();
+      noise_sums_.sum_s2 = (g * f * s.square()).sum();
+      noise_sums_.sum_s4 = ((s * f).square() * s.square() * g / (2.0 - g)).sum();
     } else {
-      noise_sums_.sum_s2 = s.square().sum();
-      noise_sums_.sum_s4 = s.square().square().sum();
+      noise_sums_.sum_s2 = (f * s.square()).sum();
+      noise_sums_.sum_s4 = ((s * f).square() * s.square()).sum();
     }
     noise_sums_.sum_s2_accel = (2.0 * s.square() * inv_dt.square()).sum();
     return;
   }
   for (std::size_t q = 0; q < size_; ++q) {
     const std::size_t i = log_index_[q];
-    const double v2 = speed_[i] * speed_[i], g = lag ? gain_[i] : 1.0,
+    const double v2 = speed_[i] * speed_[i], g = lag ? gain_[i] : 1.0, f = saturation_[i],
                  inv_dt = log_.inv_window_dt[i];
-    noise_sums_.sum_s2 += g * v2;
-    noise_sums_.sum_s4 += v2 * v2 * g / (2.0 - g);
+    noise_sums_.sum_s2 += g * f * v2;
+    noise_sums_.sum_s4 += v2 * v2 * f * f * g / (2.0 - g);
     noise_sums_.sum_s2_accel += 2.0 * v2 * inv_dt * inv_dt;
   }
 }
@@ -167,11 +170,13 @@ void NameInvalidSample(const ImuLog& log, std::string* error) {
 bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
                        std::string* error, const Eigen::Vector3d& lbar_B,
                        const std::vector<char>& drop, double relaxation_length_m,
-                       const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B) {
+                       const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B,
+                       double tyre_saturation) {
   const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
   L.relaxation_length_m = relaxation_length_m;
+  L.tyre_saturation = tyre_saturation;
   L.t.resize(n);
   for (int j = 0; j < 3; ++j) L.v[j].resize(n), L.w[j].resize(n);
   L.step_dt.resize(n);
@@ -304,6 +309,13 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     cornering = speed.square() * roll_share;
     // a_y w_x(V): the roll axis's lateral shift in turns, K_r (derivation item 11)
     roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
+    // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit,
+    // alpha = (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
+    // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +
+    // kappa (s w_z(V) / g)^2.
+    saturation_.resize(n_log);
+    Eigen::Map<Eigen::ArrayXd>(saturation_.data(), n) =
+        1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square();
   }
   const double* const sp = speed_.data();
   const std::uint32_t* const lo = L.lo.data();
@@ -316,12 +328,13 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     // One loop for the lag and s a_x: the lag's recursion waits on its own additions, and the
     // independent s a_x (a division per sample) runs in those waits instead of a pass of its own.
     const double* const g = gain_.data();
+    const double* const f = saturation_.data();
     const double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
-    double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s w_B]; g_0 = 1 starts it at s_0 w_0
+    double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s f w_B]; g_0 = 1 starts it at s_0 f_0 w_0
     for (std::size_t i = 0; i < n_log; ++i) {
-      // y <- (1 - g) y + g s w: one multiply-add on the recursion's chain, where y + g (s w - y)
-      // had three (the recursion's latency bounds this loop).
-      const double v = sp[i], gi = g[i], keep = 1.0 - gi, gv = gi * v;
+      // y <- (1 - g) y + g s f w: one multiply-add on the recursion's chain, where y + g (s f w -
+      // y) had three (the recursion's latency bounds this loop).
+      const double v = sp[i], gi = g[i], keep = 1.0 - gi, gv = gi * v * f[i];
       y0 = keep * y0 + gv * w[0][i];
       y1 = keep * y1 + gv * w[1][i];
       y2 = keep * y2 + gv * w[2][i];
@@ -331,8 +344,9 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
       s_a_x[i] = speed_times_accel(i);
     }
   } else {
+    const Column f(saturation_.data(), n);
     for (int j = 0; j < 3; ++j)
-      Eigen::Map<Eigen::ArrayXd>(u[j], n) = speed * speed * Column(L.w[j].data(), n);
+      Eigen::Map<Eigen::ArrayXd>(u[j], n) = speed * speed * f * Column(L.w[j].data(), n);
     for (std::size_t i = 0; i < n_log; ++i) s_a_x[i] = speed_times_accel(i);
   }
   if (!all) {

@@ -90,7 +90,8 @@ class SampleSet {
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0,
               const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
-              const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX());
+              const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX(),
+              double tyre_saturation = 0.0);
 
   // The same as Assign with the log, speed limit, window and relaxation length of the last
   // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
@@ -148,11 +149,12 @@ class SampleSet {
     UninitializedVector<double> inv_window_dt;  // 1 / (t_hi - t_lo); 0 for a one-sample window
     UninitializedVector<char> moving;           // |v_B| >= min speed
     double relaxation_length_m = 0.0;
+    double tyre_saturation = 0.0;  // kappa of the slip regressor's saturation factor (Rebuild)
   };
   LogColumns log_;
-  // Per log sample (Rebuild): s and the lag gain g; scratch for u_B, s a_x and the cornering
-  // features when samples are dropped.
-  UninitializedVector<double> speed_, gain_, full_[kDataDim - 6];
+  // Per log sample (Rebuild): s, the lag gain g and the saturation factor f; scratch for u_B, s a_x
+  // and the cornering features when samples are dropped.
+  UninitializedVector<double> speed_, gain_, saturation_, full_[kDataDim - 6];
 
   std::size_t size_ = 0;
   UninitializedVector<double> columns_[kDataDim];

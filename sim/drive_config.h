@@ -67,6 +67,9 @@ struct KinematicConfig {
   double K_y = 0.0;
   double K_z = 0.0;
   double drive_resistance_mps2 = 0.15;
+  // The tyres' saturation kappa of the slip: -K_y v a_y (1 + kappa (a_y / g)^2), the estimator's
+  // default law (VehicleDynamicsOptions::tyre_saturation).
+  double tyre_saturation = 0.45;
 };
 
 struct DriveConfig {

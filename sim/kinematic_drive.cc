@@ -14,6 +14,14 @@ namespace vfe::sim {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kGravityMps2 = 9.80665;
+
+// v_y(Vo) of the rear-tyre slip at speed v and yaw rate w_z: -K_y v a_y (1 + kappa (a_y / g)^2),
+// a_y = v w_z (KinematicConfig).
+double SlipVelocity(const KinematicConfig& k, double v, double w_z) {
+  const double a_y = v * w_z;
+  return -k.K_y * v * a_y * (1.0 + k.tyre_saturation * (a_y / kGravityMps2) * (a_y / kGravityMps2));
+}
 
 void Require(bool ok, const std::string& field, const std::string& what, double value) {
   if (!ok) {
@@ -80,7 +88,7 @@ struct SinusoidProfile {
   Eigen::Vector3d v_V(double t) const {
     const double v = Speed(t);
     return Eigen::Vector3d(
-        v, -config.kinematic.K_y * v * v * w_V(t).z(),
+        v, SlipVelocity(config.kinematic, v, w_V(t).z()),
         config.kinematic.K_z * v * (Accel(t) + config.kinematic.drive_resistance_mps2));
   }
   // w_WV_V = (roll rate, pitch rate, yaw rate).
@@ -139,7 +147,7 @@ struct PlanProfile {
   }
   Eigen::Vector3d v_V(double t) const {
     const double v = plan.SpeedAt(t);
-    return Eigen::Vector3d(v, -config.kinematic.K_y * v * v * YawRate(t),
+    return Eigen::Vector3d(v, SlipVelocity(config.kinematic, v, YawRate(t)),
                            config.kinematic.K_z * v *
                                (plan.AccelerationAt(t) + config.kinematic.drive_resistance_mps2));
   }

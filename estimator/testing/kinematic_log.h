@@ -33,6 +33,8 @@ struct KinematicDrive {
   double accel_half_window_s = 0.0;
   // m: a_y lags by this distance travelled, d(L)/dx = (a_y - L) / relaxation (0: no lag)
   double relaxation_length_m = 0.0;
+  // the tyres' saturation kappa: the lagged a_y is that of a_y (1 + kappa (a_y / g)^2) (0: linear)
+  double tyre_saturation = 0.0;
   // m, pitch centre ahead of Vo: v_z(Vo) += x_pc w_y
   double pitch_centre_x_m = 0.0;
   // m, roll centre above Vo: v_y(Vo) += h w_x
@@ -98,7 +100,8 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double gain = i == 0 || d.relaxation_length_m == 0.0
                             ? 1.0
                             : -std::expm1(-speed / d.rate_hz / d.relaxation_length_m);
-    a_y_lagged += gain * (a_y - a_y_lagged);
+    const double a_y_slip = a_y * (1.0 + d.tyre_saturation * (a_y / 9.80665) * (a_y / 9.80665));
+    a_y_lagged += gain * (a_y_slip - a_y_lagged);
     v_V.y() += -d.K_y * speed * a_y_lagged + d.roll_centre_height_m * w_V.x() +
                noise.nhc_sigma_mps * gauss(rng);
     v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y() +

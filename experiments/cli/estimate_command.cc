@@ -45,6 +45,7 @@ struct EstimateArgs {
   std::string roll_centre_prior;
   std::string drive_resistance_prior;
   std::optional<double> tyre_relaxation_length_m;
+  std::optional<double> tyre_saturation;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
@@ -147,6 +148,8 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (a.tyre_relaxation_length_m)
     o.vehicle.tyre_relaxation_length_m =
         NonNegative(*a.tyre_relaxation_length_m, "--tyre-relaxation-length-m");
+  if (a.tyre_saturation)
+    o.vehicle.tyre_saturation = NonNegative(*a.tyre_saturation, "--tyre-saturation");
   if (a.max_prior_sigmas)
     o.vehicle.max_prior_sigmas = Positive(*a.max_prior_sigmas, "--max-prior-sigmas");
   o.vehicle.estimate = !a.no_vehicle_terms;
@@ -292,6 +295,10 @@ void AddEstimateCommand(CLI::App& app) {
                   "the tyres' lateral relaxation length: the slip term lags the lateral "
                   "acceleration by this distance travelled, m (0: no lag)")
       ->default_str(Num(defaults.vehicle.tyre_relaxation_length_m));
+  cmd->add_option("--tyre-saturation", args->tyre_saturation,
+                  "kappa: the tyres' slip angle grows by 1 + kappa (a_y / g)^2 near the grip "
+                  "limit (the Magic Formula's inverse; 0: a linear tyre)")
+      ->default_str(Num(defaults.vehicle.tyre_saturation));
   cmd->add_option("--max-prior-sigmas", args->max_prior_sigmas,
                   "a vehicle term the data put further than this many prior sigmas from its prior "
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "

@@ -83,6 +83,9 @@ void VisitDriveFields(Archive& a, sim::DriveConfig& d) {
     a.Flag(nullptr);
     a.Number("drive_resistance_mps2", k.drive_resistance_mps2, kMps2, kAnyFinite,
              "truth: drive resistance of the squat term");
+    a.Flag(nullptr);
+    a.Number("tyre_saturation", k.tyre_saturation, kOne, kNonNegative,
+             "truth: the slip's saturation kappa, -K_y v a_y (1 + kappa (a_y / g)^2)");
   });
 }
 
