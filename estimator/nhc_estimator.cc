@@ -592,8 +592,8 @@ Eigen::Vector3d UndeterminedLeverArmToNominal(const EstimatorOptions& options,
 
 const char* SigmaSourceName(int source) {
   static const char* const kNames[kSigmaSourceCount] = {
-      "data", "priors", "drive resistance", "K_y", "K_z", "x_pc", "K_c",
-      "K_d",  "K_r",    "roll centre"};
+      "data", "priors",      "drive resistance", "K_y", "K_z", "x_pc", "K_c", "K_d",
+      "K_r",  "roll centre", "tyre saturation"};
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
@@ -682,6 +682,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("tyre relaxation length must be finite and >= 0 m");
   if (!(vehicle.tyre_saturation >= 0.0) || !std::isfinite(vehicle.tyre_saturation))
     return fail("tyre saturation must be finite and >= 0");
+  if (!(vehicle.tyre_saturation_sigma >= 0.0) || !std::isfinite(vehicle.tyre_saturation_sigma))
+    return fail("tyre saturation sigma must be finite and >= 0");
   if (!std::isfinite(vehicle.roll_centre_height_prior_mean_m) ||
       !(vehicle.roll_centre_height_prior_sigma_m >= 0.0) ||
       !std::isfinite(vehicle.roll_centre_height_prior_sigma_m))
@@ -1047,6 +1049,32 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
                     sens_per_K_z.transpose();
   }
   const Eigen::MatrixXd resistance_share = C_considered - C - roll_share;
+  // The tyres' saturation kappa is a model constant with an uncertainty too
+  // (VehicleDynamicsOptions::tyre_saturation_sigma): its one-sigma error moves the estimate by the
+  // difference between the solution with the slip regressor built at kappa + sigma (derivation item
+  // 12) and this one, at the same held terms. The Gauss-Newton iterations there start at this
+  // solution and work on the moment alone; the features are then built at kappa again.
+  const double sigma_kappa = options.vehicle.tyre_saturation_sigma;
+  Eigen::MatrixXd saturation_share = Eigen::MatrixXd::Zero(p, p);
+  if (sigma_kappa > 0.0 && s.k[0] != 0.0) {
+    const auto rebuild_at = [&](double kappa) {
+      samples.SetTyreSaturation(kappa);
+      samples.Rebuild(summary.vehicle.feature_lever_arm_B, rejected_log, feature_zbar_B,
+                      feature_xbar_B);
+    };
+    rebuild_at(options.vehicle.tyre_saturation + sigma_kappa);
+    State moved = s;
+    const IterationResult r =
+        Iterate(options, R0_VB, samples, samples.SecondMoment(), held_terms, &moved);
+    rebuild_at(options.vehicle.tyre_saturation);
+    if (r.status == Status::kConverged) {
+      ParamVector d;
+      d << Euler312Angles(moved.R_VB * s.R_VB.transpose()), moved.l_B - s.l_B, moved.k - s.k;
+      const Eigen::VectorXd sens_kappa = B.transpose() * d;  // B orthonormal, d in its span
+      saturation_share = sens_kappa * sens_kappa.transpose();
+      C_considered += saturation_share;
+    }
+  }
   Eigen::MatrixXd T(kParamDim, p + h);
   T << B, U;
   Eigen::MatrixXd C_all = Eigen::MatrixXd::Zero(p + h, p + h);
@@ -1090,7 +1118,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   }
   const ParamMatrix before_roll_centre = full;
   ApplyRollCentre(options.vehicle, lin.lever, &s, &full, &summary.vehicle);
-  share[kSigmaSourceCount - 1] = full - before_roll_centre;
+  share[kRollCentreSource] = full - before_roll_centre;
+  share[kTyreSaturationSource] = B * saturation_share * B.transpose();
   // The lever arm along V's axes as LeverArmInVehicleAxes: l_V = R_VB l_B, J = [[l_V x], R_VB].
   Eigen::Matrix<double, 3, 6> J_V;
   J_V << Skew(s.R_VB * s.l_B), s.R_VB;

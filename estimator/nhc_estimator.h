@@ -139,6 +139,11 @@ struct VehicleDynamicsOptions {
   // accelerations took the slip's 10 % rise at 0.66 g for speed and put x_V 0.13 m off against a
   // 20 mm sigma (plan_example.toml). 0: a linear tyre.
   double tyre_saturation = 0.45;
+  // Its uncertainty, considered (a model constant, like the drive resistance): mu 0.8-1.1 on dry
+  // roads and C 1.2-1.5 give kappa 0.30-0.57. The lever arm's x moves by about 0.24 m per unit of
+  // kappa on turns at 0.41 and 0.66 g (plan_example.toml), so a car's kappa off by 0.15 is 36 mm
+  // there. 0: kappa taken as exact.
+  double tyre_saturation_sigma = 0.15;
   // The rear roll centre's height above Vo: under body roll the point without lateral velocity is
   // the roll axis, which the NHC cannot tell from the lever arm along V's z axis (only roll rate
   // excites it, CONVENTIONS fact 3). The estimate is moved down by the mean along the determined
@@ -279,10 +284,13 @@ struct CovarianceReport {
 // sandwich's HAC middle term), the priors of the estimated parameters (roll's own sigma is its
 // prior's) with the move of the others that the roll error admitted by its prior makes through the
 // vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
-// K_d, K_r), and the roll-centre height. The sources are independent, so their variances add up to
-// the reported ones.
-inline constexpr int kSigmaSourceCount = 4 + kVehicleTermCount;
-// "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre"
+// K_d, K_r), the roll-centre height and the tyres' saturation. The sources are independent, so
+// their variances add up to the reported ones.
+inline constexpr int kSigmaSourceCount = 5 + kVehicleTermCount;
+// "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
+// "tyre saturation"
+inline constexpr int kRollCentreSource = 3 + kVehicleTermCount;
+inline constexpr int kTyreSaturationSource = 4 + kVehicleTermCount;
 const char* SigmaSourceName(int source);
 // The sources that are vehicle terms held at their priors (K_y ... K_r).
 inline bool IsHeldTermSource(int source) { return source >= 3 && source < 3 + kVehicleTermCount; }

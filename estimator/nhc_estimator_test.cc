@@ -287,6 +287,11 @@ void ExpectConsistent(const MonteCarloCase& c) {
     // reported pitch sigma wherever K_z is not zero).
     drive.drive_resistance_mps2 = options.vehicle.drive_resistance_prior_mean_mps2 +
                                   options.vehicle.drive_resistance_prior_sigma_mps2 * gauss(rng);
+    // And the tyres' saturation kappa where the drive's slip saturates (considered: its sigma is
+    // inside the reported lever-arm and slip sigmas where the turns span lateral accelerations).
+    if (c.drive.tyre_saturation > 0.0)
+      drive.tyre_saturation =
+          options.vehicle.tyre_saturation + options.vehicle.tyre_saturation_sigma * gauss(rng);
     // The cornering rise drawn from its prior (the data carry about 20 times the prior's
     // information: a fixed truth 1.5 prior sigmas off would show the prior's pull, 0.2 sigma, as
     // a bias), within 2 prior sigmas: further out the data's value is screened as implausible
@@ -353,7 +358,10 @@ TEST(NhcEstimatorTest, MonteCarloSpreadMatchesReportedSigma) { ExpectConsistent(
 // The kinematic backend with the truth violating the NHC as a real car does (rear-tyre slip K_y,
 // squat/dive pitch K_z, pitch centre, cornering rise K_c and the body's roll in turns,
 // docs/vehicle_terms_derivation.txt), at speeds spanning two levels (7 and 17 m/s, so that K_y
-// separates from the lever arm): the terms and the lever arm recovered.
+// separates from the lever arm): the terms and the lever arm recovered. The tyres saturate, each
+// trial's kappa drawn from the estimator's 0.45 +- 0.15 (measured: lever arm x and K_y scatter
+// 0.98 and 1.01 times the reported sigma; with every trial's kappa at 0.45, 0.78 and 0.35: the
+// consider's share is then a spread the trials do not sample).
 TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   MonteCarloCase c;
   c.trials = 300;
@@ -577,7 +585,8 @@ TEST(NhcEstimatorTest, SlipIsNotToldFromTheLeverArmByTheLagAlone) {
 
 // Turns at two lateral accelerations (7 to 17 m/s at a yaw rate up to 0.4 rad/s: up to 0.7 g) on
 // tyres that saturate, the truth's slip -K_y v L[a_y (1 + kappa (a_y / g)^2)] with kappa 0.45
-// (derivation item 12): with the saturating regressor the lever arm along V's x is within 3 sigma;
+// (derivation item 12): with the saturating regressor (kappa taken as exact, its uncertainty not
+// considered) the lever arm along V's x is within 3 sigma;
 // a linear tyre's regressor (kappa 0) reads the slip's rise with a_y as a rise with speed, which
 // K_y v^2 and x w_z share, and puts x more than 3 sigma off (as on plan_example.toml's MuJoCo car;
 // measured: -0.18 and -11.1 sigma).
@@ -597,6 +606,7 @@ TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) 
     options.nominal_R_VB = R_VB;
     options.nominal_l_B = l_B;
     options.vehicle.tyre_saturation = kappa;
+    options.vehicle.tyre_saturation_sigma = 0.0;  // the regressor alone, kappa taken as exact
     const EstimatorSummary s = Solve(options, log);
     EXPECT_EQ(s.status, Status::kConverged) << s.message;
     EXPECT_EQ(s.vehicle.source[0], VehicleTermSource::kFromData);
@@ -610,6 +620,35 @@ TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) 
               linear);
   EXPECT_LT(std::abs(saturating), 3.0);
   EXPECT_GT(std::abs(linear), 3.0);
+}
+
+// The tyres' saturation kappa is considered: its share of the reported variance is the square of
+// the estimate's response to a one-sigma change of kappa (on the same log, solved again).
+TEST(NhcEstimatorTest, TyreSaturationShareIsTheResponseToItsSigma) {
+  testing::KinematicDrive drive;
+  drive.speed_mps = 12.0;
+  drive.speed_amplitude_mps = 5.0;
+  drive.yaw_rate_amplitude_radps = 0.4;
+  drive.K_y = 0.006;
+  drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
+  drive.tyre_saturation = 0.45;
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
+  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3);
+  EstimatorOptions options;
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  const EstimatorSummary at = Solve(options, log);
+  options.vehicle.tyre_saturation += options.vehicle.tyre_saturation_sigma;
+  const EstimatorSummary moved = Solve(options, log);
+  ASSERT_EQ(at.status, Status::kConverged) << at.message;
+  ASSERT_EQ(moved.status, Status::kConverged) << moved.message;
+  const Eigen::Vector3d response_V = R_VB * (moved.l_B - at.l_B);
+  const Vector6d share = at.sigma_budget.variance[kTyreSaturationSource];
+  std::printf("x_V response %.4f m, share's sigma %.4f m; yaw %.5f, %.5f deg\n", response_V[0],
+              std::sqrt(share[3]), (moved.mounting_rpy_rad[2] - at.mounting_rpy_rad[2]) / kDeg,
+              std::sqrt(share[2]) / kDeg);
+  EXPECT_NEAR(std::abs(response_V[0]), std::sqrt(share[3]), 0.1 * std::sqrt(share[3]));
 }
 
 // The feature rounds are a fixed-point iteration (the features at the lever arm and axes they were

@@ -100,6 +100,9 @@ class SampleSet {
   void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
                const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
                const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX());
+  // The tyres' saturation kappa the next Rebuild builds the slip regressor with (Assign's
+  // tyre_saturation until then).
+  void SetTyreSaturation(double kappa) { log_.tyre_saturation = kappa; }
 
   std::size_t size() const { return size_; }
   // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V).

@@ -46,6 +46,7 @@ struct EstimateArgs {
   std::string drive_resistance_prior;
   std::optional<double> tyre_relaxation_length_m;
   std::optional<double> tyre_saturation;
+  std::optional<double> tyre_saturation_sigma;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
@@ -150,6 +151,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
         NonNegative(*a.tyre_relaxation_length_m, "--tyre-relaxation-length-m");
   if (a.tyre_saturation)
     o.vehicle.tyre_saturation = NonNegative(*a.tyre_saturation, "--tyre-saturation");
+  if (a.tyre_saturation_sigma)
+    o.vehicle.tyre_saturation_sigma =
+        NonNegative(*a.tyre_saturation_sigma, "--tyre-saturation-sigma");
   if (a.max_prior_sigmas)
     o.vehicle.max_prior_sigmas = Positive(*a.max_prior_sigmas, "--max-prior-sigmas");
   o.vehicle.estimate = !a.no_vehicle_terms;
@@ -299,6 +303,10 @@ void AddEstimateCommand(CLI::App& app) {
                   "kappa: the tyres' slip angle grows by 1 + kappa (a_y / g)^2 near the grip "
                   "limit (the Magic Formula's inverse; 0: a linear tyre)")
       ->default_str(Num(defaults.vehicle.tyre_saturation));
+  cmd->add_option("--tyre-saturation-sigma", args->tyre_saturation_sigma,
+                  "the saturation kappa's uncertainty, considered in the reported sigma (the grip "
+                  "limit mu 0.8-1.1 on dry roads; 0: kappa exact)")
+      ->default_str(Num(defaults.vehicle.tyre_saturation_sigma));
   cmd->add_option("--max-prior-sigmas", args->max_prior_sigmas,
                   "a vehicle term the data put further than this many prior sigmas from its prior "
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "

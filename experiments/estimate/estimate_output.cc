@@ -120,6 +120,7 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"roll_centre_height_prior_sigma_m", o.vehicle.roll_centre_height_prior_sigma_m},
       {"tyre_relaxation_length_m", o.vehicle.tyre_relaxation_length_m},
       {"tyre_saturation", o.vehicle.tyre_saturation},
+      {"tyre_saturation_sigma", o.vehicle.tyre_saturation_sigma},
       {"max_prior_sigmas", NumberOrNull(o.vehicle.max_prior_sigmas)},
       {"accel_half_window_s", o.vehicle.accel_half_window_s},
       {"drive_resistance_prior_mean_mps2", o.vehicle.drive_resistance_prior_mean_mps2},
