@@ -37,6 +37,7 @@ ImuLog MakeLog(int n) {
   drive.duration_s = n / drive.rate_hz;
   drive.K_y = 0.005;
   drive.K_z = -0.004;
+  drive.tyre_saturation = VehicleDynamicsOptions().tyre_saturation;  // the estimator's slip law
   return testing::MakeKinematicLog(drive, kTrueR_VB, kTrueL_B, {0.05, 1e-3, 0.05}, 77);
 }
 

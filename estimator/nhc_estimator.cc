@@ -1053,20 +1053,17 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // (VehicleDynamicsOptions::tyre_saturation_sigma): its one-sigma error moves the estimate by the
   // difference between the solution with the slip regressor built at kappa + sigma (derivation item
   // 12) and this one, at the same held terms. The Gauss-Newton iterations there start at this
-  // solution and work on the moment alone; the features are then built at kappa again.
+  // solution and work on the moment alone. This is the samples' last use: they are left at kappa +
+  // sigma (building them at kappa again took 0.7 ms of the benchmark's 8.2).
   const double sigma_kappa = options.vehicle.tyre_saturation_sigma;
   Eigen::MatrixXd saturation_share = Eigen::MatrixXd::Zero(p, p);
   if (sigma_kappa > 0.0 && s.k[0] != 0.0) {
-    const auto rebuild_at = [&](double kappa) {
-      samples.SetTyreSaturation(kappa);
-      samples.Rebuild(summary.vehicle.feature_lever_arm_B, rejected_log, feature_zbar_B,
-                      feature_xbar_B);
-    };
-    rebuild_at(options.vehicle.tyre_saturation + sigma_kappa);
+    samples.SetTyreSaturation(options.vehicle.tyre_saturation + sigma_kappa);
+    samples.Rebuild(summary.vehicle.feature_lever_arm_B, rejected_log, feature_zbar_B,
+                    feature_xbar_B);
     State moved = s;
     const IterationResult r =
         Iterate(options, R0_VB, samples, samples.SecondMoment(), held_terms, &moved);
-    rebuild_at(options.vehicle.tyre_saturation);
     if (r.status == Status::kConverged) {
       ParamVector d;
       d << Euler312Angles(moved.R_VB * s.R_VB.transpose()), moved.l_B - s.l_B, moved.k - s.k;
