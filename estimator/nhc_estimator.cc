@@ -1061,9 +1061,13 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     samples.SetTyreSaturation(options.vehicle.tyre_saturation + sigma_kappa);
     samples.Rebuild(summary.vehicle.feature_lever_arm_B, rejected_log, feature_zbar_B,
                     feature_xbar_B);
+    // Unweighted: the Huber weights' own response is second order, and a weighted pass per
+    // iteration made the robust benchmark 1.45x slower.
+    EstimatorOptions unweighted = options;
+    unweighted.robust = false;
     State moved = s;
     const IterationResult r =
-        Iterate(options, R0_VB, samples, samples.SecondMoment(), held_terms, &moved);
+        Iterate(unweighted, R0_VB, samples, samples.SecondMoment(), held_terms, &moved);
     if (r.status == Status::kConverged) {
       ParamVector d;
       d << Euler312Angles(moved.R_VB * s.R_VB.transpose()), moved.l_B - s.l_B, moved.k - s.k;
