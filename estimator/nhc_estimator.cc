@@ -1054,7 +1054,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // difference between the solution with the slip regressor built at kappa + sigma (derivation item
   // 12) and this one, at the same held terms. The Gauss-Newton iterations there start at this
   // solution and work on the moment alone. This is the samples' last use: they are left at kappa +
-  // sigma (building them at kappa again took 0.7 ms of the benchmark's 8.2).
+  // sigma. (Started at the solution, the re-solve converges in a few iterations; if it does not, no
+  // share is added.)
   const double sigma_kappa = options.vehicle.tyre_saturation_sigma;
   Eigen::MatrixXd saturation_share = Eigen::MatrixXd::Zero(p, p);
   if (sigma_kappa > 0.0 && s.k[0] != 0.0) {
