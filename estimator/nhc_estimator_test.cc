@@ -583,14 +583,16 @@ TEST(NhcEstimatorTest, SlipIsNotToldFromTheLeverArmByTheLagAlone) {
   EXPECT_EQ(varied.vehicle.source[0], VehicleTermSource::kFromData);
 }
 
-// Turns at two lateral accelerations (7 to 17 m/s at a yaw rate up to 0.4 rad/s: up to 0.7 g) on
-// tyres that saturate, the truth's slip -K_y v L[a_y (1 + kappa (a_y / g)^2)] with kappa 0.45
-// (derivation item 12): with the saturating regressor (kappa taken as exact, its uncertainty not
-// considered) the lever arm along V's x is within 3 sigma;
-// a linear tyre's regressor (kappa 0) reads the slip's rise with a_y as a rise with speed, which
-// K_y v^2 and x w_z share, and puts x more than 3 sigma off (as on plan_example.toml's MuJoCo car;
-// measured: -0.18 and -11.1 sigma).
-TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) {
+// A kinematic drive with turns at two lateral accelerations (7 to 17 m/s at a yaw rate up to 0.4
+// rad/s: up to 0.7 g) on tyres that saturate, the truth's slip -K_y v L[a_y (1 + kappa (a_y /
+// g)^2)] with kappa 0.45 (derivation item 12), and the mounting it was logged with.
+struct SaturatingDrive {
+  Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
+  Eigen::Vector3d l_B = Eigen::Vector3d(-1.2, 0.3, -0.8);
+  ImuLog log;
+};
+
+SaturatingDrive MakeSaturatingDrive() {
   testing::KinematicDrive drive;
   drive.speed_mps = 12.0;
   drive.speed_amplitude_mps = 5.0;
@@ -598,9 +600,21 @@ TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) 
   drive.K_y = 0.006;
   drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
   drive.tyre_saturation = 0.45;
-  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
-  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
-  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3);
+  SaturatingDrive d;
+  d.log = testing::MakeKinematicLog(drive, d.R_VB, d.l_B, {0.05, 7.3e-4, 0.05}, 3);
+  return d;
+}
+
+// On MakeSaturatingDrive's turns at two lateral accelerations: with the saturating regressor (kappa
+// taken as exact, its uncertainty not considered) the lever arm along V's x is within 3 sigma; a
+// linear tyre's regressor (kappa 0) reads the slip's rise with a_y as a rise with speed, which K_y
+// v^2 and x w_z share, and puts x more than 3 sigma off (as on plan_example.toml's MuJoCo car;
+// measured: -0.18 and -11.1 sigma).
+TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) {
+  const SaturatingDrive d = MakeSaturatingDrive();
+  const Eigen::Matrix3d& R_VB = d.R_VB;
+  const Eigen::Vector3d& l_B = d.l_B;
+  const ImuLog& log = d.log;
   const auto x_error_in_sigmas = [&](double kappa) {
     EstimatorOptions options;
     options.nominal_R_VB = R_VB;
@@ -625,16 +639,10 @@ TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) 
 // The tyres' saturation kappa is considered: its share of the reported variance is the square of
 // the estimate's response to a one-sigma change of kappa (on the same log, solved again).
 TEST(NhcEstimatorTest, TyreSaturationShareIsTheResponseToItsSigma) {
-  testing::KinematicDrive drive;
-  drive.speed_mps = 12.0;
-  drive.speed_amplitude_mps = 5.0;
-  drive.yaw_rate_amplitude_radps = 0.4;
-  drive.K_y = 0.006;
-  drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
-  drive.tyre_saturation = 0.45;
-  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(1, 2, 30) * kDeg);
-  const Eigen::Vector3d l_B(-1.2, 0.3, -0.8);
-  const ImuLog log = testing::MakeKinematicLog(drive, R_VB, l_B, {0.05, 7.3e-4, 0.05}, 3);
+  const SaturatingDrive d = MakeSaturatingDrive();
+  const Eigen::Matrix3d& R_VB = d.R_VB;
+  const Eigen::Vector3d& l_B = d.l_B;
+  const ImuLog& log = d.log;
   EstimatorOptions options;
   options.nominal_R_VB = R_VB;
   options.nominal_l_B = l_B;
