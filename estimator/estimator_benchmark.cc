@@ -143,7 +143,8 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   SampleSet set;
   set.Assign(log, Options(false).min_speed_mps, d.accel_half_window_s, nullptr,
              vfe.vehicle.feature_lever_arm_B, {}, d.tyre_relaxation_length_m,
-             vfe.vehicle.feature_z_axis_B, vfe.vehicle.feature_x_axis_B, d.tyre_saturation);
+             vfe.vehicle.feature_z_axis_B, vfe.vehicle.feature_x_axis_B, d.tyre_saturation,
+             d.cornering_half_window_s);
   FeatureSamples out;
   for (std::size_t i = 0; i < set.size(); ++i) {
     out.samples.push_back(log[set.log_index(i)]);

@@ -695,6 +695,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   if (!(vehicle.max_prior_sigmas > 0.0)) return fail("max prior sigmas must be > 0");
   if (!(vehicle.accel_half_window_s > 0.0) || !std::isfinite(vehicle.accel_half_window_s))
     return fail("acceleration half window must be finite and > 0 s");
+  if (!(vehicle.cornering_half_window_s >= 0.0) || !std::isfinite(vehicle.cornering_half_window_s))
+    return fail("cornering half window must be finite and >= 0 s");
   if (!(outliers.threshold_sigmas > 0.0) || !(outliers.max_speed_mps > 0.0) ||
       !(outliers.max_rate_radps > 0.0) || outliers.max_rounds < 1)
     return fail("outlier threshold, max speed and max rate must be > 0, max rounds >= 1");
@@ -767,7 +769,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
                                        : Eigen::Vector3d::UnitX();
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                       options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
-                      feature_zbar_B, feature_xbar_B, options.vehicle.tyre_saturation))
+                      feature_zbar_B, feature_xbar_B, options.vehicle.tyre_saturation,
+                      options.vehicle.cornering_half_window_s))
     return Failure(Status::kBadInput, error, summary);
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;

@@ -165,13 +165,40 @@ void NameInvalidSample(const ImuLog& log, std::string* error) {
   }
 }
 
+// The ends of each sample's window of half-width h: the first sample at or after t_i - h and the
+// last at or before t_i + h (t increasing).
+void WindowEnds(const double* t, std::size_t n, double h, std::uint32_t* lo_of,
+                std::uint32_t* hi_of) {
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    while (t[lo] < t[i] - h) ++lo;
+    if (hi < i) hi = i;
+    while (hi + 1 < n && t[hi + 1] <= t[i] + h) ++hi;
+    lo_of[i] = static_cast<std::uint32_t>(lo);
+    hi_of[i] = static_cast<std::uint32_t>(hi);
+  }
+}
+
+// x averaged over each sample's window [lo_i, hi_i] (prefix sums; the window holds its sample).
+Eigen::ArrayXd WindowMean(const Eigen::ArrayXd& x, const std::uint32_t* lo,
+                          const std::uint32_t* hi) {
+  const Eigen::Index n = x.size();
+  Eigen::ArrayXd prefix(n + 1);
+  prefix[0] = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
+  Eigen::ArrayXd mean(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    mean[i] = (prefix[hi[i] + 1] - prefix[lo[i]]) / static_cast<double>(hi[i] - lo[i] + 1);
+  return mean;
+}
+
 }  // namespace
 
 bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
                        std::string* error, const Eigen::Vector3d& lbar_B,
                        const std::vector<char>& drop, double relaxation_length_m,
                        const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B,
-                       double tyre_saturation) {
+                       double tyre_saturation, double cornering_half_window_s) {
   const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
@@ -208,18 +235,19 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
     return false;
   }
   // The a_x window's ends: the first sample at or after t - h, the last at or before t + h.
-  std::uint32_t* const lo_of = L.lo.data();
-  std::uint32_t* const hi_of = L.hi.data();
+  WindowEnds(t, n, accel_half_window_s, L.lo.data(), L.hi.data());
   double* const inv_window_dt = L.inv_window_dt.data();
-  std::size_t lo = 0, hi = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    while (t[lo] < t[i] - accel_half_window_s) ++lo;
-    if (hi < i) hi = i;
-    while (hi + 1 < n && t[hi + 1] <= t[i] + accel_half_window_s) ++hi;
-    lo_of[i] = static_cast<std::uint32_t>(lo);
-    hi_of[i] = static_cast<std::uint32_t>(hi);
-    const double dt = t[hi] - t[lo];
+    const double dt = t[L.hi[i]] - t[L.lo[i]];
     inv_window_dt[i] = dt > 0.0 ? 1.0 / dt : 0.0;
+  }
+  if (cornering_half_window_s > 0.0) {
+    L.corner_lo.resize(n);
+    L.corner_hi.resize(n);
+    WindowEnds(t, n, cornering_half_window_s, L.corner_lo.data(), L.corner_hi.data());
+  } else {
+    L.corner_lo.clear();
+    L.corner_hi.clear();
   }
   log_index_.clear();  // a new log: every column is rebuilt
   sum_w_B_.setZero();  // (Rebuild keeps them when no sample is kept: then they sum nothing)
@@ -302,13 +330,22 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   // K_c. Gyro noise adds sigma_w^2 s^3 to the mean of s a_y^2, below 1e-5 of a 0.5 m/s^2 turn's at
   // the noise of an industrial MEMS gyro: not corrected.
   {
-    const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
+    // w_z averaged over the cornering window (EstimatorOptions' cornering_half_window_s): the
+    // manoeuvre's yaw rate, without a rough road's fluctuations at the body's ride modes, which
+    // correlate with the bumps' vertical velocity.
+    const Eigen::ArrayXd w_z_raw = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
+    const Eigen::ArrayXd w_z = L.corner_lo.empty() || n_log == 0
+                                   ? w_z_raw
+                                   : WindowMean(w_z_raw, L.corner_lo.data(), L.corner_hi.data());
     Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n),
         roll_axis(corner[2], n);
     roll_share = speed * w_z.square();
     cornering = speed.square() * roll_share;
     // a_y w_x(V): the roll axis's lateral shift in turns, K_r (derivation item 11)
-    roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
+    // (a_y from the sample's own yaw rate: the product pairs it with the roll rate of the same
+    // instant, which peaks in the turn-in transients that the average would round off; with the
+    // averaged one the flat multi-line's y_V bias went from -23 to -39 mm)
+    roll_axis = speed * w_z_raw * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
     // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit,
     // alpha = (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
     // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +

@@ -85,13 +85,14 @@ class SampleSet {
   // Returns false, leaving the set empty, and names the first non-finite sample, or the first
   // whose time does not increase, in *error.
   // The cornering features use w_z(V) = zbar_B . w_B and w_x(V) = xbar_B . w_B, zbar_B and xbar_B
-  // V's z and x axes in B (unit; rows z and x of Rbar_VB).
+  // V's z and x axes in B (unit; rows z and x of Rbar_VB), w_z(V) averaged over the samples within
+  // +-cornering_half_window_s (0: each sample's own).
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0,
               const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
               const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX(),
-              double tyre_saturation = 0.0);
+              double tyre_saturation = 0.0, double cornering_half_window_s = 0.0);
 
   // The same as Assign with the log, speed limit, window and relaxation length of the last
   // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
@@ -149,6 +150,8 @@ class SampleSet {
     UninitializedVector<double> t, v[3], w[3];
     UninitializedVector<double> step_dt;        // t_i - t_{i-1} (0 for i = 0)
     UninitializedVector<std::uint32_t> lo, hi;  // the a_x window's ends per sample
+    // the cornering features' yaw-rate window's ends per sample (empty: no averaging)
+    UninitializedVector<std::uint32_t> corner_lo, corner_hi;
     UninitializedVector<double> inv_window_dt;  // 1 / (t_hi - t_lo); 0 for a one-sample window
     UninitializedVector<char> moving;           // |v_B| >= min speed
     double relaxation_length_m = 0.0;

@@ -50,6 +50,7 @@ struct EstimateArgs {
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
+  std::optional<double> cornering_half_window_s;
   bool no_outlier_rejection = false;
   std::optional<double> outlier_threshold_sigmas;
   bool skip_bad_rows = false;
@@ -159,6 +160,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   o.vehicle.estimate = !a.no_vehicle_terms;
   if (a.accel_half_window_s)
     o.vehicle.accel_half_window_s = Positive(*a.accel_half_window_s, "--accel-half-window-s");
+  if (a.cornering_half_window_s)
+    o.vehicle.cornering_half_window_s =
+        NonNegative(*a.cornering_half_window_s, "--cornering-half-window-s");
   o.outliers.reject = !a.no_outlier_rejection;
   if (a.outlier_threshold_sigmas)
     o.outliers.threshold_sigmas =
@@ -319,6 +323,10 @@ void AddEstimateCommand(CLI::App& app) {
   cmd->add_option("--accel-half-window-s", args->accel_half_window_s,
                   "a_x is the speed's central difference over +- this, s")
       ->default_str(Num(defaults.vehicle.accel_half_window_s));
+  cmd->add_option("--cornering-half-window-s", args->cornering_half_window_s,
+                  "the cornering terms' yaw rate is its average over +- this, s: the manoeuvre's, "
+                  "without a rough road's 1-2 Hz fluctuations (0: each sample's own)")
+      ->default_str(Num(defaults.vehicle.cornering_half_window_s));
   cmd->add_flag("--no-outlier-rejection", args->no_outlier_rejection,
                 "keep every sample (without it, gross outliers are rejected and listed in the "
                 "output)");

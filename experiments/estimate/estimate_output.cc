@@ -123,6 +123,7 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"tyre_saturation_sigma", o.vehicle.tyre_saturation_sigma},
       {"max_prior_sigmas", NumberOrNull(o.vehicle.max_prior_sigmas)},
       {"accel_half_window_s", o.vehicle.accel_half_window_s},
+      {"cornering_half_window_s", o.vehicle.cornering_half_window_s},
       {"drive_resistance_prior_mean_mps2", o.vehicle.drive_resistance_prior_mean_mps2},
       {"drive_resistance_prior_sigma_mps2", o.vehicle.drive_resistance_prior_sigma_mps2}};
   j["outlier_rejection"] = {{"enabled", o.outliers.reject},

@@ -342,6 +342,38 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
   EXPECT_LT(std::sqrt(yaw_error2 / yaw_sigma2), 1.5);
 }
 
+// The bumpy slalom: the bumps vary the tyres' load and with it their cornering force, so the yaw
+// rate carries 1-2 Hz fluctuations that correlate with the bumps' vertical velocity at Vo. In the
+// cornering dive's regressor s w_z^2 they took K_d from 0.016 m (flat) to 0.028 m, and its mean
+// into the pitch: +0.076 deg against a 0.035 deg sigma (ratio 2.23, manoeuvres.toml, 100 trials).
+// The cornering features use the yaw rate averaged over +-0.4 s (cornering_half_window_s).
+// Measured, RMS pitch error / RMS sigma over these 40 trials (10 drives): 1.01 with the average,
+// 2.44 without.
+double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
+  const Experiment e = LoadExperiment(
+      SourceDir() + "/experiments/configs/default.toml",
+      {"trials=40", "trials_per_drive=4", "drive.terrain=\"bumpy\"",
+       "drive.manoeuvre.name=\"slalom\"", "drive.manoeuvre.amplitude_m=2",
+       "drive.manoeuvre.wavelength_m=40",
+       "estimator.vehicle_dynamics.cornering_half_window_s=" + cornering_half_window_s});
+  const std::string path = TempPath("bumpy_slalom_" + cornering_half_window_s + ".h5");
+  EXPECT_TRUE(RunTrials(e, path, 0).complete);
+  const std::vector<TrialRow> rows = ReadResults(path).rows;
+  std::remove(path.c_str());
+  double error2 = 0.0, sigma2 = 0.0;
+  for (const TrialRow& row : rows) {
+    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+    error2 += row.error[1] * row.error[1];
+    sigma2 += row.sigma[1] * row.sigma[1];
+  }
+  return std::sqrt(error2 / sigma2);
+}
+
+TEST(MonteCarloTest, MujocoBumpySlalomPitchIsNotTheBumpsYawRate) {
+  EXPECT_LT(BumpySlalomPitchRatio("0.4"), 1.3);
+  EXPECT_GT(BumpySlalomPitchRatio("0"), 1.8);  // the effect the average removes
+}
+
 // A straight on a rough road (ISO 8608 class B, brake/accelerate): the road's kicks yaw the car by
 // 0.006 rad/s RMS, about a point nearer its centre of mass than the rear axle, so the yaw rate does
 // not determine the lever arm's x (CONVENTIONS fact 3: straight driving leaves the lever arm
