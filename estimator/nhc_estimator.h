@@ -115,8 +115,9 @@ struct VehicleDynamicsOptions {
   // and yaw 30-50 % beyond what the white-noise covariance says; 1 s (0.035 m/s^2) keeps squat
   // and dive, which last as long as a braking does (KITTI: K_z changes by 4-8 %).
   double accel_half_window_s = 1.0;
-  // The cornering features of K_d and K_c (s w_z(V)^2, s a_y^2) and the slip's saturation factor
-  // use the yaw rate averaged over +- this, s (0: each sample's own; K_r's a_y w_x(V) always does).
+  // The cornering features of K_d and K_c (s w_z(V)^2, s a_y^2) use the yaw rate averaged over
+  // +- this, s (0: each sample's own, which K_r's a_y w_x(V) and the slip's saturation factor
+  // always use).
   // The cornering terms are the body's quasi-static response to the manoeuvre's lateral
   // acceleration; a rough road adds yaw-rate fluctuations at the body's 1-2 Hz ride modes (the
   // tyres' load, and with it their cornering force, varies over the bumps) that correlate with the

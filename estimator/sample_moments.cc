@@ -330,22 +330,23 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   // K_c. Gyro noise adds sigma_w^2 s^3 to the mean of s a_y^2, below 1e-5 of a 0.5 m/s^2 turn's at
   // the noise of an industrial MEMS gyro: not corrected.
   {
-    // w_z averaged over the cornering window (EstimatorOptions' cornering_half_window_s): the
-    // manoeuvre's yaw rate, without a rough road's fluctuations at the body's ride modes, which
-    // correlate with the bumps' vertical velocity.
-    const Eigen::ArrayXd w_z_raw = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
-    const Eigen::ArrayXd w_z = L.corner_lo.empty() || n_log == 0
-                                   ? w_z_raw
-                                   : WindowMean(w_z_raw, L.corner_lo.data(), L.corner_hi.data());
+    // w_z_mean: w_z averaged over the cornering window (EstimatorOptions'
+    // cornering_half_window_s), the manoeuvre's yaw rate without a rough road's fluctuations at the
+    // body's ride modes, which correlate with the bumps' vertical velocity.
+    const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
+    const Eigen::ArrayXd w_z_mean = L.corner_lo.empty() || n_log == 0
+                                        ? w_z
+                                        : WindowMean(w_z, L.corner_lo.data(), L.corner_hi.data());
     Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n),
         roll_axis(corner[2], n);
-    roll_share = speed * w_z.square();
+    roll_share = speed * w_z_mean.square();
     cornering = speed.square() * roll_share;
     // a_y w_x(V): the roll axis's lateral shift in turns, K_r (derivation item 11)
-    // (a_y from the sample's own yaw rate: the product pairs it with the roll rate of the same
-    // instant, which peaks in the turn-in transients that the average would round off; with the
-    // averaged one the flat multi-line's y_V bias went from -23 to -39 mm)
-    roll_axis = speed * w_z_raw * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
+    // (a_y from the sample's own yaw rate, as in the slip's saturation factor below: both pair it
+    // with the roll rate of the same instant, which peaks in the turn-in transients that the
+    // average would round off; with the averaged one the flat multi-line's y_V bias went from -23
+    // to -39 mm, and the default experiment's z_V error from 35 to 43 mm)
+    roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
     // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit,
     // alpha = (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
     // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +

@@ -347,7 +347,7 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
 // cornering dive's regressor s w_z^2 they took K_d from 0.016 m (flat) to 0.028 m, and its mean
 // into the pitch: +0.076 deg against a 0.035 deg sigma (ratio 2.23, manoeuvres.toml, 100 trials).
 // The cornering features use the yaw rate averaged over +-0.4 s (cornering_half_window_s).
-// Measured, RMS pitch error / RMS sigma over these 40 trials (10 drives): 1.01 with the average,
+// Measured, RMS pitch error / RMS sigma over these 40 trials (10 drives): 1.02 with the average,
 // 2.44 without.
 double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
   const Experiment e = LoadExperiment(
