@@ -115,17 +115,16 @@ struct VehicleDynamicsOptions {
   // and yaw 30-50 % beyond what the white-noise covariance says; 1 s (0.035 m/s^2) keeps squat
   // and dive, which last as long as a braking does (KITTI: K_z changes by 4-8 %).
   double accel_half_window_s = 1.0;
-  // The cornering features of K_d and K_c (s w_z(V)^2, s a_y^2) use the yaw rate averaged over
-  // +- this, s (0: each sample's own, which K_r's a_y w_x(V) and the slip's saturation factor
-  // always use).
-  // The cornering terms are the body's quasi-static response to the manoeuvre's lateral
-  // acceleration; a rough road adds yaw-rate fluctuations at the body's 1-2 Hz ride modes (the
-  // tyres' load, and with it their cornering force, varies over the bumps) that correlate with the
-  // bumps' own vertical velocity at Vo, and the cornering dive K_d took them up, its regressor's
-  // mean then charged to the pitch: the bumpy slalom's pitch +0.076 deg against a 0.035 deg sigma
-  // (docs/vehicle_terms.md). +-0.4 s (a boxcar's first null at 1.25 Hz) keeps a 4 s slalom's yaw
-  // rate within 5 %.
-  double cornering_half_window_s = 0.4;
+  // The cornering features of K_d and K_c (s w_z(V)^2, s a_y^2) use the yaw rate's local quadratic
+  // fit over +- this, s (a Savitzky-Golay filter; 0: each sample's own, which K_r's a_y w_x(V) and
+  // the slip's saturation factor always use). The cornering terms are the body's quasi-static
+  // response to the manoeuvre's lateral acceleration; a rough road adds yaw-rate fluctuations at
+  // the body's 1-2 Hz ride modes (the tyres' load, and with it their cornering force, varies over
+  // the bumps) that correlate with the bumps' own vertical velocity at Vo, and the cornering dive
+  // K_d took them up, its regressor's mean then charged to the pitch: the bumpy slalom's pitch
+  // +0.076 deg against a 0.035 deg sigma (docs/vehicle_terms.md). At +-0.6 s the fit passes the yaw
+  // rate within 1.4 % up to 0.375 Hz (a 2.7 s slalom period) and halves it at 1 Hz.
+  double cornering_half_window_s = 0.6;
   // The drive resistance a_r: at constant speed the tyres push against rolling resistance and
   // aerodynamic drag, and the body squats under that force as under an acceleration, so the squat
   // term is K_z s (a_x + a_r) (docs/vehicle_terms_derivation.txt, "Drive resistance"). Without it

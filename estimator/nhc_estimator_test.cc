@@ -521,11 +521,10 @@ TEST(NhcEstimatorTest, BodyRollInTurnsIsNotPitching) {
   EXPECT_NEAR(s.vehicle.terms[2], drive.pitch_centre_x_m, 0.01);
   // K_c and the cornering dive K_d (truth 0) are told apart only by the speed's +-2 m/s: the
   // priors pull them along K_c + K_d / v^2 = const (measured: K_c 1.75e-4, 1.2 sigma off, K_d
-  // 0.0028 m), and it is that combination at the drive's speed that the data fix (measured: 2.1 %
-  // high; 1.5 % without the cornering features' +-0.4 s yaw-rate average, which takes 0.5 % off the
-  // feature s w_z^2 of the drive's 20 s yaw-rate period).
+  // 0.0028 m), and it is that combination at the drive's speed that the data fix (measured: 1.5 %
+  // high).
   const double v2 = drive.speed_mps * drive.speed_mps;
-  EXPECT_NEAR(s.vehicle.terms[3] + s.vehicle.terms[4] / v2, drive.K_c, 0.03 * drive.K_c);
+  EXPECT_NEAR(s.vehicle.terms[3] + s.vehicle.terms[4] / v2, drive.K_c, 0.02 * drive.K_c);
   EXPECT_NEAR(s.vehicle.terms[3], drive.K_c, 2.0 * s.vehicle.sigma[3]);
 }
 

@@ -179,17 +179,50 @@ void WindowEnds(const double* t, std::size_t n, double h, std::uint32_t* lo_of,
   }
 }
 
-// x averaged over each sample's window [lo_i, hi_i] (prefix sums; the window holds its sample).
-Eigen::ArrayXd WindowMean(const Eigen::ArrayXd& x, const std::uint32_t* lo,
-                          const std::uint32_t* hi) {
+// x's local quadratic least-squares fit over each sample's window [lo_i, hi_i] in the sample index,
+// evaluated at the sample: a Savitzky-Golay filter, flat to the second derivative, so that a
+// manoeuvre's yaw rate passes within 1.4 % up to 0.375 Hz at +-0.6 s (a moving average over +-0.4 s
+// shrank a 4 s slalom's s w_z^2 by 12 %, and K_d, rescaled by as much, crossed its implausibility
+// bound on the SUV) while the body's ride modes above 1 Hz are cut. The window's sums slide from
+// sample to sample (the windows' ends only move forwards) and are summed afresh every kResum
+// samples against rounding; a window of fewer than 3 samples keeps the sample's own value.
+Eigen::ArrayXd LocalQuadraticFit(const Eigen::ArrayXd& x, const std::uint32_t* lo,
+                                 const std::uint32_t* hi) {
+  constexpr Eigen::Index kResum = 1024;
   const Eigen::Index n = x.size();
-  Eigen::ArrayXd prefix(n + 1);
-  prefix[0] = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + x[i];
-  Eigen::ArrayXd mean(n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    mean[i] = (prefix[hi[i] + 1] - prefix[lo[i]]) / static_cast<double>(hi[i] - lo[i] + 1);
-  return mean;
+  Eigen::ArrayXd fit(n);
+  // W_k = sum d^k x_j, D_k = sum d^k over the window, d = j - i
+  double W0 = 0.0, W1 = 0.0, W2 = 0.0, D0 = 0.0, D1 = 0.0, D2 = 0.0, D3 = 0.0, D4 = 0.0;
+  const auto add = [&](double d, double xj, double sign) {
+    const double d2 = d * d;
+    W0 += sign * xj, W1 += sign * d * xj, W2 += sign * d2 * xj;
+    D0 += sign, D1 += sign * d, D2 += sign * d2, D3 += sign * d2 * d, D4 += sign * d2 * d2;
+  };
+  Eigen::Index first = 0, last = -1;  // the window the sums hold
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (i % kResum == 0) {
+      W0 = W1 = W2 = D0 = D1 = D2 = D3 = D4 = 0.0;
+      first = lo[i], last = hi[i];
+      for (Eigen::Index j = first; j <= last; ++j) add(static_cast<double>(j - i), x[j], 1.0);
+    } else {
+      // the centre moves from i - 1 to i: every d falls by 1 (higher orders first, from the old
+      // lower ones)
+      W2 += -2.0 * W1 + W0, W1 -= W0;
+      D4 += -4.0 * D3 + 6.0 * D2 - 4.0 * D1 + D0, D3 += -3.0 * D2 + 3.0 * D1 - D0;
+      D2 += -2.0 * D1 + D0, D1 -= D0;
+      while (last < static_cast<Eigen::Index>(hi[i]))
+        ++last, add(static_cast<double>(last - i), x[last], 1.0);
+      while (first < static_cast<Eigen::Index>(lo[i]))
+        add(static_cast<double>(first - i), x[first], -1.0), ++first;
+    }
+    // the fit's value at d = 0 (Cramer's rule on the 3 x 3 normal equations)
+    const double m0 = D2 * D4 - D3 * D3, m1 = D1 * D4 - D3 * D2, m2 = D1 * D3 - D2 * D2;
+    const double det = D0 * m0 - D1 * m1 + D2 * m2;
+    fit[i] = last - first >= 2 && det > 0.0
+                 ? (W0 * m0 - D1 * (W1 * D4 - D3 * W2) + D2 * (W1 * D3 - D2 * W2)) / det
+                 : x[i];
+  }
+  return fit;
 }
 
 }  // namespace
@@ -330,13 +363,14 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   // K_c. Gyro noise adds sigma_w^2 s^3 to the mean of s a_y^2, below 1e-5 of a 0.5 m/s^2 turn's at
   // the noise of an industrial MEMS gyro: not corrected.
   {
-    // w_z_mean: w_z averaged over the cornering window (EstimatorOptions'
+    // w_z_mean: w_z's local quadratic fit over the cornering window (EstimatorOptions'
     // cornering_half_window_s), the manoeuvre's yaw rate without a rough road's fluctuations at the
     // body's ride modes, which correlate with the bumps' vertical velocity.
     const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
-    const Eigen::ArrayXd w_z_mean = L.corner_lo.empty() || n_log == 0
-                                        ? w_z
-                                        : WindowMean(w_z, L.corner_lo.data(), L.corner_hi.data());
+    const Eigen::ArrayXd w_z_mean =
+        L.corner_lo.empty() || n_log == 0
+            ? w_z
+            : LocalQuadraticFit(w_z, L.corner_lo.data(), L.corner_hi.data());
     Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n),
         roll_axis(corner[2], n);
     roll_share = speed * w_z_mean.square();

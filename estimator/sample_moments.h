@@ -85,8 +85,8 @@ class SampleSet {
   // Returns false, leaving the set empty, and names the first non-finite sample, or the first
   // whose time does not increase, in *error.
   // The cornering features use w_z(V) = zbar_B . w_B and w_x(V) = xbar_B . w_B, zbar_B and xbar_B
-  // V's z and x axes in B (unit; rows z and x of Rbar_VB); in s w_z(V)^2 and s a_y^2, w_z(V)
-  // averaged over the samples within +-cornering_half_window_s (0: each sample's own).
+  // V's z and x axes in B (unit; rows z and x of Rbar_VB); in s w_z(V)^2 and s a_y^2, w_z(V)'s
+  // local quadratic fit over the samples within +-cornering_half_window_s (0: each sample's own).
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0,

@@ -152,6 +152,37 @@ std::pair<DataMatrix, DataVector> DirectMoment(const SampleSet& set) {
   return {S, sum};
 }
 
+// The cornering features' yaw rate is its local quadratic fit over +-cornering_half_window_s: a
+// yaw rate quadratic in time passes exactly (the sliding sums, summed afresh every 1024 samples,
+// included), and a 1.5 Hz ride-mode wobble on it is cut to 7 % at +-0.6 s and 100 Hz (the filter's
+// response there).
+TEST(SampleSet, CorneringYawRateIsItsLocalQuadraticFit) {
+  const int n = 3000;
+  ImuLog quadratic(n), wobbling(n);
+  const auto w_z = [](double t) { return 0.3 + 0.01 * t - 0.0005 * t * t; };
+  const double kWobble = 0.1, kWobbleHz = 1.5;
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.01 * i;
+    for (ImuLog* log : {&quadratic, &wobbling}) (*log)[i].t = t, (*log)[i].v_B = {10.0, 0.0, 0.0};
+    quadratic[i].w_B = {0.0, 0.0, w_z(t)};
+    wobbling[i].w_B = {0.0, 0.0, w_z(t) + kWobble * std::sin(2.0 * M_PI * kWobbleHz * t)};
+  }
+  SampleSet a, b;
+  ASSERT_TRUE(a.Assign(quadratic, 0.0, kHalfWindowS, nullptr, Eigen::Vector3d::Zero(), {}, 0.0,
+                       Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), 0.0, 0.6));
+  ASSERT_TRUE(b.Assign(wobbling, 0.0, kHalfWindowS, nullptr, Eigen::Vector3d::Zero(), {}, 0.0,
+                       Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), 0.0, 0.6));
+  for (int i = 0; i < n; ++i) {
+    const double speed = 10.0, w = w_z(0.01 * i);
+    // column 10: s w_z(V)^2 at the fitted yaw rate; column 11: s a_y^2 = s^3 w_z^2
+    ASSERT_NEAR(a.column(10)[i], speed * w * w, 1e-9) << i;
+    ASSERT_NEAR(a.column(11)[i], speed * speed * speed * w * w, 1e-7) << i;
+    if (i < 60 || i >= n - 60) continue;  // one-sided windows at the ends
+    const double fitted = std::sqrt(b.column(10)[i] / speed);
+    EXPECT_LT(std::abs(fitted - w), 0.08 * kWobble) << i;
+  }
+}
+
 TEST(SampleSet, SecondMomentEqualsTheDirectSum) {
   const ImuLog log = RandomLog(1000, 3);
   SampleSet set;

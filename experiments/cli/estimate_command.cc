@@ -324,8 +324,8 @@ void AddEstimateCommand(CLI::App& app) {
                   "a_x is the speed's central difference over +- this, s")
       ->default_str(Num(defaults.vehicle.accel_half_window_s));
   cmd->add_option("--cornering-half-window-s", args->cornering_half_window_s,
-                  "the cornering terms' yaw rate is its average over +- this, s: the manoeuvre's, "
-                  "without a rough road's 1-2 Hz fluctuations (0: each sample's own)")
+                  "the cornering terms' yaw rate is its local quadratic fit over +- this, s: the "
+                  "manoeuvre's, without a rough road's 1-2 Hz fluctuations (0: each sample's own)")
       ->default_str(Num(defaults.vehicle.cornering_half_window_s));
   cmd->add_flag("--no-outlier-rejection", args->no_outlier_rejection,
                 "keep every sample (without it, gross outliers are rejected and listed in the "

@@ -146,7 +146,8 @@ void VisitFields(Archive& a, PointConfig& c) {
           a.Number("accel_half_window_s", v.accel_half_window_s, kSeconds, kPositive,
                    "a_x: central difference of the speed over +- this");
           a.Number("cornering_half_window_s", v.cornering_half_window_s, kSeconds, kNonNegative,
-                   "the cornering features' yaw rate: its average over +- this (0: none)");
+                   "the cornering features' yaw rate: its local quadratic fit over +- this (0: the "
+                   "sample's own)");
           a.Number("drive_resistance_prior_mean_mps2", v.drive_resistance_prior_mean_mps2, kMps2,
                    kAnyFinite, "drive resistance a_r of the squat term K_z v (a_x + a_r)");
           a.Number("drive_resistance_prior_sigma_mps2", v.drive_resistance_prior_sigma_mps2, kMps2,

@@ -346,9 +346,9 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
 // rate carries 1-2 Hz fluctuations that correlate with the bumps' vertical velocity at Vo. In the
 // cornering dive's regressor s w_z^2 they took K_d from 0.016 m (flat) to 0.028 m, and its mean
 // into the pitch: +0.076 deg against a 0.035 deg sigma (ratio 2.23, manoeuvres.toml, 100 trials).
-// The cornering features use the yaw rate averaged over +-0.4 s (cornering_half_window_s).
-// Measured, RMS pitch error / RMS sigma over these 40 trials (10 drives): 1.02 with the average,
-// 2.44 without.
+// The cornering features use the yaw rate's local quadratic fit over +-0.6 s
+// (cornering_half_window_s). Measured, RMS pitch error / RMS sigma over these 40 trials (10
+// drives): 1.20 with the fit, 2.44 without.
 double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
   const Experiment e = LoadExperiment(
       SourceDir() + "/experiments/configs/default.toml",
@@ -370,7 +370,7 @@ double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
 }
 
 TEST(MonteCarloTest, MujocoBumpySlalomPitchIsNotTheBumpsYawRate) {
-  EXPECT_LT(BumpySlalomPitchRatio("0.4"), 1.3);
+  EXPECT_LT(BumpySlalomPitchRatio("0.6"), 1.4);
   EXPECT_GT(BumpySlalomPitchRatio("0"), 1.8);  // the effect the average removes
 }
 
