@@ -377,8 +377,8 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     cornering = speed.square() * roll_share;
     // a_y w_x(V): the roll axis's lateral shift in turns, K_r (derivation item 11)
     // (a_y from the sample's own yaw rate, as in the slip's saturation factor below: both pair it
-    // with the roll rate of the same instant, which peaks in the turn-in transients that the
-    // average would round off; with the averaged one the flat multi-line's y_V bias went from -23
+    // with the roll rate of the same instant, which peaks in the turn-in transients that a filter
+    // rounds off; with a +-0.4 s moving average there the flat multi-line's y_V bias went from -23
     // to -39 mm, and the default experiment's z_V error from 35 to 43 mm)
     roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
     // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit,

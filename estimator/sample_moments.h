@@ -150,7 +150,7 @@ class SampleSet {
     UninitializedVector<double> t, v[3], w[3];
     UninitializedVector<double> step_dt;        // t_i - t_{i-1} (0 for i = 0)
     UninitializedVector<std::uint32_t> lo, hi;  // the a_x window's ends per sample
-    // the cornering features' yaw-rate window's ends per sample (empty: no averaging)
+    // the cornering features' yaw-rate fit window's ends per sample (empty: no fit)
     UninitializedVector<std::uint32_t> corner_lo, corner_hi;
     UninitializedVector<double> inv_window_dt;  // 1 / (t_hi - t_lo); 0 for a one-sample window
     UninitializedVector<char> moving;           // |v_B| >= min speed
