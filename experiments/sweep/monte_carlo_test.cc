@@ -371,7 +371,7 @@ double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
 
 TEST(MonteCarloTest, MujocoBumpySlalomPitchIsNotTheBumpsYawRate) {
   EXPECT_LT(BumpySlalomPitchRatio("0.6"), 1.4);
-  EXPECT_GT(BumpySlalomPitchRatio("0"), 1.8);  // the effect the average removes
+  EXPECT_GT(BumpySlalomPitchRatio("0"), 1.8);  // the effect the fit removes
 }
 
 // A straight on a rough road (ISO 8608 class B, brake/accelerate): the road's kicks yaw the car by
