@@ -770,7 +770,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                       options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
                       feature_zbar_B, feature_xbar_B, options.vehicle.tyre_saturation,
-                      options.vehicle.cornering_half_window_s))
+                      options.vehicle.cornering_half_window_s,
+                      /*build_features=*/options.nominal_R_VB.has_value()))
     return Failure(Status::kBadInput, error, summary);
   if (options.nominal_R_VB) summary.R_VB = *options.nominal_R_VB;
   summary.l_B = options.nominal_l_B;
@@ -787,18 +788,16 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   };
   if (static_cast<int>(samples.size()) < options.min_samples) return not_enough();
 
-  DataVector sum_z;
-  DataMatrix S_raw = samples.SecondMoment(&sum_z);
   const InitialAttitude init =
-      InitialR_VB(static_cast<double>(samples.size()), S_raw.topLeftCorner<6, 6>(), sum_z.head<3>(),
+      InitialR_VB(static_cast<double>(samples.size()), samples.RateMoment(), samples.SumVelocity(),
                   options.nominal_R_VB);
   const Eigen::Matrix3d R0_VB = options.nominal_R_VB ? *options.nominal_R_VB : init.R_VB;
-  if (!options.nominal_R_VB) {
+  if (!options.nominal_R_VB) {  // the features at the initial attitude's axes (not built before)
     feature_zbar_B = init.R_VB.row(2).transpose();
     feature_xbar_B = init.R_VB.row(0).transpose();
     samples.Rebuild(options.nominal_l_B, {}, feature_zbar_B, feature_xbar_B);
-    S_raw = samples.SecondMoment();
   }
+  DataMatrix S_raw = samples.SecondMoment();
   State s{init.R_VB, options.nominal_l_B, VehiclePriorMean(options)};
   TermMask held_terms;
   held_terms.fill(!options.vehicle.estimate);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 namespace vfe {
@@ -231,7 +232,8 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
                        std::string* error, const Eigen::Vector3d& lbar_B,
                        const std::vector<char>& drop, double relaxation_length_m,
                        const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B,
-                       double tyre_saturation, double cornering_half_window_s) {
+                       double tyre_saturation, double cornering_half_window_s,
+                       bool build_features) {
   const std::size_t n = log.size();
   LogColumns& L = log_;
   L.size = n;
@@ -285,37 +287,21 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   log_index_.clear();  // a new log: every column is rebuilt
   sum_w_B_.setZero();  // (Rebuild keeps them when no sample is kept: then they sum nothing)
   rate_moment_.setZero();
-  Rebuild(lbar_B, drop, zbar_B, xbar_B);
+  features_built_ = false;
+  SelectSamples(drop);
+  if (build_features) BuildFeatures(lbar_B, zbar_B, xbar_B);
   return true;
 }
 
 void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
                         const Eigen::Vector3d& zbar_B, const Eigen::Vector3d& xbar_B) {
+  SelectSamples(drop);
+  BuildFeatures(lbar_B, zbar_B, xbar_B);
+}
+
+bool SampleSet::SelectSamples(const std::vector<char>& drop) {
   const LogColumns& L = log_;
   const std::size_t n_log = L.size;
-  const auto n = static_cast<Eigen::Index>(n_log);
-  using Column = Eigen::Map<const Eigen::ArrayXd>;
-  const Column v0(L.v[0].data(), n), v1(L.v[1].data(), n), v2(L.v[2].data(), n);
-  const Column w0(L.w[0].data(), n), w1(L.w[1].data(), n), w2(L.w[2].data(), n);
-  const double l0 = lbar_B[0], l1 = lbar_B[1], l2 = lbar_B[2];
-  // s = |v_B + w_B x lbar_B| of every sample, in one vectorised pass.
-  speed_.resize(n_log);
-  Eigen::Map<Eigen::ArrayXd> speed(speed_.data(), n);
-  speed = ((v0 + (w1 * l2 - w2 * l1)).square() + (v1 + (w2 * l0 - w0 * l2)).square() +
-           (v2 + (w0 * l1 - w1 * l0)).square())
-              .sqrt();
-  // The tyres' lateral slip follows the steady-state slip with a relaxation length sigma: in
-  // distance, d(alpha)/dx = (alpha_ss - alpha) / sigma, so over a sample of length s dt the lagged
-  // lateral acceleration y = L[s w_B] moves a fraction g = 1 - exp(-s dt / sigma) towards s w_B
-  // (docs/vehicle_terms_derivation.txt, "Tyre relaxation"). sigma = 0: no lag, u_B = s^2 w_B.
-  const double sigma = L.relaxation_length_m;
-  const bool lag = sigma > 0.0;
-  if (lag && n_log > 0) {
-    gain_.resize(n_log);
-    Eigen::Map<Eigen::ArrayXd> gain(gain_.data(), n);
-    gain = 1.0 - (-speed * Column(L.step_dt.data(), n) / sigma).exp();
-    gain[0] = 1.0;
-  }
   // The kept samples: moving and not dropped. Columns v_B, w_B are gathered only when they change.
   // Branch-free: k advances past sample i only when it is kept.
   scratch_index_.resize(n_log);
@@ -328,20 +314,64 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   }
   scratch_index_.resize(k);
   const bool same_samples = scratch_index_ == log_index_ && columns_[0].size() >= k;
-  if (!same_samples) log_index_.swap(scratch_index_);
   size_ = k;
+  if (same_samples) return false;
+  log_index_.swap(scratch_index_);
   const std::size_t padded = (k + kLanes - 1) / kLanes * kLanes;
   const bool all = k == n_log;  // kept index i is log index i
   const std::size_t* const idx = log_index_.data();
   for (auto& c : columns_) c.resize(padded);
-  if (!same_samples) {
-    for (int j = 0; j < 3; ++j) {
-      for (const auto& [from, to] : {std::pair{L.v[j].data(), columns_[j].data()},
-                                     std::pair{L.w[j].data(), columns_[3 + j].data()}}) {
-        for (std::size_t q = 0; q < k; ++q) to[q] = from[all ? q : idx[q]];
-      }
+  for (int j = 0; j < 3; ++j) {
+    for (const auto& [from, to] : {std::pair{L.v[j].data(), columns_[j].data()},
+                                   std::pair{L.w[j].data(), columns_[3 + j].data()}}) {
+      for (std::size_t q = 0; q < k; ++q) to[q] = from[all ? q : idx[q]];
     }
-    sum_w_B_ = SumColumns(3);
+  }
+  // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
+  for (auto& c : columns_) std::fill(c.begin() + static_cast<std::ptrdiff_t>(k), c.end(), 0.0);
+  sum_w_B_ = SumColumns(3);
+  ComputeRateMoment();
+  features_built_ = false;
+  return true;
+}
+
+void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector3d& zbar_B,
+                              const Eigen::Vector3d& xbar_B) {
+  const LogColumns& L = log_;
+  const std::size_t n_log = L.size;
+  const auto n = static_cast<Eigen::Index>(n_log);
+  const std::size_t k = size_;
+  const bool all = k == n_log;  // kept index i is log index i
+  const std::size_t* const idx = log_index_.data();
+  using Column = Eigen::Map<const Eigen::ArrayXd>;
+  const Column v0(L.v[0].data(), n), v1(L.v[1].data(), n), v2(L.v[2].data(), n);
+  const Column w0(L.w[0].data(), n), w1(L.w[1].data(), n), w2(L.w[2].data(), n);
+  // Built at the same samples, lever arm and axes as last time, only the slip regressor can differ
+  // (the tyres' saturation kappa, SetTyreSaturation): the speed, its lag gains, s a_x and the
+  // cornering features are kept (the saturation consider's rebuild).
+  const bool slip_only = features_built_ && lbar_B == built_lbar_B_ && zbar_B == built_zbar_B_ &&
+                         xbar_B == built_xbar_B_;
+  const double sigma = L.relaxation_length_m;
+  const bool lag = sigma > 0.0;
+  speed_.resize(n_log);
+  Eigen::Map<Eigen::ArrayXd> speed(speed_.data(), n);
+  if (!slip_only) {
+    const double l0 = lbar_B[0], l1 = lbar_B[1], l2 = lbar_B[2];
+    // s = |v_B + w_B x lbar_B| of every sample, in one vectorised pass.
+    speed = ((v0 + (w1 * l2 - w2 * l1)).square() + (v1 + (w2 * l0 - w0 * l2)).square() +
+             (v2 + (w0 * l1 - w1 * l0)).square())
+                .sqrt();
+    // The tyres' lateral slip follows the steady-state slip with a relaxation length sigma: in
+    // distance, d(alpha)/dx = (alpha_ss - alpha) / sigma, so over a sample of length s dt the
+    // lagged lateral acceleration y = L[s w_B] moves a fraction g = 1 - exp(-s dt / sigma)
+    // towards s w_B (docs/vehicle_terms_derivation.txt, "Tyre relaxation"). sigma = 0: no lag,
+    // u_B = s^2 w_B.
+    if (lag && n_log > 0) {
+      gain_.resize(n_log);
+      Eigen::Map<Eigen::ArrayXd> gain(gain_.data(), n);
+      gain = 1.0 - (-speed * Column(L.step_dt.data(), n) / sigma).exp();
+      gain[0] = 1.0;
+    }
   }
   // u_B = s L[s w_B] (the lag runs over every sample, moving or not), s a_x and the cornering
   // features, written straight into the columns when every sample is kept.
@@ -362,11 +392,11 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   // roll's share of the pitch rate per unit gamma, and s a_y^2 = s^3 w_z(V)^2, the regressor of
   // K_c. Gyro noise adds sigma_w^2 s^3 to the mean of s a_y^2, below 1e-5 of a 0.5 m/s^2 turn's at
   // the noise of an industrial MEMS gyro: not corrected.
-  {
+  const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
+  if (!slip_only) {
     // w_z_mean: w_z's local quadratic fit over the cornering window (EstimatorOptions'
     // cornering_half_window_s), the manoeuvre's yaw rate without a rough road's fluctuations at the
     // body's ride modes, which correlate with the bumps' vertical velocity.
-    const Eigen::ArrayXd w_z = zbar_B[0] * w0 + zbar_B[1] * w1 + zbar_B[2] * w2;
     const Eigen::ArrayXd w_z_mean =
         L.corner_lo.empty() || n_log == 0
             ? w_z
@@ -381,14 +411,14 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     // rounds off; with a +-0.4 s moving average there the flat multi-line's y_V bias went from -23
     // to -39 mm, and the default experiment's z_V error from 35 to 43 mm)
     roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
-    // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit,
-    // alpha = (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
-    // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +
-    // kappa (s w_z(V) / g)^2.
-    saturation_.resize(n_log);
-    Eigen::Map<Eigen::ArrayXd>(saturation_.data(), n) =
-        1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square();
   }
+  // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit, alpha =
+  // (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
+  // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +
+  // kappa (s w_z(V) / g)^2.
+  saturation_.resize(n_log);
+  Eigen::Map<Eigen::ArrayXd>(saturation_.data(), n) =
+      1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square();
   const double* const sp = speed_.data();
   const std::uint32_t* const lo = L.lo.data();
   const std::uint32_t* const hi = L.hi.data();
@@ -402,36 +432,43 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
     const double* const g = gain_.data();
     const double* const f = saturation_.data();
     const double* const w[3] = {L.w[0].data(), L.w[1].data(), L.w[2].data()};
-    double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s f w_B]; g_0 = 1 starts it at s_0 f_0 w_0
-    for (std::size_t i = 0; i < n_log; ++i) {
-      // y <- (1 - g) y + g s f w: one multiply-add on the recursion's chain, where y + g (s f w -
-      // y) had three (the recursion's latency bounds this loop).
-      const double v = sp[i], gi = g[i], keep = 1.0 - gi, gv = gi * v * f[i];
-      y0 = keep * y0 + gv * w[0][i];
-      y1 = keep * y1 + gv * w[1][i];
-      y2 = keep * y2 + gv * w[2][i];
-      u[0][i] = v * y0;
-      u[1][i] = v * y1;
-      u[2][i] = v * y2;
-      s_a_x[i] = speed_times_accel(i);
+    const auto lag_loop = [&](auto with_accel) {
+      double y0 = 0.0, y1 = 0.0, y2 = 0.0;  // L[s f w_B]; g_0 = 1 starts it at s_0 f_0 w_0
+      for (std::size_t i = 0; i < n_log; ++i) {
+        // y <- (1 - g) y + g s f w: one multiply-add on the recursion's chain, where y + g (s f w
+        // - y) had three (the recursion's latency bounds this loop).
+        const double v = sp[i], gi = g[i], keep = 1.0 - gi, gv = gi * v * f[i];
+        y0 = keep * y0 + gv * w[0][i];
+        y1 = keep * y1 + gv * w[1][i];
+        y2 = keep * y2 + gv * w[2][i];
+        u[0][i] = v * y0;
+        u[1][i] = v * y1;
+        u[2][i] = v * y2;
+        if constexpr (decltype(with_accel)::value) s_a_x[i] = speed_times_accel(i);
+      }
+    };
+    if (slip_only) {
+      lag_loop(std::false_type{});
+    } else {
+      lag_loop(std::true_type{});
     }
   } else {
     const Column f(saturation_.data(), n);
     for (int j = 0; j < 3; ++j)
       Eigen::Map<Eigen::ArrayXd>(u[j], n) = speed * speed * f * Column(L.w[j].data(), n);
-    for (std::size_t i = 0; i < n_log; ++i) s_a_x[i] = speed_times_accel(i);
+    if (!slip_only)
+      for (std::size_t i = 0; i < n_log; ++i) s_a_x[i] = speed_times_accel(i);
   }
   if (!all) {
-    for (int c = 0; c < kDataDim - 6; ++c) {
+    for (int c = 0; c < (slip_only ? 3 : kDataDim - 6); ++c) {
       const double* from = c < 3 ? u[c] : c == 3 ? s_a_x : corner[c - 4];
       double* to = columns_[6 + c].data();
       for (std::size_t q = 0; q < k; ++q) to[q] = from[idx[q]];
     }
   }
-  // Zero padding to a whole number of lanes: padded samples contribute nothing to any moment.
-  for (auto& c : columns_) std::fill(c.begin() + static_cast<std::ptrdiff_t>(k), c.end(), 0.0);
-  if (!same_samples) ComputeRateMoment();
   ComputeNoiseSums();
+  features_built_ = true;
+  built_lbar_B_ = lbar_B, built_zbar_B_ = zbar_B, built_xbar_B_ = xbar_B;
 }
 
 void SampleSet::ComputeRateMoment() {
@@ -440,6 +477,17 @@ void SampleSet::ComputeRateMoment() {
   DataMatrix S = DataMatrix::Zero();
   FromPairs(acc, 0, kRatePairs, &S);
   rate_moment_ = S.topLeftCorner<kRateDim, kRateDim>();
+}
+
+Eigen::Vector3d SampleSet::SumVelocity() const {
+  Eigen::Vector3d sum;
+  for (int j = 0; j < 3; ++j) {
+    Lanes lanes = Lanes::Zero();  // added in SecondMoment's order, so sum_z's v_B part bit for bit
+    for (std::size_t i = 0; i < columns_[j].size(); i += kLanes)
+      lanes += Lanes::Map(columns_[j].data() + i);
+    sum[j] = lanes.sum();
+  }
+  return sum;
 }
 
 Eigen::Vector3d SampleSet::SumColumns(int first) const {

@@ -87,17 +87,22 @@ class SampleSet {
   // The cornering features use w_z(V) = zbar_B . w_B and w_x(V) = xbar_B . w_B, zbar_B and xbar_B
   // V's z and x axes in B (unit; rows z and x of Rbar_VB); in s w_z(V)^2 and s a_y^2, w_z(V)'s
   // local quadratic fit over the samples within +-cornering_half_window_s (0: each sample's own).
+  // build_features false: only the v_B and w_B columns and their moments (RateMoment,
+  // SumVelocity, SumRates), for a caller that knows the axes to build the features at only from
+  // them; the next Rebuild builds the rest, and SecondMoment may not be called before it.
   bool Assign(const ImuLog& log, double min_speed_mps, double accel_half_window_s,
               std::string* error, const Eigen::Vector3d& lbar_B = Eigen::Vector3d::Zero(),
               const std::vector<char>& drop = {}, double relaxation_length_m = 0.0,
               const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
               const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX(),
-              double tyre_saturation = 0.0, double cornering_half_window_s = 0.0);
+              double tyre_saturation = 0.0, double cornering_half_window_s = 0.0,
+              bool build_features = true);
 
   // The same as Assign with the log, speed limit, window and relaxation length of the last
   // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
   // at a new feature lever arm, vertical axis and drop mask: what the estimator's feature rounds
-  // redo, without validating the log and finding the a_x windows again.
+  // redo, without validating the log and finding the a_x windows again. At the samples, lever arm
+  // and axes of the last build only the slip regressor is rebuilt (for a new SetTyreSaturation).
   void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
                const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
                const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX());
@@ -117,6 +122,11 @@ class SampleSet {
 
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
   DataMatrix SecondMoment(DataVector* sum_z = nullptr) const;
+
+  // sum (v_B, w_B) (v_B, w_B)^T over the samples: SecondMoment's top-left block.
+  const Eigen::Matrix<double, 6, 6>& RateMoment() const { return rate_moment_; }
+  // sum v_B over the samples, bit-identical to SecondMoment's sum_z head.
+  Eigen::Vector3d SumVelocity() const;
 
   // sum w_B over the samples (kept from when the samples last changed: feature rebuilds at the
   // same samples do not change it).
@@ -138,6 +148,12 @@ class SampleSet {
                     UninitializedVector<double>* out) const;
 
  private:
+  // The kept samples of the log (moving, not in `drop`) and their v_B, w_B columns and moments;
+  // false (and nothing redone) when they are the samples already kept.
+  bool SelectSamples(const std::vector<char>& drop);
+  // The feature columns 6-12 and the noise sums at lbar_B, zbar_B and xbar_B (Rebuild).
+  void BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector3d& zbar_B,
+                     const Eigen::Vector3d& xbar_B);
   // noise_sums_ over the kept samples.
   void ComputeNoiseSums();
   // The sums of columns first .. first + 2 over the kept samples.
@@ -171,6 +187,10 @@ class SampleSet {
   // sum_w_B_ kept from when the samples last changed, so that the moments of feature rebuilds at
   // the same samples sum only the 70 pairs with a feature (bit-identical to summing all 91).
   Eigen::Matrix<double, 6, 6> rate_moment_ = Eigen::Matrix<double, 6, 6>::Zero();
+  // Whether columns 6-12 hold the features of the kept samples (Keep keeps them), and the lever arm
+  // and axes they were built at.
+  bool features_built_ = false;
+  Eigen::Vector3d built_lbar_B_, built_zbar_B_, built_xbar_B_;
 };
 
 }  // namespace vfe

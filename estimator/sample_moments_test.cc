@@ -80,6 +80,41 @@ TEST(SampleSet, RebuildIsAssignAtTheNewLeverArm) {
   }
 }
 
+// The saturation consider's rebuild (same samples, lever arm and axes, a new kappa) rebuilds only
+// the slip regressor and keeps the rest; it must still be Assign at the new kappa, bit for bit, and
+// so must features deferred by Assign (build_features false) and built by the next Rebuild.
+TEST(SampleSet, RebuildAtANewSaturationIsAssignWithIt) {
+  const ImuLog log = RandomLog(1003, 6);
+  const Eigen::Vector3d l_B(0.3, -0.2, 0.5);
+  const Eigen::Vector3d z_B = Eigen::Vector3d(0.1, -0.2, 1.0).normalized();
+  const Eigen::Vector3d x_B = Eigen::Vector3d(1.0, 0.1, -0.1).normalized();
+  std::vector<char> drop(log.size(), 0);
+  drop[100] = drop[101] = drop[640] = 1;
+  constexpr double kWindowS = 0.6;
+  for (double relaxation_m : {0.0, 0.6}) {
+    for (const std::vector<char>& mask : {std::vector<char>{}, drop}) {
+      SCOPED_TRACE(relaxation_m);
+      SCOPED_TRACE(mask.size());
+      SampleSet rebuilt, fresh, deferred;
+      ASSERT_TRUE(rebuilt.Assign(log, 1.0, kHalfWindowS, nullptr, l_B, mask, relaxation_m, z_B, x_B,
+                                 0.45, kWindowS));
+      rebuilt.SetTyreSaturation(0.6);
+      rebuilt.Rebuild(l_B, mask, z_B, x_B);
+      ASSERT_TRUE(fresh.Assign(log, 1.0, kHalfWindowS, nullptr, l_B, mask, relaxation_m, z_B, x_B,
+                               0.6, kWindowS));
+      ExpectSameSet(rebuilt, fresh);
+      ASSERT_TRUE(deferred.Assign(log, 1.0, kHalfWindowS, nullptr, Eigen::Vector3d::Zero(), mask,
+                                  relaxation_m, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                  0.6, kWindowS, /*build_features=*/false));
+      EXPECT_TRUE(deferred.RateMoment() == fresh.SecondMoment().block(0, 0, 6, 6));
+      DataVector sum_z;
+      fresh.SecondMoment(&sum_z);
+      EXPECT_TRUE(deferred.SumVelocity() == sum_z.head(3));
+      deferred.Rebuild(l_B, mask, z_B, x_B);
+      ExpectSameSet(deferred, fresh);
+    }
+  }
+}
 TEST(SampleSet, KeepsOnlySamplesAtOrAboveTheMinimumSpeed) {
   ImuLog log = RandomLog(10, 1);
   log[3].v_B = Eigen::Vector3d(0.5, 0.0, 0.0);  // |v| = 0.5 < 1: dropped
