@@ -180,48 +180,75 @@ void WindowEnds(const double* t, std::size_t n, double h, std::uint32_t* lo_of,
   }
 }
 
+// The weights of the local quadratic least-squares fit over the window [lo_i, hi_i] in the sample
+// index, evaluated at the sample: with W_k = sum_j d^k x_j, d = j - i, the fit's value at d = 0 is
+// c0 W0 + c1 W1 + c2 W2 (Cramer's rule on the 3 x 3 normal equations, whose entries D_k = sum d^k
+// are Faulhaber's power sums of the window's integer ends). A window of fewer than 3 samples keeps
+// the sample's own value (own_i).
+void QuadraticFitWeights(const std::uint32_t* lo, const std::uint32_t* hi, std::size_t n,
+                         double* c0, double* c1, double* c2, char* own) {
+  // sum_{d=1}^{m} d^k, k = 1..4
+  const auto S1 = [](double m) { return m * (m + 1.0) / 2.0; };
+  const auto S2 = [](double m) { return m * (m + 1.0) * (2.0 * m + 1.0) / 6.0; };
+  const auto S4 = [](double m) {
+    return m * (m + 1.0) * (2.0 * m + 1.0) * (3.0 * m * m + 3.0 * m - 1.0) / 30.0;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i > 0 && lo[i] - lo[i - 1] == 1 && hi[i] - hi[i - 1] == 1) {  // the same window, moved on
+      c0[i] = c0[i - 1], c1[i] = c1[i - 1], c2[i] = c2[i - 1], own[i] = own[i - 1];
+      continue;
+    }
+    const double back = static_cast<double>(i - lo[i]), ahead = static_cast<double>(hi[i] - i);
+    const double D0 = back + ahead + 1.0, D1 = S1(ahead) - S1(back), D2 = S2(ahead) + S2(back),
+                 D3 = S1(ahead) * S1(ahead) - S1(back) * S1(back), D4 = S4(ahead) + S4(back);
+    const double m0 = D2 * D4 - D3 * D3, m1 = D1 * D4 - D3 * D2, m2 = D1 * D3 - D2 * D2;
+    const double det = D0 * m0 - D1 * m1 + D2 * m2;
+    own[i] = hi[i] - lo[i] < 2 || !(det > 0.0);
+    const double inv_det = own[i] ? 0.0 : 1.0 / det;
+    c0[i] = m0 * inv_det, c1[i] = -m1 * inv_det, c2[i] = m2 * inv_det;
+  }
+}
+
 // x's local quadratic least-squares fit over each sample's window [lo_i, hi_i] in the sample index,
-// evaluated at the sample: a Savitzky-Golay filter, flat to the second derivative, so that a
-// manoeuvre's yaw rate passes within 1.4 % up to 0.375 Hz at +-0.6 s (a moving average over +-0.4 s
-// shrank a 4 s slalom's s w_z^2 by 12 %, and K_d, rescaled by as much, crossed its implausibility
-// bound on the SUV) while the body's ride modes above 1 Hz are cut. The window's sums slide from
-// sample to sample (the windows' ends only move forwards) and are summed afresh every kResum
-// samples against rounding; a window of fewer than 3 samples keeps the sample's own value.
+// evaluated at the sample (weights c0..c2, own: QuadraticFitWeights): a Savitzky-Golay filter, flat
+// to the second derivative, so that a manoeuvre's yaw rate passes within 1.4 % up to 0.375 Hz at
+// +-0.6 s (a moving average over +-0.4 s shrank a 4 s slalom's s w_z^2 by 12 %, and K_d, rescaled
+// by as much, crossed its implausibility bound on the SUV) while the body's ride modes above 1 Hz
+// are cut. The window's sums T_k = sum (j - r)^k x_j about a reference sample r slide from sample
+// to sample (the windows' ends only move forwards; each T_k's chain is one addition per end that
+// moves) and are summed afresh at a new reference every kResum samples against rounding; W_k
+// follows from T_k by the binomial shift from r to i.
 Eigen::ArrayXd LocalQuadraticFit(const Eigen::ArrayXd& x, const std::uint32_t* lo,
-                                 const std::uint32_t* hi) {
+                                 const std::uint32_t* hi, const double* c0, const double* c1,
+                                 const double* c2, const char* own) {
   constexpr Eigen::Index kResum = 1024;
   const Eigen::Index n = x.size();
   Eigen::ArrayXd fit(n);
-  // W_k = sum d^k x_j, D_k = sum d^k over the window, d = j - i
-  double W0 = 0.0, W1 = 0.0, W2 = 0.0, D0 = 0.0, D1 = 0.0, D2 = 0.0, D3 = 0.0, D4 = 0.0;
-  const auto add = [&](double d, double xj, double sign) {
-    const double d2 = d * d;
-    W0 += sign * xj, W1 += sign * d * xj, W2 += sign * d2 * xj;
-    D0 += sign, D1 += sign * d, D2 += sign * d2, D3 += sign * d2 * d, D4 += sign * d2 * d2;
-  };
-  Eigen::Index first = 0, last = -1;  // the window the sums hold
+  double T0 = 0.0, T1 = 0.0, T2 = 0.0;
+  Eigen::Index first = 0, last = -1, r = 0;  // the window the sums hold, and their reference
   for (Eigen::Index i = 0; i < n; ++i) {
     if (i % kResum == 0) {
-      W0 = W1 = W2 = D0 = D1 = D2 = D3 = D4 = 0.0;
-      first = lo[i], last = hi[i];
-      for (Eigen::Index j = first; j <= last; ++j) add(static_cast<double>(j - i), x[j], 1.0);
+      T0 = T1 = T2 = 0.0;
+      r = i, first = lo[i], last = hi[i];
+      for (Eigen::Index j = first; j <= last; ++j) {
+        const double d = static_cast<double>(j - r);
+        T0 += x[j], T1 += d * x[j], T2 += d * d * x[j];
+      }
     } else {
-      // the centre moves from i - 1 to i: every d falls by 1 (higher orders first, from the old
-      // lower ones)
-      W2 += -2.0 * W1 + W0, W1 -= W0;
-      D4 += -4.0 * D3 + 6.0 * D2 - 4.0 * D1 + D0, D3 += -3.0 * D2 + 3.0 * D1 - D0;
-      D2 += -2.0 * D1 + D0, D1 -= D0;
-      while (last < static_cast<Eigen::Index>(hi[i]))
-        ++last, add(static_cast<double>(last - i), x[last], 1.0);
-      while (first < static_cast<Eigen::Index>(lo[i]))
-        add(static_cast<double>(first - i), x[first], -1.0), ++first;
+      while (last < static_cast<Eigen::Index>(hi[i])) {
+        ++last;
+        const double d = static_cast<double>(last - r), xd = d * x[last];
+        T0 += x[last], T1 += xd, T2 += d * xd;
+      }
+      while (first < static_cast<Eigen::Index>(lo[i])) {
+        const double d = static_cast<double>(first - r), xd = d * x[first];
+        T0 -= x[first], T1 -= xd, T2 -= d * xd;
+        ++first;
+      }
     }
-    // the fit's value at d = 0 (Cramer's rule on the 3 x 3 normal equations)
-    const double m0 = D2 * D4 - D3 * D3, m1 = D1 * D4 - D3 * D2, m2 = D1 * D3 - D2 * D2;
-    const double det = D0 * m0 - D1 * m1 + D2 * m2;
-    fit[i] = last - first >= 2 && det > 0.0
-                 ? (W0 * m0 - D1 * (W1 * D4 - D3 * W2) + D2 * (W1 * D3 - D2 * W2)) / det
-                 : x[i];
+    const double b = static_cast<double>(i - r);
+    const double W1 = T1 - b * T0, W2 = T2 - b * (2.0 * T1 - b * T0);
+    fit[i] = own[i] ? x[i] : c0[i] * T0 + c1[i] * W1 + c2[i] * W2;
   }
   return fit;
 }
@@ -279,7 +306,11 @@ bool SampleSet::Assign(const ImuLog& log, double min_speed_mps, double accel_hal
   if (cornering_half_window_s > 0.0) {
     L.corner_lo.resize(n);
     L.corner_hi.resize(n);
+    for (auto& c : L.corner_weight) c.resize(n);
+    L.corner_own.resize(n);
     WindowEnds(t, n, cornering_half_window_s, L.corner_lo.data(), L.corner_hi.data());
+    QuadraticFitWeights(L.corner_lo.data(), L.corner_hi.data(), n, L.corner_weight[0].data(),
+                        L.corner_weight[1].data(), L.corner_weight[2].data(), L.corner_own.data());
   } else {
     L.corner_lo.clear();
     L.corner_hi.clear();
@@ -400,7 +431,9 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
     const Eigen::ArrayXd w_z_mean =
         L.corner_lo.empty() || n_log == 0
             ? w_z
-            : LocalQuadraticFit(w_z, L.corner_lo.data(), L.corner_hi.data());
+            : LocalQuadraticFit(w_z, L.corner_lo.data(), L.corner_hi.data(),
+                                L.corner_weight[0].data(), L.corner_weight[1].data(),
+                                L.corner_weight[2].data(), L.corner_own.data());
     Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n),
         roll_axis(corner[2], n);
     roll_share = speed * w_z_mean.square();

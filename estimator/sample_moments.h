@@ -168,6 +168,10 @@ class SampleSet {
     UninitializedVector<std::uint32_t> lo, hi;  // the a_x window's ends per sample
     // the cornering features' yaw-rate fit window's ends per sample (empty: no fit)
     UninitializedVector<std::uint32_t> corner_lo, corner_hi;
+    // the fit's weights c0..c2 of the window's sums per sample, and whether a sample keeps its own
+    // value (a window of fewer than 3 samples)
+    UninitializedVector<double> corner_weight[3];
+    UninitializedVector<char> corner_own;
     UninitializedVector<double> inv_window_dt;  // 1 / (t_hi - t_lo); 0 for a one-sample window
     UninitializedVector<char> moving;           // |v_B| >= min speed
     double relaxation_length_m = 0.0;
