@@ -592,8 +592,8 @@ Eigen::Vector3d UndeterminedLeverArmToNominal(const EstimatorOptions& options,
 
 const char* SigmaSourceName(int source) {
   static const char* const kNames[kSigmaSourceCount] = {
-      "data", "priors",      "drive resistance", "K_y", "K_z", "x_pc", "K_c", "K_d",
-      "K_r",  "roll centre", "tyre saturation"};
+      "data", "priors",      "drive resistance", "K_y",     "K_z", "x_pc", "K_c", "K_d",
+      "K_r",  "roll centre", "tyre saturation",  "slip lag"};
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
@@ -684,6 +684,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("tyre saturation must be finite and >= 0");
   if (!(vehicle.tyre_saturation_sigma >= 0.0) || !std::isfinite(vehicle.tyre_saturation_sigma))
     return fail("tyre saturation sigma must be finite and >= 0");
+  if (!(vehicle.tyre_relaxation_sigma_m >= 0.0) || !std::isfinite(vehicle.tyre_relaxation_sigma_m))
+    return fail("tyre relaxation sigma must be finite and >= 0 m");
   if (!std::isfinite(vehicle.roll_centre_height_prior_mean_m) ||
       !(vehicle.roll_centre_height_prior_sigma_m >= 0.0) ||
       !std::isfinite(vehicle.roll_centre_height_prior_sigma_m))
@@ -1058,26 +1060,42 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // solution and work on the moment alone. This is the samples' last use: they are left at kappa +
   // sigma. (Started at the solution, the re-solve converges in a few iterations; if it does not, no
   // share is added.)
-  const double sigma_kappa = options.vehicle.tyre_saturation_sigma;
-  Eigen::MatrixXd saturation_share = Eigen::MatrixXd::Zero(p, p);
-  if (sigma_kappa > 0.0 && s.k[0] != 0.0) {
-    samples.SetTyreSaturation(options.vehicle.tyre_saturation + sigma_kappa);
+  // The slip regressor's one-sigma change (built by `set`, with the same samples, lever arm and
+  // axes) moves the estimate by the re-solve's difference; its outer product is the share.
+  EstimatorOptions unweighted = options;
+  // Unweighted: the Huber weights' own response is second order, and a weighted pass per
+  // iteration made the robust benchmark 1.45x slower.
+  unweighted.robust = false;
+  const auto slip_regressor_share = [&](const auto& set) -> Eigen::MatrixXd {
+    set();
     samples.Rebuild(summary.vehicle.feature_lever_arm_B, rejected_log, feature_zbar_B,
                     feature_xbar_B);
-    // Unweighted: the Huber weights' own response is second order, and a weighted pass per
-    // iteration made the robust benchmark 1.45x slower.
-    EstimatorOptions unweighted = options;
-    unweighted.robust = false;
     State moved = s;
     const IterationResult r =
         Iterate(unweighted, R0_VB, samples, samples.SecondMoment(), held_terms, &moved);
-    if (r.status == Status::kConverged) {
-      ParamVector d;
-      d << Euler312Angles(moved.R_VB * s.R_VB.transpose()), moved.l_B - s.l_B, moved.k - s.k;
-      const Eigen::VectorXd sens_kappa = B.transpose() * d;  // B orthonormal, d in its span
-      saturation_share = sens_kappa * sens_kappa.transpose();
-      C_considered += saturation_share;
-    }
+    if (r.status != Status::kConverged) return Eigen::MatrixXd::Zero(p, p);
+    ParamVector d;
+    d << Euler312Angles(moved.R_VB * s.R_VB.transpose()), moved.l_B - s.l_B, moved.k - s.k;
+    const Eigen::VectorXd sens = B.transpose() * d;  // B orthonormal, d in its span
+    return sens * sens.transpose();
+  };
+  const double sigma_kappa = options.vehicle.tyre_saturation_sigma;
+  Eigen::MatrixXd saturation_share = Eigen::MatrixXd::Zero(p, p);
+  if (sigma_kappa > 0.0 && s.k[0] != 0.0) {
+    saturation_share = slip_regressor_share(
+        [&] { samples.SetTyreSaturation(options.vehicle.tyre_saturation + sigma_kappa); });
+    C_considered += saturation_share;
+  }
+  // The slip's lag (VehicleDynamicsOptions::tyre_relaxation_sigma_m), the same way, at the
+  // estimate's kappa.
+  const double sigma_lag = options.vehicle.tyre_relaxation_sigma_m;
+  Eigen::MatrixXd lag_share = Eigen::MatrixXd::Zero(p, p);
+  if (sigma_lag > 0.0 && s.k[0] != 0.0) {
+    lag_share = slip_regressor_share([&] {
+      samples.SetTyreSaturation(options.vehicle.tyre_saturation);
+      samples.SetRelaxationLength(options.vehicle.tyre_relaxation_length_m + sigma_lag);
+    });
+    C_considered += lag_share;
   }
   Eigen::MatrixXd T(kParamDim, p + h);
   T << B, U;
@@ -1124,6 +1142,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   ApplyRollCentre(options.vehicle, lin.lever, &s, &full, &summary.vehicle);
   share[kRollCentreSource] = full - before_roll_centre;
   share[kTyreSaturationSource] = B * saturation_share * B.transpose();
+  share[kSlipLagSource] = B * lag_share * B.transpose();
   // The lever arm along V's axes as LeverArmInVehicleAxes: l_V = R_VB l_B, J = [[l_V x], R_VB].
   Eigen::Matrix<double, 3, 6> J_V;
   J_V << Skew(s.R_VB * s.l_B), s.R_VB;

@@ -154,6 +154,15 @@ struct VehicleDynamicsOptions {
   // kappa on turns at 0.41 and 0.66 g (plan_example.toml), so a car's kappa off by 0.15 is 36 mm
   // there. 0: kappa taken as exact.
   double tyre_saturation_sigma = 0.15;
+  // The slip's lag is uncertain beyond the tyres' relaxation length: the length itself (0.3-0.8 m
+  // for passenger-car tyres, growing with load) and the rear axle's own lag, its slip following
+  // its own lateral acceleration, which adds K_y v^2 to the length (docs/vehicle_terms.md, "The 15
+  // m/s z_V, traced": 0.5 m at 10 m/s for K_y 0.005 s^2/m). Built into the regressor, K_y v^2
+  // made the held K_y resemble the roll rate's regressor and spread its prior over y_V and z_V;
+  // considered, with this sigma added to the length, the estimate's sensitivity to the lag enters
+  // the reported sigma where the turns' transients carry the information (a one-way turn's yaw,
+  // z_V at 15 m/s). 0: the relaxation length taken as exact.
+  double tyre_relaxation_sigma_m = 0.5;
   // The rear roll centre's height above Vo: under body roll the point without lateral velocity is
   // the roll axis, which the NHC cannot tell from the lever arm along V's z axis (only roll rate
   // excites it, CONVENTIONS fact 3). The estimate is moved down by the mean along the determined
@@ -294,13 +303,14 @@ struct CovarianceReport {
 // sandwich's HAC middle term), the priors of the estimated parameters (roll's own sigma is its
 // prior's) with the move of the others that the roll error admitted by its prior makes through the
 // vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
-// K_d, K_r), the roll-centre height and the tyres' saturation. The sources are independent, so
-// their variances add up to the reported ones.
-inline constexpr int kSigmaSourceCount = 5 + kVehicleTermCount;
+// K_d, K_r), the roll-centre height, the tyres' saturation and the slip's lag. The sources are
+// independent, so their variances add up to the reported ones.
+inline constexpr int kSigmaSourceCount = 6 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
-// "tyre saturation"
+// "tyre saturation", "slip lag"
 inline constexpr int kRollCentreSource = 3 + kVehicleTermCount;
 inline constexpr int kTyreSaturationSource = 4 + kVehicleTermCount;
+inline constexpr int kSlipLagSource = 5 + kVehicleTermCount;
 const char* SigmaSourceName(int source);
 // The sources that are vehicle terms held at their priors (K_y ... K_r).
 inline bool IsHeldTermSource(int source) { return source >= 3 && source < 3 + kVehicleTermCount; }

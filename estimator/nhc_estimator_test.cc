@@ -660,6 +660,31 @@ TEST(NhcEstimatorTest, TyreSaturationShareIsTheResponseToItsSigma) {
   EXPECT_NEAR(std::abs(response_V[0]), std::sqrt(share[3]), 0.1 * std::sqrt(share[3]));
 }
 
+// The slip lag's share (VehicleDynamicsOptions::tyre_relaxation_sigma_m) is, like the saturation's,
+// the estimate's response to a relaxation length one sigma longer: along the lever-arm direction
+// it moves most, the share's sigma and the re-solved move agree.
+TEST(NhcEstimatorTest, SlipLagShareIsTheResponseToItsSigma) {
+  const SaturatingDrive d = MakeSaturatingDrive();
+  EstimatorOptions options;
+  options.nominal_R_VB = d.R_VB;
+  options.nominal_l_B = d.l_B;
+  const EstimatorSummary at = Solve(options, d.log);
+  options.vehicle.tyre_relaxation_length_m += options.vehicle.tyre_relaxation_sigma_m;
+  const EstimatorSummary moved = Solve(options, d.log);
+  ASSERT_EQ(at.status, Status::kConverged) << at.message;
+  ASSERT_EQ(moved.status, Status::kConverged) << moved.message;
+  const Eigen::Vector3d response_V = d.R_VB * (moved.l_B - at.l_B);
+  const Eigen::Vector3d share_sigma_V =
+      at.sigma_budget.variance[kSlipLagSource].tail<3>().cwiseSqrt();
+  Eigen::Index k = 0;
+  share_sigma_V.maxCoeff(&k);
+  std::printf("lever arm V response %.4f %.4f %.4f m, share's sigma %.4f %.4f %.4f m\n",
+              response_V[0], response_V[1], response_V[2], share_sigma_V[0], share_sigma_V[1],
+              share_sigma_V[2]);
+  EXPECT_GT(share_sigma_V[k], 2e-4);  // the drive's turns respond to the lag (measured 0.8 mm)
+  EXPECT_NEAR(std::abs(response_V[k]), share_sigma_V[k], 0.1 * share_sigma_V[k]);
+}
+
 // The feature rounds are a fixed-point iteration (the features at the lever arm and axes they were
 // built at): wherever they start, they end at the same estimate, within the rounds' tolerances
 // (1e-4 m, 1e-4 rad). The nominal lever arm here is at the truth or 1 m off; the stopping rule

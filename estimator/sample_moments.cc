@@ -378,8 +378,8 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
   const Column v0(L.v[0].data(), n), v1(L.v[1].data(), n), v2(L.v[2].data(), n);
   const Column w0(L.w[0].data(), n), w1(L.w[1].data(), n), w2(L.w[2].data(), n);
   // Built at the same samples, lever arm and axes as last time, only the slip regressor can differ
-  // (the tyres' saturation kappa, SetTyreSaturation): the speed, its lag gains, s a_x and the
-  // cornering features are kept (the saturation consider's rebuild).
+  // (the tyres' saturation kappa and relaxation length, SetTyreSaturation, SetRelaxationLength):
+  // the speed, s a_x and the cornering features are kept (the consider rebuilds).
   const bool slip_only = features_built_ && lbar_B == built_lbar_B_ && zbar_B == built_zbar_B_ &&
                          xbar_B == built_xbar_B_;
   const double sigma = L.relaxation_length_m;
@@ -392,6 +392,8 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
     speed = ((v0 + (w1 * l2 - w2 * l1)).square() + (v1 + (w2 * l0 - w0 * l2)).square() +
              (v2 + (w0 * l1 - w1 * l0)).square())
                 .sqrt();
+  }
+  if (!slip_only || sigma != built_relaxation_length_m_) {
     // The tyres' lateral slip follows the steady-state slip with a relaxation length sigma: in
     // distance, d(alpha)/dx = (alpha_ss - alpha) / sigma, so over a sample of length s dt the
     // lagged lateral acceleration y = L[s w_B] moves a fraction g = 1 - exp(-s dt / sigma)
@@ -502,6 +504,7 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
   ComputeNoiseSums();
   features_built_ = true;
   built_lbar_B_ = lbar_B, built_zbar_B_ = zbar_B, built_xbar_B_ = xbar_B;
+  built_relaxation_length_m_ = sigma;
 }
 
 void SampleSet::ComputeRateMoment() {

@@ -109,6 +109,8 @@ class SampleSet {
   // The tyres' saturation kappa the next Rebuild builds the slip regressor with (Assign's
   // tyre_saturation until then).
   void SetTyreSaturation(double kappa) { log_.tyre_saturation = kappa; }
+  // The tyres' relaxation length the next Rebuild lags the slip regressor by (Assign's until then).
+  void SetRelaxationLength(double sigma_m) { log_.relaxation_length_m = sigma_m; }
 
   std::size_t size() const { return size_; }
   // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V).
@@ -195,6 +197,7 @@ class SampleSet {
   // and axes they were built at.
   bool features_built_ = false;
   Eigen::Vector3d built_lbar_B_, built_zbar_B_, built_xbar_B_;
+  double built_relaxation_length_m_ = 0.0;  // the lag gains' (gain_)
 };
 
 }  // namespace vfe

@@ -47,6 +47,7 @@ struct EstimateArgs {
   std::optional<double> tyre_relaxation_length_m;
   std::optional<double> tyre_saturation;
   std::optional<double> tyre_saturation_sigma;
+  std::optional<double> tyre_relaxation_sigma_m;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
@@ -155,6 +156,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (a.tyre_saturation_sigma)
     o.vehicle.tyre_saturation_sigma =
         NonNegative(*a.tyre_saturation_sigma, "--tyre-saturation-sigma");
+  if (a.tyre_relaxation_sigma_m)
+    o.vehicle.tyre_relaxation_sigma_m =
+        NonNegative(*a.tyre_relaxation_sigma_m, "--tyre-relaxation-sigma-m");
   if (a.max_prior_sigmas)
     o.vehicle.max_prior_sigmas = Positive(*a.max_prior_sigmas, "--max-prior-sigmas");
   o.vehicle.estimate = !a.no_vehicle_terms;
@@ -311,6 +315,11 @@ void AddEstimateCommand(CLI::App& app) {
                   "the saturation kappa's uncertainty, considered in the reported sigma (the grip "
                   "limit mu 0.8-1.1 on dry roads; 0: kappa exact)")
       ->default_str(Num(defaults.vehicle.tyre_saturation_sigma));
+  cmd->add_option("--tyre-relaxation-sigma-m", args->tyre_relaxation_sigma_m,
+                  "the slip lag's uncertainty beyond the tyres' relaxation length (their length, "
+                  "and the rear axle's own lag K_y v^2), considered in the reported sigma, m (0: "
+                  "the length exact)")
+      ->default_str(Num(defaults.vehicle.tyre_relaxation_sigma_m));
   cmd->add_option("--max-prior-sigmas", args->max_prior_sigmas,
                   "a vehicle term the data put further than this many prior sigmas from its prior "
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "

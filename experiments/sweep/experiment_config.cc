@@ -141,6 +141,9 @@ void VisitFields(Archive& a, PointConfig& c) {
                    "kappa: the slip grows by 1 + kappa (a_y / g)^2 (0: a linear tyre)");
           a.Number("tyre_saturation_sigma", v.tyre_saturation_sigma, kOne, kNonNegative,
                    "its uncertainty, considered (0: kappa exact)");
+          a.Number(
+              "tyre_relaxation_sigma_m", v.tyre_relaxation_sigma_m, kMeters, kNonNegative,
+              "the slip lag's uncertainty beyond the relaxation length, considered (0: exact)");
           a.Number("max_prior_sigmas", v.max_prior_sigmas, kOne, kPositiveOrInf,
                    "a term further from its prior mean is implausible: held at the prior");
           a.Number("accel_half_window_s", v.accel_half_window_s, kSeconds, kPositive,

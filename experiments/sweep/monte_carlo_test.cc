@@ -374,6 +374,37 @@ TEST(MonteCarloTest, MujocoBumpySlalomPitchIsNotTheBumpsYawRate) {
   EXPECT_GT(BumpySlalomPitchRatio("0"), 1.8);  // the effect the fit removes
 }
 
+// Half a figure-eight lap (15 s, duration_sweep.toml): one turn one way, where yaw is told from the
+// lever arm's x only by the turn's entry, whose slip transient lags by more than the tyres'
+// relaxation length (the rear axle's own lag K_y v^2). Without the lag's consider
+// (tyre_relaxation_sigma_m) yaw was +0.072 deg off in every trial against a 0.039 deg sigma (ratio
+// 1.91, 100 trials); with it 1.19. Measured over these 40 trials (10 drives): RMS yaw error / RMS
+// sigma 1.21 with it, 1.94 without.
+double HalfLapYawRatio(const std::string& tyre_relaxation_sigma_m) {
+  const Experiment e = LoadExperiment(
+      SourceDir() + "/experiments/configs/default.toml",
+      {"trials=40", "trials_per_drive=4", "drive.duration_s=15",
+       "estimator.vehicle_dynamics.tyre_relaxation_sigma_m=" + tyre_relaxation_sigma_m});
+  const std::string path = TempPath("half_lap_" + tyre_relaxation_sigma_m + ".h5");
+  EXPECT_TRUE(RunTrials(e, path, 0).complete);
+  const std::vector<TrialRow> rows = ReadResults(path).rows;
+  std::remove(path.c_str());
+  double error2 = 0.0, sigma2 = 0.0;
+  for (const TrialRow& row : rows) {
+    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+    error2 += row.error[2] * row.error[2];
+    sigma2 += row.sigma[2] * row.sigma[2];
+  }
+  std::printf("half lap, relaxation sigma %s m: yaw ratio %.2f\n", tyre_relaxation_sigma_m.c_str(),
+              std::sqrt(error2 / sigma2));
+  return std::sqrt(error2 / sigma2);
+}
+
+TEST(MonteCarloTest, MujocoHalfLapYawSigmaHoldsTheSlipLag) {
+  EXPECT_LT(HalfLapYawRatio("0.5"), 1.4);
+  EXPECT_GT(HalfLapYawRatio("0"), 1.6);  // the lag's share the consider adds
+}
+
 // A straight on a rough road (ISO 8608 class B, brake/accelerate): the road's kicks yaw the car by
 // 0.006 rad/s RMS, about a point nearer its centre of mass than the rear axle, so the yaw rate does
 // not determine the lever arm's x (CONVENTIONS fact 3: straight driving leaves the lever arm
