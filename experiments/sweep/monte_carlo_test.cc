@@ -349,6 +349,22 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
 // The cornering features use the yaw rate's local quadratic fit over +-0.6 s
 // (cornering_half_window_s). Measured, RMS pitch error / RMS sigma over these 40 trials (10
 // drives): 1.20 with the fit, 2.44 without.
+// RMS error / RMS reported sigma of parameter k over the trials of `e` (each must converge).
+double ErrorOverSigma(const Experiment& e, const std::string& file, int k) {
+  const std::string path = TempPath(file);
+  EXPECT_TRUE(RunTrials(e, path, 0).complete);
+  const std::vector<TrialRow> rows = ReadResults(path).rows;
+  std::remove(path.c_str());
+  double error2 = 0.0, sigma2 = 0.0;
+  for (const TrialRow& row : rows) {
+    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+    error2 += row.error[k] * row.error[k];
+    sigma2 += row.sigma[k] * row.sigma[k];
+  }
+  std::printf("%s: %s ratio %.2f\n", file.c_str(), kParameterNames[k], std::sqrt(error2 / sigma2));
+  return std::sqrt(error2 / sigma2);
+}
+
 double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
   const Experiment e = LoadExperiment(
       SourceDir() + "/experiments/configs/default.toml",
@@ -356,17 +372,7 @@ double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
        "drive.manoeuvre.name=\"slalom\"", "drive.manoeuvre.amplitude_m=2",
        "drive.manoeuvre.wavelength_m=40",
        "estimator.vehicle_dynamics.cornering_half_window_s=" + cornering_half_window_s});
-  const std::string path = TempPath("bumpy_slalom_" + cornering_half_window_s + ".h5");
-  EXPECT_TRUE(RunTrials(e, path, 0).complete);
-  const std::vector<TrialRow> rows = ReadResults(path).rows;
-  std::remove(path.c_str());
-  double error2 = 0.0, sigma2 = 0.0;
-  for (const TrialRow& row : rows) {
-    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
-    error2 += row.error[1] * row.error[1];
-    sigma2 += row.sigma[1] * row.sigma[1];
-  }
-  return std::sqrt(error2 / sigma2);
+  return ErrorOverSigma(e, "bumpy_slalom_" + cornering_half_window_s + ".h5", 1);
 }
 
 TEST(MonteCarloTest, MujocoBumpySlalomPitchIsNotTheBumpsYawRate) {
@@ -385,19 +391,7 @@ double HalfLapYawRatio(const std::string& tyre_relaxation_sigma_m) {
       SourceDir() + "/experiments/configs/default.toml",
       {"trials=40", "trials_per_drive=4", "drive.duration_s=15",
        "estimator.vehicle_dynamics.tyre_relaxation_sigma_m=" + tyre_relaxation_sigma_m});
-  const std::string path = TempPath("half_lap_" + tyre_relaxation_sigma_m + ".h5");
-  EXPECT_TRUE(RunTrials(e, path, 0).complete);
-  const std::vector<TrialRow> rows = ReadResults(path).rows;
-  std::remove(path.c_str());
-  double error2 = 0.0, sigma2 = 0.0;
-  for (const TrialRow& row : rows) {
-    EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
-    error2 += row.error[2] * row.error[2];
-    sigma2 += row.sigma[2] * row.sigma[2];
-  }
-  std::printf("half lap, relaxation sigma %s m: yaw ratio %.2f\n", tyre_relaxation_sigma_m.c_str(),
-              std::sqrt(error2 / sigma2));
-  return std::sqrt(error2 / sigma2);
+  return ErrorOverSigma(e, "half_lap_" + tyre_relaxation_sigma_m + ".h5", 2);
 }
 
 TEST(MonteCarloTest, MujocoHalfLapYawSigmaHoldsTheSlipLag) {
