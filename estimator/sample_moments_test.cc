@@ -113,6 +113,19 @@ TEST(SampleSet, RebuildAtANewSaturationIsAssignWithIt) {
       deferred.Rebuild(l_B, mask, z_B, x_B);
       ExpectSameSet(deferred, fresh);
     }
+    // After Keep (the outlier screen) the kept columns still hold the features of the last build:
+    // a rebuild there at a new kappa redoes only the slip regressor.
+    SampleSet kept, fresh;
+    ASSERT_TRUE(kept.Assign(log, 1.0, kHalfWindowS, nullptr, l_B, {}, relaxation_m, z_B, x_B, 0.45,
+                            kWindowS));
+    std::vector<char> keep(kept.size(), 1);
+    for (std::size_t i = 0; i < kept.size(); ++i) keep[i] = !drop[kept.log_index(i)];
+    kept.Keep(keep);
+    kept.SetTyreSaturation(0.6);
+    kept.Rebuild(l_B, drop, z_B, x_B);
+    ASSERT_TRUE(fresh.Assign(log, 1.0, kHalfWindowS, nullptr, l_B, drop, relaxation_m, z_B, x_B,
+                             0.6, kWindowS));
+    ExpectSameSet(kept, fresh);
   }
 }
 TEST(SampleSet, KeepsOnlySamplesAtOrAboveTheMinimumSpeed) {
