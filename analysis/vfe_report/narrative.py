@@ -79,8 +79,8 @@ def _excitation_note(k, exc):
 
 # Sources of the sigma budget (/trials/sigma_budget) that vary from trial to trial in a Monte Carlo of one car: the
 # noise and violations in the data, and the priors, whose centres the nominals draw. The rest (terms held at their
-# priors, the drive resistance, the roll centre, the tyres' saturation) are properties of the car, the same in every
-# trial.
+# priors, the drive resistance, the roll centre, the tyres' saturation, the slip's lag) are properties of the car,
+# the same in every trial.
 SAMPLED_SOURCES = ("data", "priors")
 HELD_DOMINATES = 0.5  # share of the variance above which the held part is told
 
