@@ -1057,9 +1057,9 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // (VehicleDynamicsOptions::tyre_saturation_sigma): its one-sigma error moves the estimate by the
   // difference between the solution with the slip regressor built at kappa + sigma (derivation item
   // 12) and this one, at the same held terms. The Gauss-Newton iterations there start at this
-  // solution and work on the moment alone. These are the samples' last use: they are left rebuilt
-  // for the last share below. (Started at the solution, the re-solve converges in a few iterations;
-  // if it does not, no share is added.)
+  // solution and work on the moment alone. These consider rebuilds are the samples' last use, so
+  // the samples are left at the last one's constants. (Started at the solution, the re-solve
+  // converges in a few iterations; if it does not, no share is added.)
   // The slip regressor's one-sigma change (built by `set`, with the same samples, lever arm and
   // axes) moves the estimate by the re-solve's difference; its outer product is the share.
   EstimatorOptions unweighted = options;

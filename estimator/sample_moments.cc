@@ -330,7 +330,7 @@ void SampleSet::Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& 
   BuildFeatures(lbar_B, zbar_B, xbar_B);
 }
 
-bool SampleSet::SelectSamples(const std::vector<char>& drop) {
+void SampleSet::SelectSamples(const std::vector<char>& drop) {
   const LogColumns& L = log_;
   const std::size_t n_log = L.size;
   // The kept samples: moving and not dropped. Columns v_B, w_B are gathered only when they change.
@@ -346,7 +346,7 @@ bool SampleSet::SelectSamples(const std::vector<char>& drop) {
   scratch_index_.resize(k);
   const bool same_samples = scratch_index_ == log_index_ && columns_[0].size() >= k;
   size_ = k;
-  if (same_samples) return false;
+  if (same_samples) return;
   log_index_.swap(scratch_index_);
   const std::size_t padded = (k + kLanes - 1) / kLanes * kLanes;
   const bool all = k == n_log;  // kept index i is log index i
@@ -363,7 +363,6 @@ bool SampleSet::SelectSamples(const std::vector<char>& drop) {
   sum_w_B_ = SumColumns(3);
   ComputeRateMoment();
   features_built_ = false;
-  return true;
 }
 
 void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector3d& zbar_B,

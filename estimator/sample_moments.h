@@ -102,7 +102,8 @@ class SampleSet {
   // successful Assign (kept in the set's own copy of the log, so the log itself is not needed),
   // at a new feature lever arm, vertical axis and drop mask: what the estimator's feature rounds
   // redo, without validating the log and finding the a_x windows again. At the samples, lever arm
-  // and axes of the last build only the slip regressor is rebuilt (for a new SetTyreSaturation).
+  // and axes of the last build only the slip regressor is rebuilt (for a new SetTyreSaturation or
+  // SetRelaxationLength).
   void Rebuild(const Eigen::Vector3d& lbar_B, const std::vector<char>& drop,
                const Eigen::Vector3d& zbar_B = Eigen::Vector3d::UnitZ(),
                const Eigen::Vector3d& xbar_B = Eigen::Vector3d::UnitX());
@@ -150,9 +151,9 @@ class SampleSet {
                     UninitializedVector<double>* out) const;
 
  private:
-  // The kept samples of the log (moving, not in `drop`) and their v_B, w_B columns and moments;
-  // false (and nothing redone) when they are the samples already kept.
-  bool SelectSamples(const std::vector<char>& drop);
+  // The kept samples of the log (moving, not in `drop`) and their v_B, w_B columns and moments
+  // (nothing redone when they are the samples already kept).
+  void SelectSamples(const std::vector<char>& drop);
   // The feature columns 6-12 and the noise sums at lbar_B, zbar_B and xbar_B (Rebuild).
   void BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector3d& zbar_B,
                      const Eigen::Vector3d& xbar_B);
