@@ -445,13 +445,20 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     const double decrement = -0.5 * g.dot(dx);
     bool stalled = false;  // no step along dx lowers the cost: the minimum within round-off
     if (!options.robust) {
-      // Step halving on the linearisation's own cost (weights held), O(1) through the moment.
+      // Step halving on the linearisation's own cost (weights held), O(1) through the moment. The
+      // data carry no roll gradient (expected_roll), so their cost is taken with the roll step left
+      // out: the merit's slope along dx is then the step's own g.dx. With the data's roll
+      // dependence in it the cost rose along steps the normal equations took, and a solve whose
+      // roll prior is off-centre stalled at max_iterations (4 of 100 plan_example.toml trials).
       const DataMatrix S_fit = CorrectedMoment(options, sums, n_raw, 1.0, S_raw);
       for (int halving = 0; halving < 30; ++halving) {
-        State trial = *s;
+        State trial = *s, trial_fit = *s;
         Apply(dx, &trial);
-        const double cost = BuildNormalEquations(S_fit, trial.R_VB, trial.l_B, trial.k,
-                                                 Constants(options, trial), lin.W, true)
+        ParamVector dx_fit = dx;
+        dx_fit[0] = 0.0;
+        Apply(dx_fit, &trial_fit);
+        const double cost = BuildNormalEquations(S_fit, trial_fit.R_VB, trial_fit.l_B, trial_fit.k,
+                                                 Constants(options, trial_fit), lin.W, true)
                                 .cost +
                             BuildPrior(options, R0_VB, trial).cost;
         // Ten halvings: the quadratic model no longer predicts the cost, which is flat at its

@@ -399,6 +399,22 @@ TEST(MonteCarloTest, MujocoHalfLapYawSigmaHoldsTheSlipLag) {
   EXPECT_GT(HalfLapYawRatio("0"), 1.6);  // the lag's share the consider adds
 }
 
+// The drive plan of plan_example.toml with its nominal mountings (roll prior centred 2 deg off the
+// truth): the data carry no roll gradient (expected_roll), so a line search on a cost that keeps
+// the data's roll dependence rejected the steps the normal equations took and trials 9, 33 and 38
+// stopped at max_iterations (4 of 100 there, 18 of 5,100 over the shipped experiments). Every
+// trial must converge.
+TEST(MonteCarloTest, MujocoPlanTrialsAllConverge) {
+  const Experiment e =
+      LoadExperiment(SourceDir() + "/experiments/configs/plan_example.toml", {"trials=40"});
+  const std::string path = TempPath("plan_converge.h5");
+  ASSERT_TRUE(RunTrials(e, path, 0).complete);
+  const std::vector<TrialRow> rows = ReadResults(path).rows;
+  std::remove(path.c_str());
+  ASSERT_EQ(rows.size(), 40u);
+  for (const TrialRow& row : rows) EXPECT_EQ(row.status, 0) << "trial " << row.trial_index;
+}
+
 // A straight on a rough road (ISO 8608 class B, brake/accelerate): the road's kicks yaw the car by
 // 0.006 rad/s RMS, about a point nearer its centre of mass than the rear axle, so the yaw rate does
 // not determine the lever arm's x (CONVENTIONS fact 3: straight driving leaves the lever arm
