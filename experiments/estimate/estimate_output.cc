@@ -247,10 +247,13 @@ std::string FormatEstimateText(const EstimateRun& run) {
   }
 
   out += "\nWhat this drive does not determine:\n";
+  // Not usable: nothing is determined or held at a value worth quoting (a solve stopped at
+  // max_iterations still has its last iterate's terms, which are not their priors).
   if (!usable)
     out += Format("  - everything: the solve is not usable (%s)\n", StatusName(s.status));
-  for (const std::string& u : obs.unobservable) out += "  - " + u + "\n";
-  if (!obs.weak.empty()) {
+  else
+    for (const std::string& u : obs.unobservable) out += "  - " + u + "\n";
+  if (usable && !obs.weak.empty()) {
     out += "Weakly determined:\n";
     for (const std::string& w : obs.weak) out += "  - " + w + "\n";
   }

@@ -229,6 +229,21 @@ TEST(EstimateRealLog, RollPriorSigmaIsNeverScaled) {
               1e-3 * options.prior.roll_sigma_rad);
 }
 
+// A solve stopped at max_iterations says one thing: not usable. It lists no term "held at its
+// prior" (its terms are the last iterate's, not the priors).
+TEST(EstimateOutput, MaxIterationsTextQuotesNoHeldValue) {
+  const std::string path = DataDir() + "/kitti_raw_oxts/2011_09_30_drive_0018.csv";
+  EstimatorOptions options;
+  options.max_iterations = 1;
+  const EstimateRun run = EstimateFromFile(path, options);
+  ASSERT_EQ(run.summary.status, Status::kMaxIterations) << run.summary.message;
+  const std::string text = FormatEstimateText(run);
+  EXPECT_NE(text.find("NOT USABLE (max_iterations)"), std::string::npos) << text;
+  EXPECT_NE(text.find("everything: the solve is not usable (max_iterations)"), std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("held at"), std::string::npos) << text;
+}
+
 TEST(EstimateInput, TooFewMovingSamplesIsAnUnusableResult) {
   ImuLog log(200);
   for (std::size_t k = 0; k < log.size(); ++k) {
