@@ -38,6 +38,7 @@ ImuLog MakeLog(int n) {
   drive.K_y = 0.005;
   drive.K_z = -0.004;
   drive.tyre_saturation = VehicleDynamicsOptions().tyre_saturation;  // the estimator's slip law
+  drive.rear_load_transfer_s2pm = VehicleDynamicsOptions().rear_load_transfer_s2pm;
   return testing::MakeKinematicLog(drive, kTrueR_VB, kTrueL_B, {0.05, 1e-3, 0.05}, 77);
 }
 
@@ -141,6 +142,7 @@ struct FeatureSamples {
 FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   const VehicleDynamicsOptions d;
   SampleSet set;
+  set.SetRearLoadTransfer(d.rear_load_transfer_s2pm);
   set.Assign(log, Options(false).min_speed_mps, d.accel_half_window_s, nullptr,
              vfe.vehicle.feature_lever_arm_B, {}, d.tyre_relaxation_length_m,
              vfe.vehicle.feature_z_axis_B, vfe.vehicle.feature_x_axis_B, d.tyre_saturation,

@@ -691,6 +691,11 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("tyre saturation must be finite and >= 0");
   if (!(vehicle.tyre_saturation_sigma >= 0.0) || !std::isfinite(vehicle.tyre_saturation_sigma))
     return fail("tyre saturation sigma must be finite and >= 0");
+  if (!(vehicle.rear_load_transfer_s2pm >= 0.0) || !std::isfinite(vehicle.rear_load_transfer_s2pm))
+    return fail("rear load transfer must be finite and >= 0 s^2/m");
+  if (!(vehicle.rear_load_transfer_sigma_s2pm >= 0.0) ||
+      !std::isfinite(vehicle.rear_load_transfer_sigma_s2pm))
+    return fail("rear load transfer sigma must be finite and >= 0 s^2/m");
   if (!(vehicle.tyre_relaxation_sigma_m >= 0.0) || !std::isfinite(vehicle.tyre_relaxation_sigma_m))
     return fail("tyre relaxation sigma must be finite and >= 0 m");
   if (!std::isfinite(vehicle.roll_centre_height_prior_mean_m) ||
@@ -776,6 +781,7 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   Eigen::Vector3d feature_xbar_B = options.nominal_R_VB
                                        ? Eigen::Vector3d(options.nominal_R_VB->row(0).transpose())
                                        : Eigen::Vector3d::UnitX();
+  samples.SetRearLoadTransfer(options.vehicle.rear_load_transfer_s2pm);
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                       options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
                       feature_zbar_B, feature_xbar_B, options.vehicle.tyre_saturation,
@@ -1103,6 +1109,18 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
       samples.SetRelaxationLength(options.vehicle.tyre_relaxation_length_m + sigma_lag);
     });
     C_considered += lag_share;
+  }
+  // The rear load transfer (VehicleDynamicsOptions::rear_load_transfer_sigma_s2pm), the same way;
+  // its share is the tyres' with the saturation's (both are the rear slip's nonlinearity).
+  const double sigma_eps = options.vehicle.rear_load_transfer_sigma_s2pm;
+  if (sigma_eps > 0.0 && s.k[0] != 0.0) {
+    const Eigen::MatrixXd load_share = slip_regressor_share([&] {
+      samples.SetTyreSaturation(options.vehicle.tyre_saturation);
+      samples.SetRelaxationLength(options.vehicle.tyre_relaxation_length_m);
+      samples.SetRearLoadTransfer(options.vehicle.rear_load_transfer_s2pm + sigma_eps);
+    });
+    saturation_share += load_share;
+    C_considered += load_share;
   }
   Eigen::MatrixXd T(kParamDim, p + h);
   T << B, U;

@@ -154,6 +154,20 @@ struct VehicleDynamicsOptions {
   // kappa on turns at 0.41 and 0.66 g (plan_example.toml), so a car's kappa off by 0.15 is 36 mm
   // there. 0: kappa taken as exact.
   double tyre_saturation_sigma = 0.15;
+  // The rear axle's load transfer eps = h / (g l_f), s^2/m (h the centre of mass's height, l_f its
+  // distance behind the front axle): under a longitudinal acceleration a_x the rear load is the
+  // fraction q = 1 + eps a_x of its static value (braking unloads it), and the rear slip needed for
+  // the same lateral force grows as the cornering stiffness falls with the load, C_alpha ~ F_z^p
+  // (kCorneringStiffnessLoadExponent), and the saturation rises with the utilisation a_y / (g q):
+  // the slip regressor's factor is q^-p (1 + kappa (a_y / (g q))^2) (sample_moments.h). Passenger
+  // cars: h 0.5-0.6 m, l_f 0.95-1.3 m give 0.04-0.064; 0.05 s^2/m is the middle (the MuJoCo car:
+  // 0.55 / (9.81 x 1.14) = 0.049). Without it, braking at 2 m/s^2 out of a 0.65 g turn raised the
+  // rear slip 12-19 % over the model's and put yaw 0.011 deg off against a 0.006 deg sigma in
+  // every trial (plan_example.toml, ratio 2.02). 0: the slip independent of a_x.
+  double rear_load_transfer_s2pm = 0.05;
+  // Its uncertainty, considered as the saturation's is (it also stands for the load exponent's,
+  // 0.4-0.9 for a Magic Formula tyre near its rated load). 0: eps taken as exact.
+  double rear_load_transfer_sigma_s2pm = 0.02;
   // The slip's lag is uncertain beyond the tyres' relaxation length: the length itself (0.3-0.8 m
   // for passenger-car tyres, growing with load) and the rear axle's own lag, its slip following
   // its own lateral acceleration, which adds K_y v^2 to the length (docs/vehicle_terms.md, "The 15

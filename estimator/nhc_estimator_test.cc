@@ -292,6 +292,11 @@ void ExpectConsistent(const MonteCarloCase& c) {
     if (c.drive.tyre_saturation > 0.0)
       drive.tyre_saturation =
           options.vehicle.tyre_saturation + options.vehicle.tyre_saturation_sigma * gauss(rng);
+    // And the rear load transfer, where the slip changes with the speed.
+    if (c.drive.rear_load_transfer_s2pm > 0.0)
+      drive.rear_load_transfer_s2pm =
+          std::max(0.0, options.vehicle.rear_load_transfer_s2pm +
+                            options.vehicle.rear_load_transfer_sigma_s2pm * gauss(rng));
     // The cornering rise drawn from its prior (the data carry about 20 times the prior's
     // information: a fixed truth 1.5 prior sigmas off would show the prior's pull, 0.2 sigma, as
     // a bias), within 2 prior sigmas: further out the data's value is screened as implausible
@@ -372,6 +377,7 @@ TEST(NhcEstimatorTest, MonteCarloRecoversSlipAndPitchCompliance) {
   c.drive.K_z = -0.004;
   c.drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
   c.drive.tyre_saturation = VehicleDynamicsOptions().tyre_saturation;
+  c.drive.rear_load_transfer_s2pm = VehicleDynamicsOptions().rear_load_transfer_s2pm;
   // the body's squat/dive follows the acceleration averaged as the estimator's regressor does
   c.drive.accel_half_window_s = VehicleDynamicsOptions().accel_half_window_s;
   c.drive.pitch_centre_x_m = 1.2;
@@ -601,6 +607,7 @@ SaturatingDrive MakeSaturatingDrive() {
   drive.K_y = 0.006;
   drive.relaxation_length_m = VehicleDynamicsOptions().tyre_relaxation_length_m;
   drive.tyre_saturation = 0.45;
+  drive.rear_load_transfer_s2pm = VehicleDynamicsOptions().rear_load_transfer_s2pm;
   SaturatingDrive d;
   d.log = testing::MakeKinematicLog(drive, d.R_VB, d.l_B, {0.05, 7.3e-4, 0.05}, 3);
   return d;
@@ -622,6 +629,7 @@ TEST(NhcEstimatorTest, SaturatingTyresKeepTheLeverArmAtTwoLateralAccelerations) 
     options.nominal_l_B = l_B;
     options.vehicle.tyre_saturation = kappa;
     options.vehicle.tyre_saturation_sigma = 0.0;  // the regressor alone, kappa taken as exact
+    options.vehicle.rear_load_transfer_sigma_s2pm = 0.0;
     const EstimatorSummary s = Solve(options, log);
     EXPECT_EQ(s.status, Status::kConverged) << s.message;
     EXPECT_EQ(s.vehicle.source[0], VehicleTermSource::kFromData);
@@ -647,6 +655,7 @@ TEST(NhcEstimatorTest, TyreSaturationShareIsTheResponseToItsSigma) {
   EstimatorOptions options;
   options.nominal_R_VB = R_VB;
   options.nominal_l_B = l_B;
+  options.vehicle.rear_load_transfer_sigma_s2pm = 0.0;  // the source's kappa part alone
   const EstimatorSummary at = Solve(options, log);
   options.vehicle.tyre_saturation += options.vehicle.tyre_saturation_sigma;
   const EstimatorSummary moved = Solve(options, log);
@@ -657,6 +666,27 @@ TEST(NhcEstimatorTest, TyreSaturationShareIsTheResponseToItsSigma) {
   std::printf("x_V response %.4f m, share's sigma %.4f m; yaw %.5f, %.5f deg\n", response_V[0],
               std::sqrt(share[3]), (moved.mounting_rpy_rad[2] - at.mounting_rpy_rad[2]) / kDeg,
               std::sqrt(share[2]) / kDeg);
+  EXPECT_NEAR(std::abs(response_V[0]), std::sqrt(share[3]), 0.1 * std::sqrt(share[3]));
+}
+
+// The rear load transfer's share (VehicleDynamicsOptions::rear_load_transfer_sigma_s2pm, in the
+// tyres' source with the saturation's) is the estimate's response to eps one sigma larger, on
+// MakeSaturatingDrive's turns at varying speed.
+TEST(NhcEstimatorTest, RearLoadTransferShareIsTheResponseToItsSigma) {
+  const SaturatingDrive d = MakeSaturatingDrive();
+  EstimatorOptions options;
+  options.nominal_R_VB = d.R_VB;
+  options.nominal_l_B = d.l_B;
+  options.vehicle.tyre_saturation_sigma = 0.0;  // the source's load part alone
+  const EstimatorSummary at = Solve(options, d.log);
+  options.vehicle.rear_load_transfer_s2pm += options.vehicle.rear_load_transfer_sigma_s2pm;
+  const EstimatorSummary moved = Solve(options, d.log);
+  ASSERT_EQ(at.status, Status::kConverged) << at.message;
+  ASSERT_EQ(moved.status, Status::kConverged) << moved.message;
+  const Eigen::Vector3d response_V = d.R_VB * (moved.l_B - at.l_B);
+  const Vector6d share = at.sigma_budget.variance[kTyreSaturationSource];
+  std::printf("x_V response %.4f m, share's sigma %.4f m\n", response_V[0], std::sqrt(share[3]));
+  EXPECT_GT(std::sqrt(share[3]), 1e-4);  // the drive's speed varies in its turns
   EXPECT_NEAR(std::abs(response_V[0]), std::sqrt(share[3]), 0.1 * std::sqrt(share[3]));
 }
 

@@ -446,17 +446,29 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
     // to -39 mm, and the default experiment's z_V error from 35 to 43 mm)
     roll_axis = speed * w_z * (xbar_B[0] * w0 + xbar_B[1] * w1 + xbar_B[2] * w2);
   }
-  // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit, alpha =
-  // (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
-  // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +
-  // kappa (s w_z(V) / g)^2.
-  saturation_.resize(n_log);
-  Eigen::Map<Eigen::ArrayXd>(saturation_.data(), n) =
-      1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square();
   const double* const sp = speed_.data();
   const std::uint32_t* const lo = L.lo.data();
   const std::uint32_t* const hi = L.hi.data();
   const double* const inv_window_dt = L.inv_window_dt.data();
+  // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit, alpha =
+  // (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
+  // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +
+  // kappa (s w_z(V) / g)^2. Under a_x (the smoothed rate of change of s) the rear axle carries the
+  // fraction q = 1 + eps a_x of its static load (VehicleDynamicsOptions::rear_load_transfer_s2pm):
+  // its cornering stiffness is q^p times the static one and its utilisation a_y / (g q), so f =
+  // q^-p (1 + kappa (s w_z(V) / (g q))^2) (docs/vehicle_terms_derivation.txt, item 13).
+  saturation_.resize(n_log);
+  Eigen::Map<Eigen::ArrayXd> factor(saturation_.data(), n);
+  const double eps = L.rear_load_transfer_s2pm;
+  if (eps == 0.0) {
+    factor = 1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square();
+  } else {
+    for (std::size_t i = 0; i < n_log; ++i)  // q, then f from it
+      factor[static_cast<Eigen::Index>(i)] =
+          std::max(kMinRearLoadFraction, 1.0 + eps * ((sp[hi[i]] - sp[lo[i]]) * inv_window_dt[i]));
+    factor = (1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square() / factor.square()) *
+             (-kCorneringStiffnessLoadExponent * factor.log()).exp();
+  }
   const auto speed_times_accel = [&](std::size_t i) {
     return sp[i] * ((sp[hi[i]] - sp[lo[i]]) * inv_window_dt[i]);
   };

@@ -30,6 +30,13 @@ namespace vfe {
 // z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V)), L the tyre-relaxation lag
 // (SampleSet::Assign).
 inline constexpr int kDataDim = 13;
+// The exponent p of the tyres' cornering stiffness against their load, C_alpha ~ F_z^p, in the slip
+// regressor's load factor (VehicleDynamicsOptions::rear_load_transfer_s2pm): Pacejka's K_y = pky1
+// F_z0 sin(2 atan(F_z / (pky2 F_z0))) (Tyre and Vehicle Dynamics, 2012, sec. 4.3.2) with pky2 1.7
+// at 0.8 of the rated load gives 0.6.
+inline constexpr double kCorneringStiffnessLoadExponent = 0.6;
+// The rear load fraction q = 1 + eps a_x is kept at or above this (a_x beyond about 1 g).
+inline constexpr double kMinRearLoadFraction = 0.5;
 // The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d, K_r) (docs/vehicle_terms.md).
 inline constexpr int kVehicleTermCount = 6;
 // x = (e, l_B, k).
@@ -112,6 +119,10 @@ class SampleSet {
   void SetTyreSaturation(double kappa) { log_.tyre_saturation = kappa; }
   // The tyres' relaxation length the next Rebuild lags the slip regressor by (Assign's until then).
   void SetRelaxationLength(double sigma_m) { log_.relaxation_length_m = sigma_m; }
+  // The rear axle's load transfer eps (VehicleDynamicsOptions::rear_load_transfer_s2pm) the slip
+  // regressor's factor uses from the next build on (Assign or Rebuild; kept across them; 0 until
+  // set).
+  void SetRearLoadTransfer(double eps_s2pm) { log_.rear_load_transfer_s2pm = eps_s2pm; }
 
   std::size_t size() const { return size_; }
   // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V).
@@ -179,6 +190,7 @@ class SampleSet {
     UninitializedVector<char> moving;           // |v_B| >= min speed
     double relaxation_length_m = 0.0;
     double tyre_saturation = 0.0;  // kappa of the slip regressor's saturation factor (Rebuild)
+    double rear_load_transfer_s2pm = 0.0;  // eps of its load factor (SetRearLoadTransfer)
   };
   LogColumns log_;
   // Per log sample (Rebuild): s, the lag gain g and the saturation factor f; scratch for u_B, s a_x

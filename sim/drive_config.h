@@ -67,9 +67,11 @@ struct KinematicConfig {
   double K_y = 0.0;
   double K_z = 0.0;
   double drive_resistance_mps2 = 0.15;
-  // The tyres' saturation kappa of the slip: -K_y v a_y (1 + kappa (a_y / g)^2), the estimator's
-  // default law (VehicleDynamicsOptions::tyre_saturation).
+  // The tyres' saturation kappa and the rear load transfer eps of the slip: -K_y v a_y q^-p (1 +
+  // kappa (a_y / (g q))^2), q = 1 + eps a_x, the estimator's default law
+  // (VehicleDynamicsOptions::tyre_saturation, rear_load_transfer_s2pm).
   double tyre_saturation = 0.45;
+  double rear_load_transfer_s2pm = 0.05;  // s^2/m
 };
 
 struct DriveConfig {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "estimator/rotation.h"
+#include "estimator/sample_moments.h"
 #include "sim/drive_config.h"
 #include "sim/drive_plan.h"
 
@@ -16,11 +17,15 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr double kGravityMps2 = 9.80665;
 
-// v_y(Vo) of the rear-tyre slip at speed v and yaw rate w_z: -K_y v a_y (1 + kappa (a_y / g)^2),
-// a_y = v w_z (KinematicConfig).
-double SlipVelocity(const KinematicConfig& k, double v, double w_z) {
+// v_y(Vo) of the rear-tyre slip at speed v, yaw rate w_z and acceleration a_x: -K_y v a_y q^-p
+// (1 + kappa (a_y / (g q))^2), a_y = v w_z, q = 1 + eps a_x the rear axle's load fraction
+// (KinematicConfig; the estimator's law, sample_moments.cc).
+double SlipVelocity(const KinematicConfig& k, double v, double w_z, double a_x) {
   const double a_y = v * w_z;
-  return -k.K_y * v * a_y * (1.0 + k.tyre_saturation * (a_y / kGravityMps2) * (a_y / kGravityMps2));
+  const double q = std::max(kMinRearLoadFraction, 1.0 + k.rear_load_transfer_s2pm * a_x);
+  const double u = a_y / (kGravityMps2 * q);
+  return -k.K_y * v * a_y * std::pow(q, -kCorneringStiffnessLoadExponent) *
+         (1.0 + k.tyre_saturation * u * u);
 }
 
 void Require(bool ok, const std::string& field, const std::string& what, double value) {
@@ -88,7 +93,7 @@ struct SinusoidProfile {
   Eigen::Vector3d v_V(double t) const {
     const double v = Speed(t);
     return Eigen::Vector3d(
-        v, SlipVelocity(config.kinematic, v, w_V(t).z()),
+        v, SlipVelocity(config.kinematic, v, w_V(t).z(), Accel(t)),
         config.kinematic.K_z * v * (Accel(t) + config.kinematic.drive_resistance_mps2));
   }
   // w_WV_V = (roll rate, pitch rate, yaw rate).
@@ -147,7 +152,7 @@ struct PlanProfile {
   }
   Eigen::Vector3d v_V(double t) const {
     const double v = plan.SpeedAt(t);
-    return Eigen::Vector3d(v, SlipVelocity(config.kinematic, v, YawRate(t)),
+    return Eigen::Vector3d(v, SlipVelocity(config.kinematic, v, YawRate(t), plan.AccelerationAt(t)),
                            config.kinematic.K_z * v *
                                (plan.AccelerationAt(t) + config.kinematic.drive_resistance_mps2));
   }

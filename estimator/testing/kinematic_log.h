@@ -9,10 +9,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "estimator/imu_sample.h"
+#include "estimator/sample_moments.h"
 
 namespace vfe::testing {
 
@@ -35,6 +37,9 @@ struct KinematicDrive {
   double relaxation_length_m = 0.0;
   // the tyres' saturation kappa: the lagged a_y is that of a_y (1 + kappa (a_y / g)^2) (0: linear)
   double tyre_saturation = 0.0;
+  // s^2/m, the rear load transfer eps: that of a_y q^-p (1 + kappa (a_y / (g q))^2), q = 1 + eps
+  // a_x with the squat term's a_x (the estimator's law, sample_moments.cc; 0: none)
+  double rear_load_transfer_s2pm = 0.0;
   // m, pitch centre ahead of Vo: v_z(Vo) += x_pc w_y
   double pitch_centre_x_m = 0.0;
   // m, roll centre above Vo: v_y(Vo) += h w_x
@@ -100,7 +105,10 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double gain = i == 0 || d.relaxation_length_m == 0.0
                             ? 1.0
                             : -std::expm1(-speed / d.rate_hz / d.relaxation_length_m);
-    const double a_y_slip = a_y * (1.0 + d.tyre_saturation * (a_y / 9.80665) * (a_y / 9.80665));
+    const double q = std::max(kMinRearLoadFraction, 1.0 + d.rear_load_transfer_s2pm * a_x);
+    const double a_y_slip =
+        a_y * std::pow(q, -kCorneringStiffnessLoadExponent) *
+        (1.0 + d.tyre_saturation * (a_y / (9.80665 * q)) * (a_y / (9.80665 * q)));
     a_y_lagged += gain * (a_y_slip - a_y_lagged);
     v_V.y() += -d.K_y * speed * a_y_lagged + d.roll_centre_height_m * w_V.x() +
                noise.nhc_sigma_mps * gauss(rng);

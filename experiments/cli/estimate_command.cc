@@ -48,6 +48,8 @@ struct EstimateArgs {
   std::optional<double> tyre_saturation;
   std::optional<double> tyre_saturation_sigma;
   std::optional<double> tyre_relaxation_sigma_m;
+  std::optional<double> rear_load_transfer_s2pm;
+  std::optional<double> rear_load_transfer_sigma_s2pm;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
@@ -159,6 +161,12 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (a.tyre_relaxation_sigma_m)
     o.vehicle.tyre_relaxation_sigma_m =
         NonNegative(*a.tyre_relaxation_sigma_m, "--tyre-relaxation-sigma-m");
+  if (a.rear_load_transfer_s2pm)
+    o.vehicle.rear_load_transfer_s2pm =
+        NonNegative(*a.rear_load_transfer_s2pm, "--rear-load-transfer-s2pm");
+  if (a.rear_load_transfer_sigma_s2pm)
+    o.vehicle.rear_load_transfer_sigma_s2pm =
+        NonNegative(*a.rear_load_transfer_sigma_s2pm, "--rear-load-transfer-sigma-s2pm");
   if (a.max_prior_sigmas)
     o.vehicle.max_prior_sigmas = Positive(*a.max_prior_sigmas, "--max-prior-sigmas");
   o.vehicle.estimate = !a.no_vehicle_terms;
@@ -320,6 +328,14 @@ void AddEstimateCommand(CLI::App& app) {
                   "and the rear axle's own lag K_y v^2), considered in the reported sigma, m (0: "
                   "the length exact)")
       ->default_str(Num(defaults.vehicle.tyre_relaxation_sigma_m));
+  cmd->add_option("--rear-load-transfer-s2pm", args->rear_load_transfer_s2pm,
+                  "eps = h / (g l_f): under a longitudinal acceleration a_x the rear axle carries "
+                  "1 + eps a_x of its static load, and its slip grows as the load falls, s^2/m "
+                  "(0: the slip independent of a_x)")
+      ->default_str(Num(defaults.vehicle.rear_load_transfer_s2pm));
+  cmd->add_option("--rear-load-transfer-sigma-s2pm", args->rear_load_transfer_sigma_s2pm,
+                  "its uncertainty, considered in the reported sigma, s^2/m (0: eps exact)")
+      ->default_str(Num(defaults.vehicle.rear_load_transfer_sigma_s2pm));
   cmd->add_option("--max-prior-sigmas", args->max_prior_sigmas,
                   "a vehicle term the data put further than this many prior sigmas from its prior "
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "

@@ -104,8 +104,7 @@ TEST(PlanSearch, AWeaveCourseFoldsItsPassesBesideEachOther) {
 
 // The plan `vfe design` finds on the lot, shipped as lot_weave_plan.toml (README "Designing the
 // drive"), is still what README says of it: inside the 120 m x 80 m lot, every turn within the
-// lateral limit, every target predicted met with the design's margin, in 59 s; the lever arm's y
-// binds.
+// lateral limit, every target predicted met with the design's margin, in 54 s; yaw binds.
 TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
   const std::string configs = vfe::testing::SourceDir() + "/experiments/configs/";
   const DesignSpec spec = LoadDesignSpec(configs + "design_default.toml");
@@ -117,8 +116,8 @@ TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
   ASSERT_TRUE(c.valid) << c.error;
   EXPECT_LT(c.area_excess_m, 0.5);  // the design's tolerance (its path is sampled every 0.5 s)
   EXPECT_LE(c.worst_ratio, 1.0);
-  EXPECT_GT(c.worst_ratio, 0.9);  // the lever arm's y
-  EXPECT_LT(c.duration_s, 59.0);
+  EXPECT_GT(c.worst_ratio, 0.9);  // yaw
+  EXPECT_LT(c.duration_s, 54.0);
   EXPECT_TRUE(c.Feasible(spec));
 }
 

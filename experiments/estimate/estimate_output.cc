@@ -122,6 +122,8 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"tyre_saturation", o.vehicle.tyre_saturation},
       {"tyre_saturation_sigma", o.vehicle.tyre_saturation_sigma},
       {"tyre_relaxation_sigma_m", o.vehicle.tyre_relaxation_sigma_m},
+      {"rear_load_transfer_s2pm", o.vehicle.rear_load_transfer_s2pm},
+      {"rear_load_transfer_sigma_s2pm", o.vehicle.rear_load_transfer_sigma_s2pm},
       {"max_prior_sigmas", NumberOrNull(o.vehicle.max_prior_sigmas)},
       {"accel_half_window_s", o.vehicle.accel_half_window_s},
       {"cornering_half_window_s", o.vehicle.cornering_half_window_s},

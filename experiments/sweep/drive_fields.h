@@ -86,6 +86,9 @@ void VisitDriveFields(Archive& a, sim::DriveConfig& d) {
     a.Flag(nullptr);
     a.Number("tyre_saturation", k.tyre_saturation, kOne, kNonNegative,
              "truth: the slip's saturation kappa, -K_y v a_y (1 + kappa (a_y / g)^2)");
+    a.Flag(nullptr);
+    a.Number("rear_load_transfer_s2pm", k.rear_load_transfer_s2pm, kS2pm, kNonNegative,
+             "truth: the slip's rear load transfer eps, q = 1 + eps a_x (sample_moments.cc)");
   });
 }
 

@@ -144,6 +144,10 @@ void VisitFields(Archive& a, PointConfig& c) {
           a.Number(
               "tyre_relaxation_sigma_m", v.tyre_relaxation_sigma_m, kMeters, kNonNegative,
               "the slip lag's uncertainty beyond the relaxation length, considered (0: exact)");
+          a.Number("rear_load_transfer_s2pm", v.rear_load_transfer_s2pm, kS2pm, kNonNegative,
+                   "eps = h / (g l_f): the rear load is 1 + eps a_x of its static value (0: none)");
+          a.Number("rear_load_transfer_sigma_s2pm", v.rear_load_transfer_sigma_s2pm, kS2pm,
+                   kNonNegative, "its uncertainty, considered (0: eps exact)");
           a.Number("max_prior_sigmas", v.max_prior_sigmas, kOne, kPositiveOrInf,
                    "a term further from its prior mean is implausible: held at the prior");
           a.Number("accel_half_window_s", v.accel_half_window_s, kSeconds, kPositive,

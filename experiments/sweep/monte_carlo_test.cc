@@ -402,7 +402,7 @@ TEST(MonteCarloTest, MujocoHalfLapYawSigmaHoldsTheSlipLag) {
 // The drive plan of plan_example.toml with its nominal mountings (roll prior centred 2 deg off the
 // truth): the data carry no roll gradient (expected_roll), so a line search on a cost that keeps
 // the data's roll dependence rejected the steps the normal equations took and trials 9, 33 and 38
-// stopped at max_iterations (4 of 100 there, 18 of 5,100 over the shipped experiments). Every
+// stopped at max_iterations (4 of 100 there, 18 of 5,300 over the shipped experiments). Every
 // trial must converge.
 TEST(MonteCarloTest, MujocoPlanTrialsAllConverge) {
   const Experiment e =
