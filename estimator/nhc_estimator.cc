@@ -1083,9 +1083,12 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
     set();
     samples.Rebuild(summary.vehicle.feature_lever_arm_B, rejected_log, feature_zbar_B,
                     feature_xbar_B);
+    // S_raw is the moment of the features at the estimate: a rebuild of the slip regressor alone
+    // changes only its pairs.
+    const DataMatrix S_moved =
+        samples.LastBuildWasSlipOnly() ? samples.SlipMoment(S_raw) : samples.SecondMoment();
     State moved = s;
-    const IterationResult r =
-        Iterate(unweighted, R0_VB, samples, samples.SecondMoment(), held_terms, &moved);
+    const IterationResult r = Iterate(unweighted, R0_VB, samples, S_moved, held_terms, &moved);
     if (r.status != Status::kConverged) return Eigen::MatrixXd::Zero(p, p);
     ParamVector d;
     d << Euler312Angles(moved.R_VB * s.R_VB.transpose()), moved.l_B - s.l_B, moved.k - s.k;

@@ -31,17 +31,36 @@ constexpr int kRateDim = 6;
 constexpr int kRatePairs = kRateDim * (kRateDim + 1) / 2;
 constexpr int kRateGroups = kRatePairs / kGroupSize;
 static_assert(kRateGroups * kGroupSize == kRatePairs, "the v_B, w_B pairs fill whole groups");
+// Then the pairs with the slip regressor u_B (columns 6-8): their 36 pairs and the next 6 fill the
+// kSlipGroups groups after them, the only ones a rebuild of the slip regressor alone changes
+// (SampleSet::SlipMoment).
+constexpr int kSlipFirst = 6, kSlipLast = 9;
+constexpr int kSlipGroups = 6;
+constexpr bool IsSlipPair(int a, int b) {
+  return (a >= kSlipFirst && a < kSlipLast) || (b >= kSlipFirst && b < kSlipLast);
+}
 constexpr PairTable MakePairTable() {
   PairTable t{};
   int p = 0;
   for (int a = 0; a < kDataDim; ++a)
     for (int b = a; b < kRateDim; ++b, ++p) t.row[p] = a, t.col[p] = b;
-  for (int a = 0; a < kDataDim; ++a)
-    for (int b = std::max(a, kRateDim); b < kDataDim; ++b, ++p) t.row[p] = a, t.col[p] = b;
+  for (const bool slip : {true, false})
+    for (int a = 0; a < kDataDim; ++a)
+      for (int b = std::max(a, kRateDim); b < kDataDim; ++b)
+        if (IsSlipPair(a, b) == slip) t.row[p] = a, t.col[p] = b, ++p;
   for (; p < kSlots; ++p) t.row[p] = 0, t.col[p] = 0;  // padding slot, never read back
   return t;
 }
 constexpr PairTable kPair = MakePairTable();
+constexpr int SlipPairCount() {
+  int n = 0;
+  for (int a = 0; a < kDataDim; ++a)
+    for (int b = std::max(a, kRateDim); b < kDataDim; ++b) n += IsSlipPair(a, b);
+  return n;
+}
+static_assert(SlipPairCount() <= kSlipGroups * kGroupSize &&
+                  SlipPairCount() > (kSlipGroups - 1) * kGroupSize,
+              "the slip regressor's pairs fill kSlipGroups groups");
 
 // S(a, b) = S(b, a) = the lane sum of acc[p] for the pairs p in [first, last).
 void FromPairs(const Lanes (&acc)[kSlots], int first, int last, DataMatrix* S) {
@@ -516,6 +535,7 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
   features_built_ = true;
   built_lbar_B_ = lbar_B, built_zbar_B_ = zbar_B, built_xbar_B_ = xbar_B;
   built_relaxation_length_m_ = sigma;
+  last_build_slip_only_ = slip_only;
 }
 
 void SampleSet::ComputeRateMoment() {
@@ -603,6 +623,15 @@ DataMatrix SampleSet::SecondMoment(DataVector* sum_z) const {
   S.topLeftCorner<kRateDim, kRateDim>() = rate_moment_;
   FromPairs(acc, kRatePairs, kPairs, &S);
   return S;
+}
+
+DataMatrix SampleSet::SlipMoment(const DataMatrix& S) const {
+  constexpr int first = kRateGroups, last = kRateGroups + kSlipGroups;
+  Lanes acc[kSlots];
+  AccumulateColumns<first, last>(columns_, acc, nullptr);
+  DataMatrix out = S;
+  FromPairs(acc, first * kGroupSize, last * kGroupSize, &out);
+  return out;
 }
 
 WeightedMoments SampleSet::HuberMoments(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W,

@@ -136,6 +136,14 @@ class SampleSet {
 
   // sum z z^T over the samples; *sum_z (if given) receives sum z.
   DataMatrix SecondMoment(DataVector* sum_z = nullptr) const;
+  // S, SecondMoment() of these samples before a Rebuild that changed the slip regressor alone
+  // (its saturation, load transfer or relaxation length), with the entries that involve the slip
+  // regressor summed again: bit-identical to SecondMoment() after it, at 42 of its 70 feature
+  // pairs (the consider rebuilds).
+  DataMatrix SlipMoment(const DataMatrix& S) const;
+  // Whether the last build (Assign or Rebuild) rebuilt the slip regressor alone: the samples, lever
+  // arm and axes were the build's before it.
+  bool LastBuildWasSlipOnly() const { return last_build_slip_only_; }
 
   // sum (v_B, w_B) (v_B, w_B)^T over the samples: SecondMoment's top-left block.
   const Eigen::Matrix<double, 6, 6>& RateMoment() const { return rate_moment_; }
@@ -211,6 +219,7 @@ class SampleSet {
   bool features_built_ = false;
   Eigen::Vector3d built_lbar_B_, built_zbar_B_, built_xbar_B_;
   double built_relaxation_length_m_ = 0.0;  // the lag gains' (gain_)
+  bool last_build_slip_only_ = false;
 };
 
 }  // namespace vfe

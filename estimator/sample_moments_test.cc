@@ -128,6 +128,37 @@ TEST(SampleSet, RebuildAtANewSaturationIsAssignWithIt) {
     ExpectSameSet(kept, fresh);
   }
 }
+// A rebuild of the slip regressor alone (a new saturation, load transfer or relaxation length: the
+// consider rebuilds) is Assign with it, and SlipMoment of the moment before it is SecondMoment
+// after it, bit for bit; a rebuild at a new lever arm is not slip-only.
+TEST(SampleSet, SlipMomentIsTheSecondMomentAfterASlipRebuild) {
+  const ImuLog log = RandomLog(1003, 7);
+  const Eigen::Vector3d l_B(0.3, -0.2, 0.5);
+  const Eigen::Vector3d z_B = Eigen::Vector3d(0.1, -0.2, 1.0).normalized();
+  const Eigen::Vector3d x_B = Eigen::Vector3d(1.0, 0.1, -0.1).normalized();
+  SampleSet set;
+  set.SetRearLoadTransfer(0.05);
+  ASSERT_TRUE(set.Assign(log, 1.0, kHalfWindowS, nullptr, l_B, {}, 0.5, z_B, x_B, 0.45, 0.6));
+  EXPECT_FALSE(set.LastBuildWasSlipOnly());
+  const auto change = [&](const char* what, const auto& set_it) {
+    SCOPED_TRACE(what);
+    const DataMatrix before = set.SecondMoment();
+    set_it();
+    set.Rebuild(l_B, {}, z_B, x_B);
+    EXPECT_TRUE(set.LastBuildWasSlipOnly());
+    EXPECT_TRUE(set.SlipMoment(before) == set.SecondMoment());
+  };
+  change("kappa", [&] { set.SetTyreSaturation(0.6); });
+  change("eps", [&] { set.SetRearLoadTransfer(0.07); });
+  change("relaxation", [&] { set.SetRelaxationLength(0.8); });
+  SampleSet fresh;
+  fresh.SetRearLoadTransfer(0.07);
+  ASSERT_TRUE(fresh.Assign(log, 1.0, kHalfWindowS, nullptr, l_B, {}, 0.8, z_B, x_B, 0.6, 0.6));
+  ExpectSameSet(set, fresh);
+  set.Rebuild(Eigen::Vector3d(0.3, -0.2, 0.6), {}, z_B, x_B);
+  EXPECT_FALSE(set.LastBuildWasSlipOnly());
+}
+
 TEST(SampleSet, KeepsOnlySamplesAtOrAboveTheMinimumSpeed) {
   ImuLog log = RandomLog(10, 1);
   log[3].v_B = Eigen::Vector3d(0.5, 0.0, 0.0);  // |v| = 0.5 < 1: dropped
