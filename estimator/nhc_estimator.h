@@ -317,8 +317,8 @@ struct CovarianceReport {
 // sandwich's HAC middle term), the priors of the estimated parameters (roll's own sigma is its
 // prior's) with the move of the others that the roll error admitted by its prior makes through the
 // vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
-// K_d, K_r), the roll-centre height, the tyres' saturation and the slip's lag. The sources are
-// independent, so their variances add up to the reported ones.
+// K_d, K_r), the roll-centre height, the tyres' saturation (with the rear load transfer) and the
+// slip's lag. The sources are independent, so their variances add up to the reported ones.
 inline constexpr int kSigmaSourceCount = 6 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
 // "tyre saturation", "slip lag"
