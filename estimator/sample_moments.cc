@@ -469,6 +469,8 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
   const std::uint32_t* const lo = L.lo.data();
   const std::uint32_t* const hi = L.hi.data();
   const double* const inv_window_dt = L.inv_window_dt.data();
+  // a_x: the rate of change of s over the sample's window
+  const auto accel = [&](std::size_t i) { return (sp[hi[i]] - sp[lo[i]]) * inv_window_dt[i]; };
   // The tyres' saturation: the slip angle grows as the lateral force nears the grip limit, alpha =
   // (F / C_alpha) (1 + kappa (a_y / g)^2) (the Magic Formula's inverse to third order;
   // VehicleDynamicsOptions::tyre_saturation), so the slip regressor's input is s w_B f, f = 1 +
@@ -483,14 +485,11 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
     factor = 1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square();
   } else {
     for (std::size_t i = 0; i < n_log; ++i)  // q, then f from it
-      factor[static_cast<Eigen::Index>(i)] =
-          std::max(kMinRearLoadFraction, 1.0 + eps * ((sp[hi[i]] - sp[lo[i]]) * inv_window_dt[i]));
+      factor[static_cast<Eigen::Index>(i)] = std::max(kMinRearLoadFraction, 1.0 + eps * accel(i));
     factor = (1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square() / factor.square()) *
              (-kCorneringStiffnessLoadExponent * factor.log()).exp();
   }
-  const auto speed_times_accel = [&](std::size_t i) {
-    return sp[i] * ((sp[hi[i]] - sp[lo[i]]) * inv_window_dt[i]);
-  };
+  const auto speed_times_accel = [&](std::size_t i) { return sp[i] * accel(i); };
   if (lag) {
     // One loop for the lag and s a_x: the lag's recursion waits on its own additions, and the
     // independent s a_x (a division per sample) runs in those waits instead of a pass of its own.
