@@ -55,7 +55,9 @@ if(VFE_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_commands.py commands $<TARGET_FILE:vfe>)
   add_test(NAME doc_key_table
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/doc_commands.py keys $<TARGET_FILE:vfe>)
-  set_tests_properties(doc_commands PROPERTIES TIMEOUT 900)
+  # Release 105 s; under AddressSanitizer 869-875 s on 2 cores (2026-12-24), too close to the 900 s it
+  # had: a guard against a hang, not a time limit.
+  set_tests_properties(doc_commands PROPERTIES TIMEOUT 1800)
 endif()
 # No folder includes one above it; vfe estimate's and vfe import's libraries stay free of MuJoCo,
 # OpenMP and toml++ (scripts/check_layering.py).
