@@ -17,6 +17,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -37,6 +39,15 @@ inline constexpr int kDataDim = 13;
 inline constexpr double kCorneringStiffnessLoadExponent = 0.6;
 // The rear load fraction q = 1 + eps a_x is kept at or above this (a_x beyond about 1 g).
 inline constexpr double kMinRearLoadFraction = 0.5;
+// The lateral acceleration the rear slip follows, a_y q^-p (1 + kappa (a_y / (g q))^2), q = 1 + eps
+// a_x (at least kMinRearLoadFraction): the slip regressor's law (VehicleDynamicsOptions'
+// tyre_saturation and rear_load_transfer_s2pm), which SampleSet builds vectorised, for the
+// kinematic truths that follow it.
+inline double SlipLateralAccel(double a_y_mps2, double a_x_mps2, double kappa, double eps_s2pm) {
+  const double q = std::max(kMinRearLoadFraction, 1.0 + eps_s2pm * a_x_mps2);
+  const double u = a_y_mps2 / (9.80665 * q);
+  return a_y_mps2 * std::pow(q, -kCorneringStiffnessLoadExponent) * (1.0 + kappa * u * u);
+}
 // The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d, K_r) (docs/vehicle_terms.md).
 inline constexpr int kVehicleTermCount = 6;
 // x = (e, l_B, k).

@@ -15,17 +15,12 @@ namespace vfe::sim {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925286766559;
-constexpr double kGravityMps2 = 9.80665;
 
 // v_y(Vo) of the rear-tyre slip at speed v, yaw rate w_z and acceleration a_x: -K_y v a_y q^-p
 // (1 + kappa (a_y / (g q))^2), a_y = v w_z, q = 1 + eps a_x the rear axle's load fraction
-// (KinematicConfig; the estimator's law, sample_moments.cc).
+// (KinematicConfig; the estimator's law, SlipLateralAccel).
 double SlipVelocity(const KinematicConfig& k, double v, double w_z, double a_x) {
-  const double a_y = v * w_z;
-  const double q = std::max(kMinRearLoadFraction, 1.0 + k.rear_load_transfer_s2pm * a_x);
-  const double u = a_y / (kGravityMps2 * q);
-  return -k.K_y * v * a_y * std::pow(q, -kCorneringStiffnessLoadExponent) *
-         (1.0 + k.tyre_saturation * u * u);
+  return -k.K_y * v * SlipLateralAccel(v * w_z, a_x, k.tyre_saturation, k.rear_load_transfer_s2pm);
 }
 
 void Require(bool ok, const std::string& field, const std::string& what, double value) {

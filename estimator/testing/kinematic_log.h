@@ -9,7 +9,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -105,10 +104,8 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double gain = i == 0 || d.relaxation_length_m == 0.0
                             ? 1.0
                             : -std::expm1(-speed / d.rate_hz / d.relaxation_length_m);
-    const double q = std::max(kMinRearLoadFraction, 1.0 + d.rear_load_transfer_s2pm * a_x);
     const double a_y_slip =
-        a_y * std::pow(q, -kCorneringStiffnessLoadExponent) *
-        (1.0 + d.tyre_saturation * (a_y / (9.80665 * q)) * (a_y / (9.80665 * q)));
+        SlipLateralAccel(a_y, a_x, d.tyre_saturation, d.rear_load_transfer_s2pm);
     a_y_lagged += gain * (a_y_slip - a_y_lagged);
     v_V.y() += -d.K_y * speed * a_y_lagged + d.roll_centre_height_m * w_V.x() +
                noise.nhc_sigma_mps * gauss(rng);
