@@ -9,6 +9,7 @@
 
 #include "estimator/initialization.h"
 #include "estimator/nhc_normal_equations.h"
+#include "estimator/noise_share.h"
 #include "estimator/prior_angles.h"
 #include "estimator/rotation.h"
 #include "estimator/sample_moments.h"
@@ -21,6 +22,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kExcitationFloorRadps = 1e-4;  // RMS rate below which nothing counts as excitation
 constexpr double kDivergedLeverArmM = 1e4;
+constexpr const char* kNotPositiveDefinite = "normal equations not positive definite at iteration ";
 // The vehicle terms' features are rebuilt at the estimated lever arm until it moves less than this.
 constexpr double kFeatureLeverToleranceM = 1e-4;
 // ... and at the estimated vertical axis (row z of R_VB, the cornering features' w_z(V)) until it
@@ -237,11 +239,17 @@ bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& s
 }
 
 // The moment the estimating equations use: the measured one less the noise's expected share, or
-// the measured one itself when the input is noise-free (EstimatorOptions::noise_free_input).
+// the measured one itself when the input is noise-free (EstimatorOptions::noise_free_input). With
+// EstimatorOptions::scale_noise_share the share is scaled down where the log varies less than its
+// stated noise allows (NoiseShareScale; the scale in *scale when given).
 DataMatrix CorrectedMoment(const EstimatorOptions& options, const NoiseSums& sums, double n,
-                           double weight, const DataMatrix& S) {
+                           double weight, const DataMatrix& S, double* scale = nullptr) {
+  if (scale != nullptr) *scale = 1.0;
   if (options.noise_free_input) return S;
-  return S - NoiseMoment(options.noise, sums, n, weight, S);
+  const DataMatrix N = NoiseMoment(options.noise, sums, n, weight, S);
+  const double c = options.scale_noise_share ? NoiseShareScale(S, N) : 1.0;
+  if (scale != nullptr) *scale = c;
+  return S - c * N;
 }
 
 // Everything one linearisation gives: the normal equations used for the step and the subspace they
@@ -435,8 +443,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     const Eigen::LDLT<Eigen::MatrixXd> reduced(B.transpose() * H * B);
     if (reduced.info() != Eigen::Success || !reduced.isPositive()) {
       result.status = Status::kDiverged;
-      result.error =
-          "normal equations not positive definite at iteration " + std::to_string(iteration);
+      result.error = kNotPositiveDefinite + std::to_string(iteration);
       return result;
     }
     ParamVector dx = -B * reduced.solve(B.transpose() * g);
@@ -739,7 +746,9 @@ bool EstimatorOptions::IsValid(std::string* error) const {
   return true;
 }
 
-EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
+namespace {
+
+EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   EstimatorSummary summary;
   summary.samples_total = static_cast<int>(log.size());
   summary.vehicle.terms = VehiclePriorMean(options);
@@ -1023,7 +1032,8 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
   // Roll rests on its prior (the data's roll column is taken at zero), but where the vehicle terms
   // are non-zero a roll error moves the other parameters (RollCrossInformation): consider it.
   // Both consider terms use the noise-corrected moment (the estimating equations' information).
-  const DataMatrix S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S);
+  const DataMatrix S_fit = CorrectedMoment(options, samples.noise_sums(), m.n, m.n / n_raw, m.S,
+                                           &summary.covariance_report.noise_share_scale);
   const ModelConstants model = Constants(options, s);
   Eigen::MatrixXd C_considered = C;
   if (!std::isinf(options.prior.roll_sigma_rad) && std::abs(B(0, 0)) > 0.5) {
@@ -1223,6 +1233,21 @@ EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
 
   summary.status = it.status;
   summary.message = StatusSentence(summary);
+  return summary;
+}
+
+}  // namespace
+
+EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
+  EstimatorSummary summary = SolveOnce(options, log);
+  // A log less noisy than stated can leave the noise-corrected normal equations indefinite: solve
+  // again with the correction scaled to what the log's moment holds (scale_noise_share).
+  if (summary.status == Status::kDiverged && !options.scale_noise_share &&
+      summary.message.rfind(kNotPositiveDefinite, 0) == 0) {
+    EstimatorOptions scaled = options;
+    scaled.scale_noise_share = true;
+    summary = SolveOnce(scaled, log);
+  }
   return summary;
 }
 

@@ -223,6 +223,13 @@ struct EstimatorOptions {
   // middle) instead of the HAC estimate from the residuals. The estimate's error is then the
   // drive's systematic bias and the sigma the predicted scatter.
   bool noise_free_input = false;
+  // Scale the errors-in-variables correction down where the log varies less than the stated noise
+  // allows (NoiseShareScale: a filtered GNSS/INS velocity, a simulated log without noise), so that
+  // the corrected moment stays positive semidefinite. Off, the full expected share is removed even
+  // where that leaves the moment indefinite along directions the drive does not excite (harmless
+  // while the step's normal equations stay positive definite); Solve turns it on and solves again
+  // when they do not.
+  bool scale_noise_share = false;
   // Converged when |delta e|_inf < angle_tolerance_rad, |delta l_B|_inf and |delta x_pc| <
   // lever_arm_tolerance_m and |delta K|_inf < vehicle_term_tolerance_s2pm; or when the step's
   // Gauss-Newton decrement -g^T dx / 2 = dx^T H dx / 2 (the cost it is predicted to remove; H ~ the
@@ -309,6 +316,10 @@ struct CovarianceReport {
   int hac_batches = 0;
   double lag1_correlation = 0.0;  // largest lag-1 autocorrelation of the scores
   double residual_ratio = 0.0;    // RMS whitened residual per component (1: as the noise model)
+  // The scale of the sensor noise's expected share that the errors-in-variables correction
+  // removed from the final moment (NoiseShareScale): 1 where the log is as noisy as stated, less
+  // where it varies less than its stated noise allows (the stated noise is too large).
+  double noise_share_scale = 1.0;
   int revisit_cells = 0;          // cells of the dead-reckoned path (0: not clustered by ground)
   int revisited_cells = 0;        // of them, entered more than once
 };

@@ -275,6 +275,15 @@ std::string FormatEstimateText(const EstimateRun& run) {
         "from the residuals themselves (--nhc-sigma-mps %.2g would match the weights)\n",
         s.residual_rms_mps / expected, s.residual_rms_mps);
   }
+  if (usable && s.covariance_report.noise_share_scale < 1.0) {
+    out += Format(
+        "  the log varies less than the stated sensor noise allows along directions the drive does "
+        "not excite: the noise correction (errors in variables) removed %.2g of the noise's "
+        "expected share; the log is less noisy than --velocity-noise-mps %g / --gyro-noise-radps %g "
+        "say (a filtered or simulated log?): state its own noise\n",
+        s.covariance_report.noise_share_scale, run.options.noise.velocity_sigma_mps,
+        run.options.noise.gyro_sigma_radps);
+  }
   if (usable) {
     const CovarianceReport& c = s.covariance_report;
     out += Format(
@@ -384,7 +393,8 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
                             {"lag1_correlation", s.covariance_report.lag1_correlation},
                             {"revisit_cells", s.covariance_report.revisit_cells},
                             {"revisited_cells", s.covariance_report.revisited_cells},
-                            {"residual_ratio", s.covariance_report.residual_ratio}};
+                            {"residual_ratio", s.covariance_report.residual_ratio},
+                            {"noise_share_scale", s.covariance_report.noise_share_scale}};
   j["converged"] = s.status == Status::kConverged;
   j["usable"] = s.IsSolutionUsable();
   j["exit_status"] = s.IsSolutionUsable() ? 0 : 3;
