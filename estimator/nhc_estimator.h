@@ -320,8 +320,8 @@ struct CovarianceReport {
   // removed from the final moment (NoiseShareScale): 1 where the log is as noisy as stated, less
   // where it varies less than its stated noise allows (the stated noise is too large).
   double noise_share_scale = 1.0;
-  int revisit_cells = 0;          // cells of the dead-reckoned path (0: not clustered by ground)
-  int revisited_cells = 0;        // of them, entered more than once
+  int revisit_cells = 0;    // cells of the dead-reckoned path (0: not clustered by ground)
+  int revisited_cells = 0;  // of them, entered more than once
 };
 
 // Where the reported variance comes from (docs/vehicle_terms.md, "Sigma budget"): the data (the

@@ -279,7 +279,8 @@ std::string FormatEstimateText(const EstimateRun& run) {
     out += Format(
         "  the log varies less than the stated sensor noise allows along directions the drive does "
         "not excite: the noise correction (errors in variables) removed %.2g of the noise's "
-        "expected share; the log is less noisy than --velocity-noise-mps %g / --gyro-noise-radps %g "
+        "expected share; the log is less noisy than --velocity-noise-mps %g / --gyro-noise-radps "
+        "%g "
         "say (a filtered or simulated log?): state its own noise\n",
         s.covariance_report.noise_share_scale, run.options.noise.velocity_sigma_mps,
         run.options.noise.gyro_sigma_radps);
