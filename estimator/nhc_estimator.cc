@@ -605,9 +605,19 @@ Eigen::Vector3d UndeterminedLeverArmToNominal(const EstimatorOptions& options,
 }  // namespace
 
 const char* SigmaSourceName(int source) {
-  static const char* const kNames[kSigmaSourceCount] = {
-      "data", "priors",      "drive resistance", "K_y",     "K_z", "x_pc", "K_c", "K_d",
-      "K_r",  "roll centre", "tyre saturation",  "slip lag"};
+  static const char* const kNames[kSigmaSourceCount] = {"data",
+                                                        "priors",
+                                                        "drive resistance",
+                                                        "K_y",
+                                                        "K_z",
+                                                        "x_pc",
+                                                        "K_c",
+                                                        "K_d",
+                                                        "K_r",
+                                                        "roll centre",
+                                                        "tyre saturation",
+                                                        "slip lag",
+                                                        "nominal lever arm"};
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
@@ -728,6 +738,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
       return fail("nominal R_VB is not a rotation matrix");
   }
   if (!nominal_l_B.allFinite()) return fail("nominal lever arm must be finite");
+  if (!(nominal_lever_arm_sigma_m.array() >= 0.0).all())
+    return fail("nominal lever arm sigma must be >= 0 m (inf: not stated)");
   if (!(min_speed_mps >= 0.0) || !std::isfinite(min_speed_mps))
     return fail("min speed must be finite and >= 0 m/s");
   if (!(huber_threshold > 0.0) || !std::isfinite(huber_threshold))
@@ -1019,6 +1031,9 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   const Eigen::Index p = B.cols(), h = U.cols();
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(h, h);
   std::vector<bool> held_finite(static_cast<std::size_t>(h), false);
+  // Held lever-arm directions whose nominal has a stated uncertainty (nominal_lever_arm_sigma_m):
+  // considered like the held terms, but the lever arm along them stays not determined.
+  std::vector<bool> held_at_nominal(static_cast<std::size_t>(h), false);
   for (Eigen::Index j = 0; j < h; ++j) {
     // Held directions with a prior: the held vehicle terms (lever-arm and roll directions with a
     // prior are estimated, so a held one has none).
@@ -1027,6 +1042,18 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
         P(j, j) = k_sigma[t] * k_sigma[t];
         held_finite[static_cast<std::size_t>(j)] = true;
       }
+    }
+    const Eigen::Vector3d u_l = U.block<3, 1>(3, j);
+    if (held_finite[static_cast<std::size_t>(j)] || u_l.squaredNorm() < 0.5) continue;
+    double var = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double sigma_i = options.nominal_lever_arm_sigma_m[i];
+      if (std::abs(u_l[i]) > 1e-6) var += u_l[i] * u_l[i] * sigma_i * sigma_i;
+    }
+    if (std::isfinite(var)) {
+      P(j, j) = var;
+      held_finite[static_cast<std::size_t>(j)] = true;
+      held_at_nominal[static_cast<std::size_t>(j)] = true;
     }
   }
   // Roll rests on its prior (the data's roll column is taken at zero), but where the vehicle terms
@@ -1147,8 +1174,12 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   // A parameter with a component along a held direction without prior has no finite variance.
   Eigen::Matrix<bool, kParamDim, 1> infinite = Eigen::Matrix<bool, kParamDim, 1>::Constant(false);
   for (Eigen::Index j = 0; j < h; ++j) {
-    if (held_finite[static_cast<std::size_t>(j)]) continue;
-    for (int k = 0; k < kParamDim; ++k) infinite[k] = infinite[k] || std::abs(U(k, j)) > 1e-6;
+    if (held_finite[static_cast<std::size_t>(j)] && !held_at_nominal[static_cast<std::size_t>(j)])
+      continue;
+    // (held at the nominal: the lever arm along it, not the others' move, is not determined)
+    const bool at_nominal = held_at_nominal[static_cast<std::size_t>(j)];
+    for (int k = at_nominal ? 3 : 0; k < (at_nominal ? 6 : kParamDim); ++k)
+      infinite[k] = infinite[k] || std::abs(U(k, j)) > 1e-6;
   }
   ParamMatrix noise_only = B * (A_inv * hac.B * A_inv) * B.transpose();
   for (int k = 0; k < kParamDim; ++k) {
@@ -1170,11 +1201,14 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   share[1] = B * (A_inv * (B.transpose() * lin.prior.H * B) * A_inv + roll_share) * B.transpose();
   share[2] = B * resistance_share * B.transpose();
   for (int t = 0; t < kVehicleTermCount; ++t) share[3 + t].setZero();
+  share[kNominalLeverArmSource].setZero();
   for (Eigen::Index j = 0; j < h; ++j) {
     if (!held_finite[static_cast<std::size_t>(j)]) continue;
     const ParamVector w = B * Sens.col(j) + U.col(j);
     for (int t = 0; t < kVehicleTermCount; ++t)
       if (std::abs(U(6 + t, j)) > 0.5) share[3 + t] += P(j, j) * w * w.transpose();
+    if (held_at_nominal[static_cast<std::size_t>(j)])
+      share[kNominalLeverArmSource] += P(j, j) * w * w.transpose();
   }
   const ParamMatrix before_roll_centre = full;
   ApplyRollCentre(options.vehicle, lin.lever, &s, &full, &summary.vehicle);
@@ -1225,6 +1259,7 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   facts.roll_prior_centre = options.nominal_R_VB ? "nominal" : init.roll_source;
   facts.lever_undetermined = lin.lever.undetermined_axes;
   facts.lever_prior = lin.prior.H.block<3, 3>(3, 3).trace() > 0.0;
+  facts.lever_nominal_sigma_known = options.nominal_lever_arm_sigma_m.allFinite();
   facts.determined = obs.determined;
   facts.sigma = summary.sigma;
   facts.weak_angle_sigma_rad = options.weak_angle_sigma_rad;

@@ -211,6 +211,16 @@ struct EstimatorOptions {
   // the data.
   std::optional<Eigen::Matrix3d> nominal_R_VB;
   Eigen::Vector3d nominal_l_B = Eigen::Vector3d::Zero();
+  // How well the nominal lever arm is known, m per axis of B (1 sigma, >= 0; inf: not stated). A
+  // lever-arm direction the drive does not determine is held at the nominal (without a prior); its
+  // error still moves pitch and yaw where it is confounded with them (on a one-way turn at one
+  // speed, yaw by the lever arm's x error over the radius). With a finite sigma that move is
+  // considered in their sigma (Schmidt; sigma budget source "nominal lever arm"), else their sigma
+  // is conditional on the held lever arm, and the text says so. The held direction itself stays
+  // not determined. (A lever-arm prior, Prior::lever_arm_sigma_m, is information instead: the
+  // direction is then estimated.)
+  Eigen::Vector3d nominal_lever_arm_sigma_m =
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   // samples with |v_B| below this are not used (no angle information at standstill)
   double min_speed_mps = 1.0;
   bool robust = false;  // Huber loss by iteratively reweighted least squares
@@ -328,14 +338,17 @@ struct CovarianceReport {
 // sandwich's HAC middle term), the priors of the estimated parameters (roll's own sigma is its
 // prior's) with the move of the others that the roll error admitted by its prior makes through the
 // vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
-// K_d, K_r), the roll-centre height, the tyres' saturation (with the rear load transfer) and the
-// slip's lag. The sources are independent, so their variances add up to the reported ones.
-inline constexpr int kSigmaSourceCount = 6 + kVehicleTermCount;
+// K_d, K_r), the roll-centre height, the tyres' saturation (with the rear load transfer), the
+// slip's lag and the nominal lever arm's stated uncertainty along the directions held at it
+// (EstimatorOptions::nominal_lever_arm_sigma_m). The sources are independent, so their variances
+// add up to the reported ones.
+inline constexpr int kSigmaSourceCount = 7 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
-// "tyre saturation", "slip lag"
+// "tyre saturation", "slip lag", "nominal lever arm"
 inline constexpr int kRollCentreSource = 3 + kVehicleTermCount;
 inline constexpr int kTyreSaturationSource = 4 + kVehicleTermCount;
 inline constexpr int kSlipLagSource = 5 + kVehicleTermCount;
+inline constexpr int kNominalLeverArmSource = 6 + kVehicleTermCount;
 const char* SigmaSourceName(int source);
 // The sources that are vehicle terms held at their priors (K_y ... K_r).
 inline bool IsHeldTermSource(int source) { return source >= 3 && source < 3 + kVehicleTermCount; }

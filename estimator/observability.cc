@@ -189,7 +189,11 @@ void DescribeObservability(const ObservabilityFacts& facts, Observability* obs) 
     obs->unobservable.push_back(reason +
                                 (facts.lever_prior ? ", held at prior" : ", held at nominal"));
   }
-  if (confounded)
+  if (confounded && !facts.lever_prior && facts.lever_nominal_sigma_known)
+    obs->weak.push_back(
+        "pitch, yaw: through the confounded lever arm held at the nominal; their sigma includes "
+        "the nominal's stated uncertainty (sigma budget: nominal lever arm)");
+  else if (confounded)
     obs->weak.push_back("pitch, yaw: conditional on the confounded lever arm held at the " +
                         std::string(facts.lever_prior ? "prior" : "nominal") +
                         "; their sigma excludes its error");

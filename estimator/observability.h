@@ -93,6 +93,8 @@ struct ObservabilityFacts {
   std::string roll_prior_centre;      // "nominal" or the initialisation's roll source
   std::vector<std::pair<int, LeverArmCause>> lever_undetermined;
   bool lever_prior = false;  // a lever-arm prior holds the undetermined directions
+  // the nominal lever arm's uncertainty is stated (EstimatorOptions::nominal_lever_arm_sigma_m)
+  bool lever_nominal_sigma_known = false;
   std::array<VehicleTermSource, kVehicleTermCount> vehicle{
       VehicleTermSource::kFromData, VehicleTermSource::kFromData, VehicleTermSource::kFromData};
   // K_y, K_z (s^2/m), x_pc (m)

@@ -29,6 +29,7 @@ struct EstimateArgs {
   std::string log_path;
   std::string nominal_rpy_deg;
   std::string nominal_lever_arm_m;
+  std::string nominal_lever_arm_sigma_m;
   std::optional<double> velocity_noise_mps;
   std::optional<double> gyro_noise_radps;
   std::optional<double> nhc_sigma_mps;
@@ -102,6 +103,16 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   }
   if (!a.nominal_lever_arm_m.empty())
     o.nominal_l_B = ParseTriple(a.nominal_lever_arm_m, "--nominal-lever-arm-m", "X,Y,Z (m)");
+  if (!a.nominal_lever_arm_sigma_m.empty()) {
+    o.nominal_lever_arm_sigma_m =
+        ParseTriple(a.nominal_lever_arm_sigma_m, "--nominal-lever-arm-sigma-m", "X,Y,Z (m)");
+    for (int i = 0; i < 3; ++i) {
+      if (!(o.nominal_lever_arm_sigma_m[i] >= 0.0))
+        throw UsageError(
+            "--nominal-lever-arm-sigma-m expects X,Y,Z >= 0 m (inf: not stated), got '" +
+            a.nominal_lever_arm_sigma_m + "'");
+    }
+  }
   if (a.velocity_noise_mps)
     o.noise.velocity_sigma_mps = NonNegative(*a.velocity_noise_mps, "--velocity-noise-mps");
   if (a.gyro_noise_radps)
@@ -246,6 +257,12 @@ void AddEstimateCommand(CLI::App& app) {
                   "IMU axes, m; "
                   "held there along directions the drive does not excite")
       ->default_str("0,0,0");
+  cmd->add_option("--nominal-lever-arm-sigma-m", args->nominal_lever_arm_sigma_m,
+                  "X,Y,Z: how well the nominal lever arm is known, 1 sigma per IMU axis, m; where "
+                  "the drive does not determine the lever arm and it is confounded with pitch/yaw "
+                  "(a one-way turn at one speed), their sigma then includes its error instead of "
+                  "being conditional on it")
+      ->default_str("inf,inf,inf (not stated)");
   cmd->add_option("--velocity-noise-mps", args->velocity_noise_mps,
                   "white noise sigma of each axis of v_B, m/s")
       ->default_str(Num(defaults.noise.velocity_sigma_mps));

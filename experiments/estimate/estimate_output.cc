@@ -94,6 +94,7 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
   j["pitch_prior_rad"] = NumberOrNull(o.prior.pitch_sigma_rad);
   j["yaw_prior_rad"] = NumberOrNull(o.prior.yaw_sigma_rad);
   j["lever_arm_prior_m"] = VectorJson(o.prior.lever_arm_sigma_m);
+  j["nominal_lever_arm_sigma_m"] = VectorJson(o.nominal_lever_arm_sigma_m);
   if (o.nominal_R_VB) {
     j["nominal_R_VB"] = MatrixJson(*o.nominal_R_VB);
     j["nominal_rpy_deg"] = VectorJson(MountingRpyFromR_VB(*o.nominal_R_VB) * kDegPerRad);

@@ -39,6 +39,18 @@ double Distribution::Mean() const {
   }
 }
 
+double Distribution::StdDev() const {
+  switch (kind) {
+    case Kind::kNormal:
+      return std;
+    case Kind::kUniform:
+      return (max - min) / std::sqrt(12.0);
+    case Kind::kFixed:
+    default:
+      return 0.0;
+  }
+}
+
 double UniformUnit(sim::RandomEngine& engine) {
   return static_cast<double>(engine() >> 11) * 0x1.0p-53;
 }

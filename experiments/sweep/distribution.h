@@ -24,6 +24,8 @@ struct Distribution {
   static Distribution Uniform(double min, double max);
 
   double Mean() const;
+  // The standard deviation: 0 (kFixed), std (kNormal), (max - min) / sqrt(12) (kUniform).
+  double StdDev() const;
   // One draw. Consumes no engine output for kFixed, one for kUniform and two for kNormal
   // (Box-Muller on 53-bit uniforms, written out so the numbers do not depend on the standard
   // library).

@@ -244,6 +244,21 @@ sim::Mounting DrawTrueMounting(const MountingConfig& c, std::uint64_t master_see
   return m;
 }
 
+Eigen::Vector3d NominalLeverArmSigma(const PointConfig& c) {
+  const NominalConfig& n = c.nominal;
+  const auto rms = [](const Distribution& d) { return std::hypot(d.Mean(), d.StdDev()); };
+  switch (n.mode) {
+    case NominalMode::kTruthPlusError:
+      return {rms(n.lever_arm_x_error), rms(n.lever_arm_y_error), rms(n.lever_arm_z_error)};
+    case NominalMode::kTruthMean:
+      return {c.mounting.lever_arm_x.StdDev(), c.mounting.lever_arm_y.StdDev(),
+              c.mounting.lever_arm_z.StdDev()};
+    case NominalMode::kNone:
+    default:
+      return Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  }
+}
+
 std::optional<sim::Mounting> DrawNominal(const PointConfig& c, const sim::Mounting& truth,
                                          std::uint64_t master_seed, std::uint64_t point,
                                          std::uint64_t trial) {
@@ -418,6 +433,7 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
           if (nominal) {
             estimator_options.nominal_R_VB = nominal->R_VB;
             estimator_options.nominal_l_B = nominal->l_B;
+            estimator_options.nominal_lever_arm_sigma_m = NominalLeverArmSigma(config);
           }
           const Clock::time_point t1 = Clock::now();
           const ImuLog log = sim::MakeImuLog(drive, truth, config.imu, seed, p, t);

@@ -111,6 +111,10 @@ MergeSummary MergeResults(const std::string& output_path,
 sim::Mounting MeanMounting(const MountingConfig& config);
 sim::Mounting DrawTrueMounting(const MountingConfig& config, std::uint64_t master_seed,
                                std::uint64_t point, std::uint64_t trial);
+// How well the point's nominal lever arm is known, per axis of B (EstimatorOptions::
+// nominal_lever_arm_sigma_m): truth_plus_error, the RMS of its error; truth_mean, the truth's
+// standard deviation; none, inf (not stated).
+Eigen::Vector3d NominalLeverArmSigma(const PointConfig& config);
 std::optional<sim::Mounting> DrawNominal(const PointConfig& config, const sim::Mounting& truth,
                                          std::uint64_t master_seed, std::uint64_t point,
                                          std::uint64_t trial);

@@ -109,6 +109,7 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   EstimatorOptions options = ResolvedEstimatorOptions(config);
   options.noise_free_input = true;
   options.nominal_l_B = truth.l_B;
+  options.nominal_lever_arm_sigma_m = NominalLeverArmSigma(config);
 
   // The nominal at the truth but for its roll, which the NHC cannot see (the estimator holds it
   // at the nominal's, CONVENTIONS fact 1) and which moves the other parameters non-linearly
@@ -131,6 +132,10 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   out.determined.fill(true);
   const EstimatorOptions centre_options = node_options(nodes[centre]);
   Vector6d centre_error = Vector6d::Zero();
+  // The nominal lever arm's error along the directions the drive does not determine moves pitch
+  // and yaw (the estimator considers it: sigma budget "nominal lever arm"); the Monte Carlo draws
+  // that error per trial, so its share is part of the spread too.
+  Vector6d nominal_share = Vector6d::Zero();
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const NoiseFreeSolve d = SolveNoiseFree(node_options(nodes[i]), log, truth);
     out.status = d.summary.status;
@@ -150,6 +155,7 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
         out.reported_sigma.tail<3>() =
             (truth.R_VB * P_ll * truth.R_VB.transpose()).diagonal().cwiseSqrt();
       centre_error = d.error;
+      nominal_share = SigmaBudgetAlong(d.summary, kNominalLeverArmSource, truth.R_VB);
     }
   }
   // Where the drive depends on its seed (a rough road: where on it the car drives), the bias moves
@@ -187,6 +193,8 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   out.bias = mean + (drive_mean - centre_error);
   const Matrix6d scatter = second - mean * mean.transpose();
   out.covariance = noise + scatter + drive_scatter;
+  for (int j = 0; j < 6; ++j)
+    if (std::isfinite(nominal_share[j])) out.covariance(j, j) += nominal_share[j];
   out.noise_sigma = noise.diagonal().cwiseSqrt();
   out.roll_error_sigma = scatter.diagonal().cwiseMax(0.0).cwiseSqrt();
   out.drive_sigma = drive_scatter.diagonal().cwiseMax(0.0).cwiseSqrt();
