@@ -617,7 +617,8 @@ const char* SigmaSourceName(int source) {
                                                         "roll centre",
                                                         "tyre saturation",
                                                         "slip lag",
-                                                        "nominal lever arm"};
+                                                        "nominal lever arm",
+                                                        "road crossfall"};
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
@@ -723,6 +724,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
       !(vehicle.drive_resistance_prior_sigma_mps2 >= 0.0) ||
       !std::isfinite(vehicle.drive_resistance_prior_sigma_mps2))
     return fail("drive-resistance prior: mean must be finite, sigma finite and >= 0 m/s^2");
+  if (!(vehicle.road_crossfall_sigma >= 0.0) || !std::isfinite(vehicle.road_crossfall_sigma))
+    return fail("road crossfall sigma must be finite and >= 0");
   if (!(vehicle.max_prior_sigmas > 0.0)) return fail("max prior sigmas must be > 0");
   if (!(vehicle.accel_half_window_s > 0.0) || !std::isfinite(vehicle.accel_half_window_s))
     return fail("acceleration half window must be finite and > 0 s");
@@ -1103,6 +1106,22 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
                     sens_per_K_z.transpose();
   }
   const Eigen::MatrixXd resistance_share = C_considered - C - roll_share;
+  // The road's cross slope c (VehicleDynamicsOptions::road_crossfall_sigma) acts through the rear
+  // slip as the resistance does through the squat: -A^-1 B^T h_c per unit of c, h_c linear in K_y;
+  // with K_y held the product K_y c of two uncertain constants spreads as K_y's mean and sigma
+  // together.
+  Eigen::MatrixXd crossfall_share = Eigen::MatrixXd::Zero(p, p);
+  const double sigma_c = options.vehicle.road_crossfall_sigma;
+  if (sigma_c > 0.0) {
+    const ParamVector h_c_per_K_y =
+        CrossfallCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W, 1.0);
+    const Eigen::VectorXd sens_per_K_y = -A_inv * (B.transpose() * h_c_per_K_y);
+    const double K_y_spread2 =
+        held_terms[0] && std::isfinite(k_sigma[0]) ? k_sigma[0] * k_sigma[0] : 0.0;
+    crossfall_share = sigma_c * sigma_c * (s.k[0] * s.k[0] + K_y_spread2) * sens_per_K_y *
+                      sens_per_K_y.transpose();
+    C_considered += crossfall_share;
+  }
   // The tyres' saturation kappa is a model constant with an uncertainty too
   // (VehicleDynamicsOptions::tyre_saturation_sigma): its one-sigma error moves the estimate by the
   // difference between the solution with the slip regressor built at kappa + sigma (derivation item
@@ -1215,6 +1234,7 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   share[kRollCentreSource] = full - before_roll_centre;
   share[kTyreSaturationSource] = B * saturation_share * B.transpose();
   share[kSlipLagSource] = B * lag_share * B.transpose();
+  share[kRoadCrossfallSource] = B * crossfall_share * B.transpose();
   // The lever arm along V's axes as LeverArmInVehicleAxes: l_V = R_VB l_B, J = [[l_V x], R_VB].
   Eigen::Matrix<double, 3, 6> J_V;
   J_V << Skew(s.R_VB * s.l_B), s.R_VB;

@@ -136,6 +136,17 @@ struct VehicleDynamicsOptions {
   // the load transfer on a_x). Not estimated (a constant squat is a mounting pitch); considered.
   double drive_resistance_prior_mean_mps2 = 0.15;
   double drive_resistance_prior_sigma_mps2 = 0.05;  // >= 0
+  // The road's cross slope in the car's frame, rise over run (0.02: 2 %), 1 sigma about level: the
+  // tyres hold the car against gravity's share g c as against a lateral acceleration, so the rear
+  // slip has a part -K_y g c s, a lateral velocity proportional to the speed, which is the yaw's
+  // own (v psi): yaw is off by K_y g c (0.06 deg for 2 % and K_y 0.005 s^2/m) and no drive
+  // separates them. Roads are built with 2-2.5 % cross slopes for drainage (AASHTO, A Policy on
+  // Geometric Design of Highways and Streets, 2018, sec. 4.2.2: 1.5-2 % on high-type surfaces, to 3
+  // % and beyond on lower types) falling from the crown to the edge, so a car kept on one side sees
+  // the same sign in both directions of travel. Not estimated; considered (sigma budget "road
+  // crossfall"). 0: the road is level (a test area known to be level; the experiments' default,
+  // where the simulated road is the config's).
+  double road_crossfall_sigma = 0.02;
   // The tyres' lateral relaxation length: the slip regressor is s L[s w_B] (sample_moments.h),
   // 0: no lag. Passenger-car tyres: 0.3-0.7 m at rated load (Pacejka, Tyre and Vehicle Dynamics,
   // 2012, ch. 7).
@@ -339,16 +350,18 @@ struct CovarianceReport {
 // prior's) with the move of the others that the roll error admitted by its prior makes through the
 // vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
 // K_d, K_r), the roll-centre height, the tyres' saturation (with the rear load transfer), the
-// slip's lag and the nominal lever arm's stated uncertainty along the directions held at it
-// (EstimatorOptions::nominal_lever_arm_sigma_m). The sources are independent, so their variances
+// slip's lag, the nominal lever arm's stated uncertainty along the directions held at it
+// (EstimatorOptions::nominal_lever_arm_sigma_m) and the road's cross slope
+// (VehicleDynamicsOptions::road_crossfall_sigma). The sources are independent, so their variances
 // add up to the reported ones.
-inline constexpr int kSigmaSourceCount = 7 + kVehicleTermCount;
+inline constexpr int kSigmaSourceCount = 8 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
-// "tyre saturation", "slip lag", "nominal lever arm"
+// "tyre saturation", "slip lag", "nominal lever arm", "road crossfall"
 inline constexpr int kRollCentreSource = 3 + kVehicleTermCount;
 inline constexpr int kTyreSaturationSource = 4 + kVehicleTermCount;
 inline constexpr int kSlipLagSource = 5 + kVehicleTermCount;
 inline constexpr int kNominalLeverArmSource = 6 + kVehicleTermCount;
+inline constexpr int kRoadCrossfallSource = 7 + kVehicleTermCount;
 const char* SigmaSourceName(int source);
 // The sources that are vehicle terms held at their priors (K_y ... K_r).
 inline bool IsHeldTermSource(int source) { return source >= 3 && source < 3 + kVehicleTermCount; }

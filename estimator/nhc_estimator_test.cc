@@ -261,6 +261,9 @@ void ExpectConsistent(const MonteCarloCase& c) {
   const Eigen::Vector3d l_nominal(0.5, -0.2, 0.3);
   options.nominal_R_VB = R_nominal;
   options.nominal_l_B = l_nominal;
+  // The drives are on a level road, known to be level (the cross slope's consider: its own test,
+  // road_crossfall_test.cc).
+  options.vehicle.road_crossfall_sigma = 0.0;
   std::mt19937_64 rng(2026);
   std::normal_distribution<double> gauss(0.0, 1.0);
   using ParamErrors = Eigen::Matrix<double, kParamDim, 1>;

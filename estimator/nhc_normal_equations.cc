@@ -181,6 +181,20 @@ ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Ma
   return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
 }
 
+ParamVector CrossfallCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
+                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                      const ModelConstants& model, const Eigen::Matrix2d& W,
+                                      double slip_K_y) {
+  // d r_y / d c = K_y g a1, a1 the speed of Vo as in DriveResistanceCrossInformation.
+  constexpr double kGravityMps2 = 9.80665;
+  Eigen::Matrix<double, 1, 6> a1;
+  a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
+  std::array<Eigen::Vector2d, kDataDim> c;
+  for (auto& v : c) v.setZero();
+  for (int n = 0; n < 6; ++n) c[n] = Eigen::Vector2d(slip_K_y * kGravityMps2 * a1(n), 0.0);
+  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
+}
+
 Eigen::Matrix2d ResidualCovariance(double velocity_sigma_mps, double gyro_sigma_radps,
                                    double nhc_sigma_mps, const Eigen::Matrix3d& Rbar_VB,
                                    const Eigen::Vector3d& lbar_B) {

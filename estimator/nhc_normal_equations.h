@@ -89,6 +89,17 @@ ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Ma
                                             const ModelConstants& model, const Eigen::Matrix2d& W,
                                             double squat_K_z);
 
+// The residual's sensitivity to the road's cross slope c (rise over run towards V's +y): the tyres
+// hold the car against gravity's share g c as against a lateral acceleration, so the rear axle's
+// slip is -K_y s (a_y + g c) and d r_y / d c = [K g a1, 0] (a1 as above, K = slip_K_y: 1 per unit
+// of K_y). Returns sum J^T W J_c over (e, l_B, k) (consider analysis in Solve: on a crowned road
+// the cross slope in the car's frame has the same sign on both directions of travel, and its
+// lateral velocity K_y g c s is the yaw's own, v psi: no drive separates them).
+ParamVector CrossfallCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
+                                      const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                      const ModelConstants& model, const Eigen::Matrix2d& W,
+                                      double slip_K_y);
+
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =
 // sigma_w^2 I.

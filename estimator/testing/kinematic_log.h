@@ -51,6 +51,10 @@ struct KinematicDrive {
   double K_r = 0.0;
   // rad per m/s^2, the body's roll gradient: w_y(V) += gamma a_y w_z
   double roll_gradient_radpmps2 = 0.0;
+  // the road's cross slope in the car's frame (rise over run towards V's +y): the rear tyres hold
+  // the car against g c as against a lateral acceleration, v_y(Vo) += -K_y v g c
+  // (VehicleDynamicsOptions::road_crossfall_sigma)
+  double road_crossfall = 0.0;
 };
 
 struct KinematicNoise {
@@ -107,8 +111,8 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double a_y_slip =
         SlipLateralAccel(a_y, a_x, d.tyre_saturation, d.rear_load_transfer_s2pm);
     a_y_lagged += gain * (a_y_slip - a_y_lagged);
-    v_V.y() += -d.K_y * speed * a_y_lagged + d.roll_centre_height_m * w_V.x() +
-               noise.nhc_sigma_mps * gauss(rng);
+    v_V.y() += -d.K_y * speed * (a_y_lagged + 9.80665 * d.road_crossfall) +
+               d.roll_centre_height_m * w_V.x() + noise.nhc_sigma_mps * gauss(rng);
     v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y() +
                d.K_c * speed * a_y * a_y + d.K_d * speed * w_V.z() * w_V.z() +
                d.K_r * a_y * w_V.x();

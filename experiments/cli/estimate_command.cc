@@ -51,6 +51,7 @@ struct EstimateArgs {
   std::optional<double> tyre_relaxation_sigma_m;
   std::optional<double> rear_load_transfer_s2pm;
   std::optional<double> rear_load_transfer_sigma_s2pm;
+  std::optional<double> road_crossfall_sigma_percent;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
@@ -178,6 +179,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (a.rear_load_transfer_sigma_s2pm)
     o.vehicle.rear_load_transfer_sigma_s2pm =
         NonNegative(*a.rear_load_transfer_sigma_s2pm, "--rear-load-transfer-sigma-s2pm");
+  if (a.road_crossfall_sigma_percent)
+    o.vehicle.road_crossfall_sigma =
+        0.01 * NonNegative(*a.road_crossfall_sigma_percent, "--road-crossfall-sigma-percent");
   if (a.max_prior_sigmas)
     o.vehicle.max_prior_sigmas = Positive(*a.max_prior_sigmas, "--max-prior-sigmas");
   o.vehicle.estimate = !a.no_vehicle_terms;
@@ -353,6 +357,11 @@ void AddEstimateCommand(CLI::App& app) {
   cmd->add_option("--rear-load-transfer-sigma-s2pm", args->rear_load_transfer_sigma_s2pm,
                   "its uncertainty, considered in the reported sigma, s^2/m (0: eps exact)")
       ->default_str(Num(defaults.vehicle.rear_load_transfer_sigma_s2pm));
+  cmd->add_option("--road-crossfall-sigma-percent", args->road_crossfall_sigma_percent,
+                  "the road's cross slope in the car's frame, 1 sigma about level, %: the rear "
+                  "tyres hold the car against it as against a lateral acceleration, a yaw offset "
+                  "K_y g c no drive separates (considered in the sigma; 0: a level road)")
+      ->default_str(Num(100.0 * defaults.vehicle.road_crossfall_sigma));
   cmd->add_option("--max-prior-sigmas", args->max_prior_sigmas,
                   "a vehicle term the data put further than this many prior sigmas from its prior "
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "

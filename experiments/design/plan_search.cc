@@ -688,7 +688,8 @@ std::string LimitingSource(const PointPrediction& p, int k) {
       "the roll-centre height's prior (a measured height, not more driving)",
       "the tyres' saturation (a measured grip limit, not more driving)",
       "the slip's lag (turns held longer, at steady speed and steering)",
-      "a better-known nominal lever arm, or turns both ways (which determine the lever arm)"};
+      "a better-known nominal lever arm, or turns both ways (which determine the lever arm)",
+      "a level test area (a road's cross slope is a yaw offset no drive separates)"};
   const bool held = IsHeldTermSource(largest);
   char text[256];
   std::snprintf(text, sizeof text, "; its reported sigma is %.0f %% %s%s: %s", 100.0 * share,

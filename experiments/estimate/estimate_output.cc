@@ -129,7 +129,8 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"accel_half_window_s", o.vehicle.accel_half_window_s},
       {"cornering_half_window_s", o.vehicle.cornering_half_window_s},
       {"drive_resistance_prior_mean_mps2", o.vehicle.drive_resistance_prior_mean_mps2},
-      {"drive_resistance_prior_sigma_mps2", o.vehicle.drive_resistance_prior_sigma_mps2}};
+      {"drive_resistance_prior_sigma_mps2", o.vehicle.drive_resistance_prior_sigma_mps2},
+      {"road_crossfall_sigma", o.vehicle.road_crossfall_sigma}};
   j["outlier_rejection"] = {{"enabled", o.outliers.reject},
                             {"threshold_sigmas", o.outliers.threshold_sigmas},
                             {"max_speed_mps", o.outliers.max_speed_mps},

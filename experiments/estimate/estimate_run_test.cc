@@ -152,7 +152,8 @@ TEST(EstimateRealLog, StraightNovatelDriveIsLeverArmUnobservable) {
   }
   EXPECT_TRUE(named) << "the lever arm x (no yaw rate) is not named unobservable";
   EXPECT_LT(s.sigma[1], 0.05 * kDeg);
-  EXPECT_LT(s.sigma[2], 0.05 * kDeg);
+  // yaw's includes the road's unknown cross slope (2 %, K_y g c: 0.06 deg at the prior's K_y)
+  EXPECT_LT(s.sigma[2], 0.1 * kDeg);
   // And the text output says so in words.
   const std::string text = FormatEstimateText(run);
   EXPECT_NE(text.find("lever arm x (vehicle axis): no yaw- or pitch-rate excitation"),

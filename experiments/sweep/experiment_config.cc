@@ -159,6 +159,10 @@ void VisitFields(Archive& a, PointConfig& c) {
                    kAnyFinite, "drive resistance a_r of the squat term K_z v (a_x + a_r)");
           a.Number("drive_resistance_prior_sigma_mps2", v.drive_resistance_prior_sigma_mps2, kMps2,
                    kNonNegative, "its sigma (considered)");
+          a.Number("road_crossfall_sigma_percent", v.road_crossfall_sigma, kPercentAsFraction,
+                   kNonNegative,
+                   "the road's cross slope in the car's frame, 1 sigma about level (considered: "
+                   "a yaw offset K_y g c; 0: the simulated road's own slope, known)");
         });
     a.Table("outliers", "gross-outlier rejection", [&] {
       OutlierOptions& r = o.outliers;

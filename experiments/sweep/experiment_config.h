@@ -60,8 +60,18 @@ struct NominalConfig {
   Distribution lever_arm_x_error, lever_arm_y_error, lever_arm_z_error;  // m
 };
 
+// The estimator's defaults but for the road's cross slope: a simulated road's is the config's own
+// and known, so VehicleDynamicsOptions::road_crossfall_sigma is 0 (set
+// estimator.vehicle_dynamics.road_crossfall_sigma_percent to study a road whose slope is not).
+inline EstimatorOptions ExperimentEstimatorDefaults() {
+  EstimatorOptions o;
+  o.vehicle.road_crossfall_sigma = 0.0;
+  return o;
+}
+
 struct EstimatorConfig {
-  EstimatorOptions options;  // nominal_R_VB / nominal_l_B are set per trial
+  // nominal_R_VB / nominal_l_B are set per trial
+  EstimatorOptions options = ExperimentEstimatorDefaults();
   // true: options.noise.velocity_sigma_mps = sqrt(white^2 + markov^2) and gyro_sigma_radps = white
   // sigma of [imu], i.e. the estimator is told the truth about the sensor (ignored when imu.enabled
   // is false).
