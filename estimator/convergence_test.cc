@@ -22,8 +22,9 @@ EstimatorOptions Options() {
   // The analytic drive is a rigid body: no roll centre.
   o.vehicle.roll_centre_height_prior_mean_m = 0.0;
   o.vehicle.roll_centre_height_prior_sigma_m = 0.0;
-  // on a level road, known to be level (the cross slope's share would not fall with time)
+  // on a level road, known to be level (the slopes' shares would not fall with time)
   o.vehicle.road_crossfall_sigma = 0.0;
+  o.vehicle.road_grade_sigma = 0.0;
   return o;
 }
 

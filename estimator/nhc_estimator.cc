@@ -618,7 +618,8 @@ const char* SigmaSourceName(int source) {
                                                         "tyre saturation",
                                                         "slip lag",
                                                         "nominal lever arm",
-                                                        "road crossfall"};
+                                                        "road crossfall",
+                                                        "road grade"};
   return source >= 0 && source < kSigmaSourceCount ? kNames[source] : "unknown";
 }
 
@@ -726,6 +727,8 @@ bool EstimatorOptions::IsValid(std::string* error) const {
     return fail("drive-resistance prior: mean must be finite, sigma finite and >= 0 m/s^2");
   if (!(vehicle.road_crossfall_sigma >= 0.0) || !std::isfinite(vehicle.road_crossfall_sigma))
     return fail("road crossfall sigma must be finite and >= 0");
+  if (!(vehicle.road_grade_sigma >= 0.0) || !std::isfinite(vehicle.road_grade_sigma))
+    return fail("road grade sigma must be finite and >= 0");
   if (!(vehicle.max_prior_sigmas > 0.0)) return fail("max prior sigmas must be > 0");
   if (!(vehicle.accel_half_window_s > 0.0) || !std::isfinite(vehicle.accel_half_window_s))
     return fail("acceleration half window must be finite and > 0 s");
@@ -1095,17 +1098,24 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   // priors scattered pitch 1.083 times the reported sigma at one speed, with it 1.037 (1500 trials,
   // nhc_estimator_test "Fleet"; sqrt(1 + sigma_K^2 sigma_a^2 / (mu_a^2 sigma_K^2 + mu_K^2
   // sigma_a^2)) = 1.05 at the default priors).
+  // The road's grade (VehicleDynamicsOptions::road_grade_sigma) adds g times it to the force the
+  // tyres push with, as the resistance does: its share is the resistance's at g sigma_grade.
   const double sigma_a = options.vehicle.drive_resistance_prior_sigma_mps2;
-  if (sigma_a > 0.0) {
+  const double sigma_grade_mps2 = kGravityMps2 * options.vehicle.road_grade_sigma;
+  Eigen::MatrixXd grade_share = Eigen::MatrixXd::Zero(p, p);
+  if (sigma_a > 0.0 || sigma_grade_mps2 > 0.0) {
     const ParamVector h_a_per_K_z =
         DriveResistanceCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W, 1.0);
     const Eigen::VectorXd sens_per_K_z = -A_inv * (B.transpose() * h_a_per_K_z);
     const double K_z_spread2 =
         held_terms[1] && std::isfinite(k_sigma[1]) ? k_sigma[1] * k_sigma[1] : 0.0;
-    C_considered += sigma_a * sigma_a * (s.k[1] * s.k[1] + K_z_spread2) * sens_per_K_z *
-                    sens_per_K_z.transpose();
+    const Eigen::MatrixXd per_mps2 =
+        (s.k[1] * s.k[1] + K_z_spread2) * sens_per_K_z * sens_per_K_z.transpose();
+    C_considered += sigma_a * sigma_a * per_mps2;
+    grade_share = sigma_grade_mps2 * sigma_grade_mps2 * per_mps2;
   }
   const Eigen::MatrixXd resistance_share = C_considered - C - roll_share;
+  C_considered += grade_share;
   // The road's cross slope c (VehicleDynamicsOptions::road_crossfall_sigma) acts through the rear
   // slip as the resistance does through the squat: -A^-1 B^T h_c per unit of c, h_c linear in K_y;
   // with K_y held the product K_y c of two uncertain constants spreads as K_y's mean and sigma
@@ -1235,6 +1245,7 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   share[kTyreSaturationSource] = B * saturation_share * B.transpose();
   share[kSlipLagSource] = B * lag_share * B.transpose();
   share[kRoadCrossfallSource] = B * crossfall_share * B.transpose();
+  share[kRoadGradeSource] = B * grade_share * B.transpose();
   // The lever arm along V's axes as LeverArmInVehicleAxes: l_V = R_VB l_B, J = [[l_V x], R_VB].
   Eigen::Matrix<double, 3, 6> J_V;
   J_V << Skew(s.R_VB * s.l_B), s.R_VB;

@@ -147,6 +147,13 @@ struct VehicleDynamicsOptions {
   // crossfall"). 0: the road is level (a test area known to be level; the experiments' default,
   // where the simulated road is the config's).
   double road_crossfall_sigma = 0.02;
+  // The road's mean grade over the drive, rise over run along V's x, 1 sigma about level: the tyres
+  // push against g times it as against the drive resistance, so the squat term's force is a_x +
+  // a_r + g grade, and the constant squat K_z g grade is the pitch's own (0.03 deg for 0.5 % and
+  // K_z -0.0035 s^2/m; a one-way drive's mean grade is its height change over its length, a loop's
+  // 0). Not estimated; considered (sigma budget "road grade"). 0: a level road (the experiments'
+  // default, where the simulated road is the config's).
+  double road_grade_sigma = 0.005;
   // The tyres' lateral relaxation length: the slip regressor is s L[s w_B] (sample_moments.h),
   // 0: no lag. Passenger-car tyres: 0.3-0.7 m at rated load (Pacejka, Tyre and Vehicle Dynamics,
   // 2012, ch. 7).
@@ -351,17 +358,18 @@ struct CovarianceReport {
 // vehicle terms, the drive resistance, each vehicle term held at its prior (K_y, K_z, x_pc, K_c,
 // K_d, K_r), the roll-centre height, the tyres' saturation (with the rear load transfer), the
 // slip's lag, the nominal lever arm's stated uncertainty along the directions held at it
-// (EstimatorOptions::nominal_lever_arm_sigma_m) and the road's cross slope
-// (VehicleDynamicsOptions::road_crossfall_sigma). The sources are independent, so their variances
-// add up to the reported ones.
-inline constexpr int kSigmaSourceCount = 8 + kVehicleTermCount;
+// (EstimatorOptions::nominal_lever_arm_sigma_m), the road's cross slope and grade
+// (VehicleDynamicsOptions::road_crossfall_sigma, road_grade_sigma). The sources are independent, so
+// their variances add up to the reported ones.
+inline constexpr int kSigmaSourceCount = 9 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
-// "tyre saturation", "slip lag", "nominal lever arm", "road crossfall"
+// "tyre saturation", "slip lag", "nominal lever arm", "road crossfall", "road grade"
 inline constexpr int kRollCentreSource = 3 + kVehicleTermCount;
 inline constexpr int kTyreSaturationSource = 4 + kVehicleTermCount;
 inline constexpr int kSlipLagSource = 5 + kVehicleTermCount;
 inline constexpr int kNominalLeverArmSource = 6 + kVehicleTermCount;
 inline constexpr int kRoadCrossfallSource = 7 + kVehicleTermCount;
+inline constexpr int kRoadGradeSource = 8 + kVehicleTermCount;
 const char* SigmaSourceName(int source);
 // The sources that are vehicle terms held at their priors (K_y ... K_r).
 inline bool IsHeldTermSource(int source) { return source >= 3 && source < 3 + kVehicleTermCount; }

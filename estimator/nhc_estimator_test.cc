@@ -262,8 +262,9 @@ void ExpectConsistent(const MonteCarloCase& c) {
   options.nominal_R_VB = R_nominal;
   options.nominal_l_B = l_nominal;
   // The drives are on a level road, known to be level (the cross slope's consider: its own test,
-  // road_crossfall_test.cc).
+  // road_crossfall_test.cc; the grade's is the drive resistance's, checked here).
   options.vehicle.road_crossfall_sigma = 0.0;
+  options.vehicle.road_grade_sigma = 0.0;
   std::mt19937_64 rng(2026);
   std::normal_distribution<double> gauss(0.0, 1.0);
   using ParamErrors = Eigen::Matrix<double, kParamDim, 1>;

@@ -186,7 +186,6 @@ ParamVector CrossfallCrossInformation(const DataMatrix& S, const Eigen::Matrix3d
                                       const ModelConstants& model, const Eigen::Matrix2d& W,
                                       double slip_K_y) {
   // d r_y / d c = K_y g a1, a1 the speed of Vo as in DriveResistanceCrossInformation.
-  constexpr double kGravityMps2 = 9.80665;
   Eigen::Matrix<double, 1, 6> a1;
   a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
   std::array<Eigen::Vector2d, kDataDim> c;

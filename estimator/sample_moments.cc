@@ -11,7 +11,6 @@ namespace vfe {
 namespace {
 
 constexpr int kLanes = 4;  // samples per SIMD register (AVX2: 4 doubles)
-constexpr double kGravityMps2 = 9.80665;
 constexpr int kGroupSize = 7;
 constexpr int kPairs = kDataDim * (kDataDim + 1) / 2;  // upper triangle of the 13x13 moment: 91
 constexpr int kGroups = (kPairs + kGroupSize - 1) / kGroupSize;  // 13 groups of 7

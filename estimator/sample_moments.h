@@ -32,6 +32,8 @@ namespace vfe {
 // z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V)), L the tyre-relaxation lag
 // (SampleSet::Assign).
 inline constexpr int kDataDim = 13;
+// Standard gravity, m/s^2.
+inline constexpr double kGravityMps2 = 9.80665;
 // The exponent p of the tyres' cornering stiffness against their load, C_alpha ~ F_z^p, in the slip
 // regressor's load factor (VehicleDynamicsOptions::rear_load_transfer_s2pm): Pacejka's K_y = pky1
 // F_z0 sin(2 atan(F_z / (pky2 F_z0))) (Tyre and Vehicle Dynamics, 2012, sec. 4.3.2) with pky2 1.7
@@ -45,7 +47,7 @@ inline constexpr double kMinRearLoadFraction = 0.5;
 // kinematic truths that follow it.
 inline double SlipLateralAccel(double a_y_mps2, double a_x_mps2, double kappa, double eps_s2pm) {
   const double q = std::max(kMinRearLoadFraction, 1.0 + eps_s2pm * a_x_mps2);
-  const double u = a_y_mps2 / (9.80665 * q);
+  const double u = a_y_mps2 / (kGravityMps2 * q);
   return a_y_mps2 * std::pow(q, -kCorneringStiffnessLoadExponent) * (1.0 + kappa * u * u);
 }
 // The vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d, K_r) (docs/vehicle_terms.md).

@@ -111,7 +111,7 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double a_y_slip =
         SlipLateralAccel(a_y, a_x, d.tyre_saturation, d.rear_load_transfer_s2pm);
     a_y_lagged += gain * (a_y_slip - a_y_lagged);
-    v_V.y() += -d.K_y * speed * (a_y_lagged + 9.80665 * d.road_crossfall) +
+    v_V.y() += -d.K_y * speed * (a_y_lagged + kGravityMps2 * d.road_crossfall) +
                d.roll_centre_height_m * w_V.x() + noise.nhc_sigma_mps * gauss(rng);
     v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y() +
                d.K_c * speed * a_y * a_y + d.K_d * speed * w_V.z() * w_V.z() +

@@ -223,8 +223,10 @@ TEST_F(VfeGuards, SweepOnAFullDiskStopsResumably) {
     EXPECT_NE(r.err.find(" --resume"), std::string::npos) << r.err;
     EXPECT_EQ(FilesIn(tmpfs_->dir()), std::vector<std::string>{"r.h5"});
   }
-  // 1 MB: the disk fills in the middle of the run
-  ASSERT_EQ(std::system(("mount -o remount,size=1m '" + tmpfs_->dir() + "'").c_str()), 0);
+  // 1.2 MB: the disk fills in the middle of the run (128 of the 400 trials; the whole file is
+  // 0.97 MB, and the sweep stops when the free space is less than its next write needs: at 1 MB,
+  // since the sigma budget's 15 sources, before the first)
+  ASSERT_EQ(std::system(("mount -o remount,size=1200k '" + tmpfs_->dir() + "'").c_str()), 0);
   VfeResult r = Vfe(sweep + " --force -o " + Q(out));
   ASSERT_EQ(r.status, 1) << r.err;
   const std::smatch m = [&] {

@@ -52,6 +52,7 @@ struct EstimateArgs {
   std::optional<double> rear_load_transfer_s2pm;
   std::optional<double> rear_load_transfer_sigma_s2pm;
   std::optional<double> road_crossfall_sigma_percent;
+  std::optional<double> road_grade_sigma_percent;
   std::optional<double> max_prior_sigmas;
   bool no_vehicle_terms = false;
   std::optional<double> accel_half_window_s;
@@ -182,6 +183,9 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (a.road_crossfall_sigma_percent)
     o.vehicle.road_crossfall_sigma =
         0.01 * NonNegative(*a.road_crossfall_sigma_percent, "--road-crossfall-sigma-percent");
+  if (a.road_grade_sigma_percent)
+    o.vehicle.road_grade_sigma =
+        0.01 * NonNegative(*a.road_grade_sigma_percent, "--road-grade-sigma-percent");
   if (a.max_prior_sigmas)
     o.vehicle.max_prior_sigmas = Positive(*a.max_prior_sigmas, "--max-prior-sigmas");
   o.vehicle.estimate = !a.no_vehicle_terms;
@@ -362,6 +366,11 @@ void AddEstimateCommand(CLI::App& app) {
                   "tyres hold the car against it as against a lateral acceleration, a yaw offset "
                   "K_y g c no drive separates (considered in the sigma; 0: a level road)")
       ->default_str(Num(100.0 * defaults.vehicle.road_crossfall_sigma));
+  cmd->add_option("--road-grade-sigma-percent", args->road_grade_sigma_percent,
+                  "the road's mean grade over the drive, 1 sigma about level, %: the tyres push "
+                  "against it as against the drive resistance, a squat K_z g grade no drive "
+                  "separates from the pitch (considered in the sigma; 0: a level road or a loop)")
+      ->default_str(Num(100.0 * defaults.vehicle.road_grade_sigma));
   cmd->add_option("--max-prior-sigmas", args->max_prior_sigmas,
                   "a vehicle term the data put further than this many prior sigmas from its prior "
                   "mean is implausible (the drive's NHC violations are not the modelled ones) and "

@@ -689,7 +689,8 @@ std::string LimitingSource(const PointPrediction& p, int k) {
       "the tyres' saturation (a measured grip limit, not more driving)",
       "the slip's lag (turns held longer, at steady speed and steering)",
       "a better-known nominal lever arm, or turns both ways (which determine the lever arm)",
-      "a level test area (a road's cross slope is a yaw offset no drive separates)"};
+      "a level test area (a road's cross slope is a yaw offset no drive separates)",
+      "a level test area, or a loop (a road's mean grade is a squat no drive separates)"};
   const bool held = IsHeldTermSource(largest);
   char text[256];
   std::snprintf(text, sizeof text, "; its reported sigma is %.0f %% %s%s: %s", 100.0 * share,

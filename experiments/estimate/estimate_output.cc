@@ -130,7 +130,8 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"cornering_half_window_s", o.vehicle.cornering_half_window_s},
       {"drive_resistance_prior_mean_mps2", o.vehicle.drive_resistance_prior_mean_mps2},
       {"drive_resistance_prior_sigma_mps2", o.vehicle.drive_resistance_prior_sigma_mps2},
-      {"road_crossfall_sigma", o.vehicle.road_crossfall_sigma}};
+      {"road_crossfall_sigma", o.vehicle.road_crossfall_sigma},
+      {"road_grade_sigma", o.vehicle.road_grade_sigma}};
   j["outlier_rejection"] = {{"enabled", o.outliers.reject},
                             {"threshold_sigmas", o.outliers.threshold_sigmas},
                             {"max_speed_mps", o.outliers.max_speed_mps},

@@ -163,6 +163,9 @@ void VisitFields(Archive& a, PointConfig& c) {
                    kNonNegative,
                    "the road's cross slope in the car's frame, 1 sigma about level (considered: "
                    "a yaw offset K_y g c; 0: the simulated road's own slope, known)");
+          a.Number("road_grade_sigma_percent", v.road_grade_sigma, kPercentAsFraction, kNonNegative,
+                   "the road's mean grade over the drive, 1 sigma about level (considered: a "
+                   "squat K_z g grade; 0: the simulated road's own grade, known)");
         });
     a.Table("outliers", "gross-outlier rejection", [&] {
       OutlierOptions& r = o.outliers;

@@ -60,12 +60,14 @@ struct NominalConfig {
   Distribution lever_arm_x_error, lever_arm_y_error, lever_arm_z_error;  // m
 };
 
-// The estimator's defaults but for the road's cross slope: a simulated road's is the config's own
-// and known, so VehicleDynamicsOptions::road_crossfall_sigma is 0 (set
-// estimator.vehicle_dynamics.road_crossfall_sigma_percent to study a road whose slope is not).
+// The estimator's defaults but for the road's cross slope and grade: a simulated road's are the
+// config's own and known, so VehicleDynamicsOptions::road_crossfall_sigma and road_grade_sigma are
+// 0 (set estimator.vehicle_dynamics.road_crossfall_sigma_percent and road_grade_sigma_percent to
+// study a road whose slope is not).
 inline EstimatorOptions ExperimentEstimatorDefaults() {
   EstimatorOptions o;
   o.vehicle.road_crossfall_sigma = 0.0;
+  o.vehicle.road_grade_sigma = 0.0;
   return o;
 }
 
