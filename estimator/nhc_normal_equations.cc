@@ -167,31 +167,39 @@ ParamMatrix WithExpectedRollInformation(const ParamMatrix& H, const DataMatrix& 
   return out;
 }
 
-ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
-                                            const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
-                                            const ModelConstants& model, const Eigen::Matrix2d& W,
-                                            double squat_K_z) {
-  // d r_z / d a_r = -K_z a1, a1 = row x of Rbar_VB (v_B + w_B x lbar_B) the speed of Vo where the
-  // NHC hold: linear in (v_B, w_B).
+namespace {
+
+// sum J^T W J_u for a residual sensitivity `per_speed` a1 in (y, z), a1 = row x of Rbar_VB (v_B +
+// w_B x lbar_B), the speed of Vo where the NHC hold: linear in (v_B, w_B).
+ParamVector SpeedCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
+                                  const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                  const ModelConstants& model, const Eigen::Matrix2d& W,
+                                  const Eigen::Vector2d& per_speed) {
   Eigen::Matrix<double, 1, 6> a1;
   a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
   std::array<Eigen::Vector2d, kDataDim> c;
   for (auto& v : c) v.setZero();
-  for (int n = 0; n < 6; ++n) c[n] = Eigen::Vector2d(0.0, -squat_K_z * a1(n));
+  for (int n = 0; n < 6; ++n) c[n] = per_speed * a1(n);
   return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
+}
+
+}  // namespace
+
+ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
+                                            const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
+                                            const ModelConstants& model, const Eigen::Matrix2d& W,
+                                            double squat_K_z) {
+  // d r_z / d a_r = -K_z a1
+  return SpeedCrossInformation(S, Rbar_VB, lbar_B, k, model, W, Eigen::Vector2d(0.0, -squat_K_z));
 }
 
 ParamVector CrossfallCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                       const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                       const ModelConstants& model, const Eigen::Matrix2d& W,
                                       double slip_K_y) {
-  // d r_y / d c = K_y g a1, a1 the speed of Vo as in DriveResistanceCrossInformation.
-  Eigen::Matrix<double, 1, 6> a1;
-  a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
-  std::array<Eigen::Vector2d, kDataDim> c;
-  for (auto& v : c) v.setZero();
-  for (int n = 0; n < 6; ++n) c[n] = Eigen::Vector2d(slip_K_y * kGravityMps2 * a1(n), 0.0);
-  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
+  // d r_y / d c = K_y g a1
+  return SpeedCrossInformation(S, Rbar_VB, lbar_B, k, model, W,
+                               Eigen::Vector2d(slip_K_y * kGravityMps2, 0.0));
 }
 
 Eigen::Matrix2d ResidualCovariance(double velocity_sigma_mps, double gyro_sigma_radps,

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include "estimator/nhc_estimator.h"
@@ -17,20 +18,27 @@
 namespace vfe {
 namespace {
 
-// RMS yaw error / RMS reported yaw sigma over 400 noisy kinematic drives at one speed (K_y held at
-// its prior, the truth's K_y its mean), each on a road whose cross slope is drawn from N(0, 2 %),
-// solved with the cross slope's sigma `stated`.
-double YawRatio(double stated, double* crossfall_share) {
-  const double sigma_c = 0.02;
+struct SlopeSpread {
+  double ratio = 0.0;  // RMS error / RMS reported sigma of the angle
+  double share = 0.0;  // mean share of its variance from the slope's source
+};
+
+// 400 noisy kinematic drives at one speed (so K_y and K_z are held at their priors, the truth's
+// K_y and K_z their means and their priors tight: the angle's sigma is the slope's and the
+// noise's), each on a road whose slope `set_slope` sets from a standard normal draw; `angle` 1
+// (pitch) or 2 (yaw), `source` the slope's sigma-budget source, `options` as the road's stated
+// sigmas leave them.
+SlopeSpread AngleSpread(EstimatorOptions options, int angle, int source,
+                        const std::function<void(double, testing::KinematicDrive*)>& set_slope) {
   testing::KinematicDrive drive;
-  drive.speed_amplitude_mps = 0.0;  // one speed: K_y held at its prior
-  EstimatorOptions options;
+  drive.speed_amplitude_mps = 0.0;
   drive.K_y = options.vehicle.K_y_prior_mean;
-  options.vehicle.K_y_prior_sigma = 1e-6;  // the slip known: yaw's sigma is the road's and noise's
+  drive.K_z = options.vehicle.K_z_prior_mean;
+  options.vehicle.K_y_prior_sigma = 1e-6;
+  options.vehicle.K_z_prior_sigma = 1e-7;
+  options.vehicle.drive_resistance_prior_sigma_mps2 = 0.0;
   options.vehicle.roll_centre_height_prior_mean_m = 0.0;  // a rigid body
   options.vehicle.roll_centre_height_prior_sigma_m = 0.0;
-  options.vehicle.road_crossfall_sigma = stated;
-  options.vehicle.road_grade_sigma = 0.0;
   const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
   const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.02, -0.01, 0.4));
   const Eigen::Vector3d l_B(-1.0, 0.3, -0.6);
@@ -41,83 +49,59 @@ double YawRatio(double stated, double* crossfall_share) {
   double err2 = 0.0, sigma2 = 0.0, share = 0.0;
   const int trials = 400;
   for (int trial = 0; trial < trials; ++trial) {
-    drive.road_crossfall = sigma_c * gauss(rng);
+    set_slope(gauss(rng), &drive);
     const EstimatorSummary s =
         Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, noise, 500 + trial));
     EXPECT_EQ(s.status, Status::kConverged) << s.message;
-    EXPECT_NE(s.vehicle.source[0], VehicleTermSource::kFromData) << "trial " << trial;
-    const double yaw_error = RotationErrorAngles(s.R_VB, R_VB)[2];
-    err2 += yaw_error * yaw_error;
-    sigma2 += s.sigma[2] * s.sigma[2];
-    share += s.sigma_budget.variance[kRoadCrossfallSource][2] / (s.sigma[2] * s.sigma[2]);
+    EXPECT_NE(s.vehicle.source[angle - 1], VehicleTermSource::kFromData) << "trial " << trial;
+    const double error = RotationErrorAngles(s.R_VB, R_VB)[angle];
+    err2 += error * error;
+    sigma2 += s.sigma[angle] * s.sigma[angle];
+    share += s.sigma_budget.variance[source][angle] / (s.sigma[angle] * s.sigma[angle]);
   }
-  *crossfall_share = share / trials;
-  return std::sqrt(err2 / sigma2);
+  return {std::sqrt(err2 / sigma2), share / trials};
 }
 
-TEST(RoadCrossfall, ItsShareIsInsideTheYawSigma) {
-  double share = 0.0;
-  const double ratio = YawRatio(0.02, &share);
-  std::printf("stated 2 %%: yaw ratio %.3f, road crossfall share %.3f\n", ratio, share);
-  // 400 trials estimate a sigma to 3.5 %.
-  EXPECT_NEAR(ratio, 1.0, 0.10);
-  EXPECT_GT(share, 0.9);
-  const double level = YawRatio(0.0, &share);
-  std::printf("taken as level: yaw ratio %.3f\n", level);
-  EXPECT_GT(level, 3.0);
-}
-
-// RMS pitch error / RMS reported pitch sigma over 400 noisy kinematic drives at one speed (K_z held
-// at its prior, the truth's K_z its mean, the drive resistance known), each on a road whose grade
-// is drawn from N(0, 1 %), solved with the grade's sigma `stated`.
-double PitchRatio(double stated, double* grade_share) {
-  const double sigma_grade = 0.01;
-  testing::KinematicDrive drive;
-  drive.speed_amplitude_mps = 0.0;  // one speed: K_z held at its prior
+// Cross slopes ~ N(0, 2 %): yaw (K_y held).
+SlopeSpread YawOnCrossfall(double stated) {
   EstimatorOptions options;
-  drive.K_z = options.vehicle.K_z_prior_mean;
-  options.vehicle.K_z_prior_sigma =
-      1e-7;  // the squat known: pitch's sigma is the road's and noise's
-  options.vehicle.drive_resistance_prior_sigma_mps2 = 0.0;
-  options.vehicle.roll_centre_height_prior_mean_m = 0.0;  // a rigid body
-  options.vehicle.roll_centre_height_prior_sigma_m = 0.0;
+  options.vehicle.road_crossfall_sigma = stated;
+  options.vehicle.road_grade_sigma = 0.0;
+  return AngleSpread(options, 2, kRoadCrossfallSource,
+                     [](double z, testing::KinematicDrive* d) { d->road_crossfall = 0.02 * z; });
+}
+
+// Grades ~ N(0, 1 %): pitch (K_z held); a grade's force is the resistance's, a_r + g grade.
+SlopeSpread PitchOnGrade(double stated) {
+  EstimatorOptions options;
   options.vehicle.road_crossfall_sigma = 0.0;
   options.vehicle.road_grade_sigma = stated;
-  const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
-  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.02, -0.01, 0.4));
-  const Eigen::Vector3d l_B(-1.0, 0.3, -0.6);
-  options.nominal_R_VB = R_VB;
-  options.nominal_l_B = l_B;
-  std::mt19937_64 rng(12);
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  double err2 = 0.0, sigma2 = 0.0, share = 0.0;
-  const int trials = 400;
-  for (int trial = 0; trial < trials; ++trial) {
-    // the grade's force is the resistance's: a_r + g grade
-    drive.drive_resistance_mps2 =
-        options.vehicle.drive_resistance_prior_mean_mps2 + kGravityMps2 * sigma_grade * gauss(rng);
-    const EstimatorSummary s =
-        Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, noise, 900 + trial));
-    EXPECT_EQ(s.status, Status::kConverged) << s.message;
-    EXPECT_NE(s.vehicle.source[1], VehicleTermSource::kFromData) << "trial " << trial;
-    const double pitch_error = RotationErrorAngles(s.R_VB, R_VB)[1];
-    err2 += pitch_error * pitch_error;
-    sigma2 += s.sigma[1] * s.sigma[1];
-    share += s.sigma_budget.variance[kRoadGradeSource][1] / (s.sigma[1] * s.sigma[1]);
-  }
-  *grade_share = share / trials;
-  return std::sqrt(err2 / sigma2);
+  const double a_r = options.vehicle.drive_resistance_prior_mean_mps2;
+  return AngleSpread(options, 1, kRoadGradeSource, [a_r](double z, testing::KinematicDrive* d) {
+    d->drive_resistance_mps2 = a_r + kGravityMps2 * 0.01 * z;
+  });
+}
+
+// 400 trials estimate a sigma to 3.5 %.
+TEST(RoadCrossfall, ItsShareIsInsideTheYawSigma) {
+  const SlopeSpread stated = YawOnCrossfall(0.02);
+  std::printf("stated 2 %%: yaw ratio %.3f, road crossfall share %.3f\n", stated.ratio,
+              stated.share);
+  EXPECT_NEAR(stated.ratio, 1.0, 0.10);
+  EXPECT_GT(stated.share, 0.9);
+  const SlopeSpread level = YawOnCrossfall(0.0);
+  std::printf("taken as level: yaw ratio %.3f\n", level.ratio);
+  EXPECT_GT(level.ratio, 3.0);
 }
 
 TEST(RoadGrade, ItsShareIsInsideThePitchSigma) {
-  double share = 0.0;
-  const double ratio = PitchRatio(0.01, &share);
-  std::printf("stated 1 %%: pitch ratio %.3f, road grade share %.3f\n", ratio, share);
-  EXPECT_NEAR(ratio, 1.0, 0.10);
-  EXPECT_GT(share, 0.7);
-  const double level = PitchRatio(0.0, &share);
-  std::printf("taken as level: pitch ratio %.3f\n", level);
-  EXPECT_GT(level, 1.5);
+  const SlopeSpread stated = PitchOnGrade(0.01);
+  std::printf("stated 1 %%: pitch ratio %.3f, road grade share %.3f\n", stated.ratio, stated.share);
+  EXPECT_NEAR(stated.ratio, 1.0, 0.10);
+  EXPECT_GT(stated.share, 0.7);
+  const SlopeSpread level = PitchOnGrade(0.0);
+  std::printf("taken as level: pitch ratio %.3f\n", level.ratio);
+  EXPECT_GT(level.ratio, 1.5);
 }
 
 }  // namespace
