@@ -1,6 +1,5 @@
 #include "estimator/noise_share.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -20,13 +19,9 @@ bool Semidefinite(const DataMatrix& M) {
 }  // namespace
 
 double NoiseShareScale(const DataMatrix& S, const DataMatrix& N) {
-  const DataMatrix corrected = S - N;
-  // The common case, a log as noisy as stated, costs one 13 x 13 LDLT.
-  const Eigen::LDLT<DataMatrix> ldlt(corrected);
-  if (ldlt.info() == Eigen::Success && ldlt.isPositive()) return 1.0;
-  if (Semidefinite(corrected)) return 1.0;
-  // S - lo N semidefinite (S is a moment), S - hi N not. Ten halvings of [0, 1] and then 1e-3
-  // relative; where a noisy direction has no variance at all (lo stays 0) the correction is off.
+  if (Semidefinite(S - N)) return 1.0;
+  // Bisection: S - lo N semidefinite (S is a moment), S - hi N not, to 1e-3 relative; where a noisy
+  // direction has no variance at all (lo stays 0) the correction is off.
   double lo = 0.0, hi = 1.0;
   for (int k = 0; k < 60 && hi - lo > 1e-3 * hi; ++k) {
     const double mid = 0.5 * (lo + hi);

@@ -415,7 +415,9 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
                                           sim::RandomPurpose::kDrive));
         drive_s += Seconds(t0, Clock::now());
         ++drives;
-        const EstimatorOptions base_options = ResolvedEstimatorOptions(config);
+        EstimatorOptions base_options = ResolvedEstimatorOptions(config);
+        // how well the trials' nominal lever arm is known (inf without a nominal)
+        base_options.nominal_lever_arm_sigma_m = NominalLeverArmSigma(config);
         const sim::DriveExcitation excitation =
             sim::ComputeExcitation(drive, base_options.min_speed_mps);
         if (group.point == 0 && group.drive == 0) sink.Example(MakeDriveExample(drive));
@@ -433,7 +435,6 @@ RunSummary RunExperiment(const Experiment& experiment, const RunOptions& options
           if (nominal) {
             estimator_options.nominal_R_VB = nominal->R_VB;
             estimator_options.nominal_l_B = nominal->l_B;
-            estimator_options.nominal_lever_arm_sigma_m = NominalLeverArmSigma(config);
           }
           const Clock::time_point t1 = Clock::now();
           const ImuLog log = sim::MakeImuLog(drive, truth, config.imu, seed, p, t);

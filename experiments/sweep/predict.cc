@@ -134,7 +134,7 @@ PointPrediction PredictPoint(const Experiment& experiment, std::size_t point, do
   Vector6d centre_error = Vector6d::Zero();
   // The nominal lever arm's error along the directions the drive does not determine moves pitch
   // and yaw (the estimator considers it: sigma budget "nominal lever arm"); the Monte Carlo draws
-  // that error per trial, so its share is part of the spread too.
+  // that error per trial, so its share (its variances: the diagonal) is part of the spread too.
   Vector6d nominal_share = Vector6d::Zero();
   for (std::size_t i = 0; i < nodes.size(); ++i) {
     const NoiseFreeSolve d = SolveNoiseFree(node_options(nodes[i]), log, truth);
