@@ -420,6 +420,8 @@ struct IterationResult {
   Status status = Status::kMaxIterations;
   int iterations = 0;
   std::string error;
+  // diverged because the reduced normal equations were not positive definite (Solve's retry)
+  bool not_positive_definite = false;
 };
 
 // Gauss-Newton from *s to convergence on the samples (moment S_raw).
@@ -444,6 +446,7 @@ IterationResult Iterate(const EstimatorOptions& options, const Eigen::Matrix3d& 
     if (reduced.info() != Eigen::Success || !reduced.isPositive()) {
       result.status = Status::kDiverged;
       result.error = kNotPositiveDefinite + std::to_string(iteration);
+      result.not_positive_definite = true;
       return result;
     }
     ParamVector dx = -B * reduced.solve(B.transpose() * g);
@@ -766,7 +769,10 @@ bool EstimatorOptions::IsValid(std::string* error) const {
 
 namespace {
 
-EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
+// *not_positive_definite: set when the solve diverged on normal equations that were not positive
+// definite (IterationResult).
+EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
+                           bool* not_positive_definite) {
   EstimatorSummary summary;
   summary.samples_total = static_cast<int>(log.size());
   summary.vehicle.terms = VehiclePriorMean(options);
@@ -992,7 +998,10 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
   summary.l_B = s.l_B;
   summary.vehicle.terms = s.k;
   summary.mounting_rpy_rad = MountingRpyFromR_VB(s.R_VB);
-  if (it.status == Status::kDiverged) return Failure(it.status, it.error, summary);
+  if (it.status == Status::kDiverged) {
+    *not_positive_definite = it.not_positive_definite;
+    return Failure(it.status, it.error, summary);
+  }
 
   // Covariance at the estimate: sandwich A^-1 B A^-1 on the step subspace, A from the
   // noise-corrected moment (the estimating equations) plus the priors, B the HAC estimate of the
@@ -1305,14 +1314,14 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log) {
 }  // namespace
 
 EstimatorSummary Solve(const EstimatorOptions& options, const ImuLog& log) {
-  EstimatorSummary summary = SolveOnce(options, log);
+  bool not_positive_definite = false;
+  EstimatorSummary summary = SolveOnce(options, log, &not_positive_definite);
   // A log less noisy than stated can leave the noise-corrected normal equations indefinite: solve
   // again with the correction scaled to what the log's moment holds (scale_noise_share).
-  if (summary.status == Status::kDiverged && !options.scale_noise_share &&
-      summary.message.rfind(kNotPositiveDefinite, 0) == 0) {
+  if (not_positive_definite && !options.scale_noise_share) {
     EstimatorOptions scaled = options;
     scaled.scale_noise_share = true;
-    summary = SolveOnce(scaled, log);
+    summary = SolveOnce(scaled, log, &not_positive_definite);
   }
   return summary;
 }
