@@ -65,6 +65,29 @@ struct State {
   double pitch_rate_roll_share = 0.0;
 };
 
+// The drive resistance a_0 + c_d v^2 at the drive's speed v, v^2 = sum s^4 / sum s^2 over the
+// samples (|v_B|), with its sigma (VehicleDynamicsOptions::aero_drag_prior_mean_per_m): the model
+// has a_0 as ModelConstants' a_r and c_d s^2 in the squat's force f_x (SampleSet::SetAeroDrag);
+// c_d's sigma is considered as a_r's at v^2 times it (exact at constant speed, where the drag is
+// the constant pitch's; a speed change moves a share of it to K_z, which the consider leaves out).
+struct DriveResistanceAtSpeed {
+  double mean_mps2 = 0.0, sigma_mps2 = 0.0, speed_mps = 0.0;
+};
+DriveResistanceAtSpeed DriveResistance(const VehicleDynamicsOptions& vehicle,
+                                       const SampleSet& samples) {
+  double s2 = 0.0, s4 = 0.0;
+  const double *v0 = samples.column(0), *v1 = samples.column(1), *v2 = samples.column(2);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double q = v0[i] * v0[i] + v1[i] * v1[i] + v2[i] * v2[i];
+    s2 += q;
+    s4 += q * q;
+  }
+  const double v2_mean = s2 > 0.0 ? s4 / s2 : 0.0;
+  const double sigma_aero = vehicle.aero_drag_prior_sigma_per_m * v2_mean;
+  return {vehicle.drive_resistance_prior_mean_mps2 + vehicle.aero_drag_prior_mean_per_m * v2_mean,
+          std::hypot(vehicle.drive_resistance_prior_sigma_mps2, sigma_aero), std::sqrt(v2_mean)};
+}
+
 // The model's constants at a state (ModelConstants).
 ModelConstants Constants(const EstimatorOptions& options, const State& s) {
   return {options.vehicle.drive_resistance_prior_mean_mps2, s.pitch_rate_yaw_share,
@@ -204,18 +227,20 @@ bool BelowCorneringFloor(const DataMatrix& S, const Eigen::Vector3d& zbar_B) {
 
 // Whether the regressor of vehicle term t carries more signal than noise: its measured second
 // moment exceeds twice the noise's expected share (NoiseMoment), i.e. the noise does not reach the
-// cap. A noise-free input (EstimatorOptions::noise_free_input) is all signal: its moment is
-// compared with the share a noisy one would add, so a prediction classifies as the noisy solve
-// would. (A constant-speed drive's a_x, a central difference of the measured speed, is almost pure
-// noise: left free, K_z would fit the noise, attenuated and spuriously "determined".) The
-// pitch-centre term's regressor is the pitch rate, tested with the lever arm's excitation test, and
-// the roll-axis shift's is left to ClassifyVehicleTerm; the cornering terms', s a_y^2 and s w_z^2,
+// cap (K_z's: accel_moment, sum (s a_x)^2 without the drag's share, SampleSet::AccelMoment). A
+// noise-free input (EstimatorOptions::noise_free_input) is all signal: its moment is compared with
+// the share a noisy one would add, so a prediction classifies as the noisy solve would. (A
+// constant-speed drive's a_x, a central difference of the measured speed, is almost pure noise:
+// left free, K_z would fit the noise, attenuated and spuriously "determined".) The pitch-centre
+// term's regressor is the pitch rate, tested with the lever arm's excitation test, and the
+// roll-axis shift's is left to ClassifyVehicleTerm; the cornering terms', s a_y^2 and s w_z^2,
 // against a floor (kCorneringFloorMps2: their noise share is negligible). The slip's regressor is
 // also held to that floor (BelowCorneringFloor): K_y v a_y is the tyres' steady-state cornering
 // compliance, and the yaw a rough road's kicks give a straight is not cornering (on an ISO 8608
 // class C straight K_y came out 0.0014 s^2/m "from the data" and x_V 1.1 m off with sigma 0.07 m).
 bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& sums, double weight,
-                             const DataMatrix& S, const Eigen::Vector3d& zbar_B, int t) {
+                             const DataMatrix& S, double accel_moment,
+                             const Eigen::Vector3d& zbar_B, int t) {
   if (t == 2 || t == 5) return true;
   if (t >= 3) {
     const double sum_v2 = S(0, 0) + S(1, 1) + S(2, 2);  // ~ sum s^2
@@ -232,7 +257,7 @@ bool VehicleRegressorExcited(const EstimatorOptions& options, const NoiseSums& s
       share += weight * sums.sum_s4 * sw2;
     }
   } else {
-    moment = S(9, 9);
+    moment = weight * accel_moment;  // s a_x's, without the drag's c_d s^3 (SampleSet)
     share = weight * sums.sum_s2_accel * sv2;
   }
   return options.noise_free_input ? moment > share : moment > 2.0 * share;
@@ -728,6 +753,10 @@ bool EstimatorOptions::IsValid(std::string* error) const {
       !(vehicle.drive_resistance_prior_sigma_mps2 >= 0.0) ||
       !std::isfinite(vehicle.drive_resistance_prior_sigma_mps2))
     return fail("drive-resistance prior: mean must be finite, sigma finite and >= 0 m/s^2");
+  if (!std::isfinite(vehicle.aero_drag_prior_mean_per_m) ||
+      !(vehicle.aero_drag_prior_sigma_per_m >= 0.0) ||
+      !std::isfinite(vehicle.aero_drag_prior_sigma_per_m))
+    return fail("aerodynamic-drag prior: mean must be finite, sigma finite and >= 0 1/m");
   if (!(vehicle.road_crossfall_sigma >= 0.0) || !std::isfinite(vehicle.road_crossfall_sigma))
     return fail("road crossfall sigma must be finite and >= 0");
   if (!(vehicle.road_grade_sigma >= 0.0) || !std::isfinite(vehicle.road_grade_sigma))
@@ -815,6 +844,7 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
                                        ? Eigen::Vector3d(options.nominal_R_VB->row(0).transpose())
                                        : Eigen::Vector3d::UnitX();
   samples.SetRearLoadTransfer(options.vehicle.rear_load_transfer_s2pm);
+  samples.SetAeroDrag(options.vehicle.aero_drag_prior_mean_per_m);
   if (!samples.Assign(*input, options.min_speed_mps, options.vehicle.accel_half_window_s, &error,
                       options.nominal_l_B, {}, options.vehicle.tyre_relaxation_length_m,
                       feature_zbar_B, feature_xbar_B, options.vehicle.tyre_saturation,
@@ -847,6 +877,10 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
   }
   DataMatrix S_raw = samples.SecondMoment();
   State s{init.R_VB, options.nominal_l_B, VehiclePriorMean(options)};
+  const DriveResistanceAtSpeed drive_resistance = DriveResistance(options.vehicle, samples);
+  summary.vehicle.drive_resistance_mps2 = drive_resistance.mean_mps2;
+  summary.vehicle.drive_resistance_sigma_mps2 = drive_resistance.sigma_mps2;
+  summary.vehicle.drive_resistance_speed_mps = drive_resistance.speed_mps;
   TermMask held_terms;
   held_terms.fill(!options.vehicle.estimate);
 
@@ -937,7 +971,8 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
       H_prior_roll_free.row(0).setZero();
       H_prior_roll_free.col(0).setZero();
       summary.vehicle.source[t] =
-          VehicleRegressorExcited(options, samples.noise_sums(), m.n / n, m.S, feature_zbar_B, t)
+          VehicleRegressorExcited(options, samples.noise_sums(), m.n / n, m.S,
+                                  t == 1 ? samples.AccelMoment() : 0.0, feature_zbar_B, t)
               ? ClassifyVehicleTerm(H_roll_free, H_prior_roll_free, WithRoll(lin.basis), 6 + t,
                                     prior_info, options.max_variance_inflation)
               : VehicleTermSource::kPriorNoExcitation;
@@ -1109,7 +1144,7 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
   // sigma_a^2)) = 1.05 at the default priors).
   // The road's grade (VehicleDynamicsOptions::road_grade_sigma) adds g times it to the force the
   // tyres push with, as the resistance does: its share is the resistance's at g sigma_grade.
-  const double sigma_a = options.vehicle.drive_resistance_prior_sigma_mps2;
+  const double sigma_a = drive_resistance.sigma_mps2;
   const double sigma_grade_mps2 = kGravityMps2 * options.vehicle.road_grade_sigma;
   Eigen::MatrixXd grade_share = Eigen::MatrixXd::Zero(p, p);
   if (sigma_a > 0.0 || sigma_grade_mps2 > 0.0) {

@@ -128,14 +128,21 @@ struct VehicleDynamicsOptions {
   // The drive resistance a_r: at constant speed the tyres push against rolling resistance and
   // aerodynamic drag, and the body squats under that force as under an acceleration, so the squat
   // term is K_z s (a_x + a_r) (docs/vehicle_terms_derivation.txt, "Drive resistance"). Without it
-  // a cruising car's constant squat K_z a_r is charged to the mounting pitch. Passenger cars:
-  // rolling resistance 0.010-0.015 g (0.10-0.15 m/s^2; Gillespie ch. 4, Wong, Theory of Ground
-  // Vehicles, 2008, ch. 1) plus aerodynamic drag rho C_d A v^2 / 2m, about 0.03 m/s^2 at 10 m/s
-  // and 0.1 at 20 m/s (C_d A = 0.65 m^2, 1500 kg). The sigma also covers a squat gain under the
-  // resistance that differs from K_z's (the suspension's anti-squat geometry acts on tyre forces,
-  // the load transfer on a_x). Not estimated (a constant squat is a mounting pitch); considered.
-  double drive_resistance_prior_mean_mps2 = 0.15;
+  // a cruising car's constant squat K_z a_r is charged to the mounting pitch. a_r = a_0 + c_d v^2:
+  // the rolling resistance a_0, 0.010-0.015 g on passenger-car tyres (0.10-0.15 m/s^2; Gillespie
+  // ch. 4, Wong, Theory of Ground Vehicles, 2008, ch. 1), and the aerodynamic drag rho C_d A v^2 /
+  // 2m, c_d = 2.6e-4 /m for C_d A = 0.65 m^2 and 1500 kg (0.03 m/s^2 at 10 m/s, 0.23 at 30 m/s;
+  // C_d A 0.5-0.9 m^2 and 1200-2500 kg span 1.2e-4 to 4.5e-4). The drive's a_r is evaluated at
+  // its speed, v^2 = sum s^4 / sum s^2 over the samples used (the squat's regressor is s a_r: the
+  // least-squares constant for c_d s^2 there); a constant a_r at every speed put a highway drive's
+  // (30 m/s) squat 4 sigma from the assumed one. The sigma of a_0 also covers a squat gain under
+  // the resistance that differs from K_z's (the suspension's anti-squat geometry acts on tyre
+  // forces, the load transfer on a_x). Not estimated (a constant squat is a mounting pitch);
+  // considered, with sigma^2 = sigma_0^2 + (sigma_c v^2)^2.
+  double drive_resistance_prior_mean_mps2 = 0.12;   // a_0
   double drive_resistance_prior_sigma_mps2 = 0.05;  // >= 0
+  double aero_drag_prior_mean_per_m = 2.6e-4;       // c_d, 1/m (a_aero = c_d v^2)
+  double aero_drag_prior_sigma_per_m = 1.3e-4;      // >= 0
   // The road's cross slope in the car's frame, rise over run (0.02: 2 %), 1 sigma about level: the
   // tyres hold the car against gravity's share g c as against a lateral acceleration, so the rear
   // slip has a part -K_y g c s, a lateral velocity proportional to the speed, which is the yaw's
@@ -325,6 +332,11 @@ struct VehicleDynamicsEstimate {
   double pitch_rate_yaw_share = 0.0;
   // gamma of the final solve: the body roll's share (rad per m/s^2, ModelConstants)
   double pitch_rate_roll_share = 0.0;
+  // The drive resistance a_r = a_0 + c_d v^2 at the drive's speed v (VehicleDynamicsOptions), its
+  // sigma (considered) and v (m/s)
+  double drive_resistance_mps2 = 0.0;
+  double drive_resistance_sigma_mps2 = 0.0;
+  double drive_resistance_speed_mps = 0.0;
   std::array<VehicleTermSource, kVehicleTermCount> source{
       VehicleTermSource::kHeld, VehicleTermSource::kHeld, VehicleTermSource::kHeld,
       VehicleTermSource::kHeld, VehicleTermSource::kHeld, VehicleTermSource::kHeld};
@@ -364,6 +376,7 @@ struct CovarianceReport {
 inline constexpr int kSigmaSourceCount = 9 + kVehicleTermCount;
 // "data", "priors", "drive resistance", "K_y" ... "K_r" (held at their priors), "roll centre",
 // "tyre saturation", "slip lag", "nominal lever arm", "road crossfall", "road grade"
+inline constexpr int kDriveResistanceSource = 2;
 inline constexpr int kRollCentreSource = 3 + kVehicleTermCount;
 inline constexpr int kTyreSaturationSource = 4 + kVehicleTermCount;
 inline constexpr int kSlipLagSource = 5 + kVehicleTermCount;

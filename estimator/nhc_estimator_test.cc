@@ -266,6 +266,8 @@ void ExpectConsistent(const MonteCarloCase& c) {
   options.vehicle.road_crossfall_sigma = 0.0;
   options.vehicle.road_grade_sigma = 0.0;
   std::mt19937_64 rng(2026);
+  // the aerodynamic drag's draws, a stream of their own (the others' as before it was drawn)
+  std::mt19937_64 aero_rng(2027);
   std::normal_distribution<double> gauss(0.0, 1.0);
   using ParamErrors = Eigen::Matrix<double, kParamDim, 1>;
   ParamErrors sum = ParamErrors::Zero(), sum2 = ParamErrors::Zero(),
@@ -287,10 +289,12 @@ void ExpectConsistent(const MonteCarloCase& c) {
     testing::KinematicDrive drive = c.drive;
     drive.roll_centre_height_m = options.vehicle.roll_centre_height_prior_mean_m +
                                  options.vehicle.roll_centre_height_prior_sigma_m * gauss(rng);
-    // Likewise the drive resistance of the squat term (considered: its sigma is inside the
-    // reported pitch sigma wherever K_z is not zero).
+    // Likewise the drive resistance of the squat term, its rolling and aerodynamic parts
+    // (considered: their sigma is inside the reported pitch sigma wherever K_z is not zero).
     drive.drive_resistance_mps2 = options.vehicle.drive_resistance_prior_mean_mps2 +
                                   options.vehicle.drive_resistance_prior_sigma_mps2 * gauss(rng);
+    drive.aero_drag_per_m = options.vehicle.aero_drag_prior_mean_per_m +
+                            options.vehicle.aero_drag_prior_sigma_per_m * gauss(aero_rng);
     // And the tyres' saturation kappa where the drive's slip saturates (considered: its sigma is
     // inside the reported lever-arm and slip sigmas where the turns span lateral accelerations).
     if (c.drive.tyre_saturation > 0.0)

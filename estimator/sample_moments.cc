@@ -488,7 +488,13 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
     factor = (1.0 + L.tyre_saturation * (speed * w_z / kGravityMps2).square() / factor.square()) *
              (-kCorneringStiffnessLoadExponent * factor.log()).exp();
   }
-  const auto speed_times_accel = [&](std::size_t i) { return sp[i] * accel(i); };
+  // s f_x = s (a_x + c_d s^2): the squat's force without the rolling resistance (the model's a_r).
+  // The drag's share uses the sample's own speed; its noise, 2 c_d s sigma_v (8e-4 m/s^2 at 30 m/s
+  // and 0.05 m/s), is below a 1 s window's a_x noise by 40 times: not corrected.
+  const double c_d = L.aero_drag_per_m;
+  const auto speed_times_accel = [&](std::size_t i) {
+    return sp[i] * (accel(i) + c_d * sp[i] * sp[i]);
+  };
   if (lag) {
     // One loop for the lag and s a_x: the lag's recursion waits on its own additions, and the
     // independent s a_x (a division per sample) runs in those waits instead of a pass of its own.
@@ -534,6 +540,18 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
   built_lbar_B_ = lbar_B, built_zbar_B_ = zbar_B, built_xbar_B_ = xbar_B;
   built_relaxation_length_m_ = sigma;
   last_build_slip_only_ = slip_only;
+}
+
+double SampleSet::AccelMoment() const {
+  const double* const s_f_x = columns_[9].data();
+  const double c_d = log_.aero_drag_per_m;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < size_; ++i) {
+    const double s = speed_[log_index_[i]];
+    const double s_a_x = s_f_x[i] - c_d * s * s * s;
+    sum += s_a_x * s_a_x;
+  }
+  return sum;
 }
 
 void SampleSet::ComputeRateMoment() {

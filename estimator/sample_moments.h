@@ -2,13 +2,14 @@
 // equations need.
 //
 // Per sample the estimator uses the augmented data vector (docs/vehicle_terms_derivation.txt)
-//   z = (v_B, w_B, u_B, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V)),  s = |v_B + w_B x lbar_B| the
+//   z = (v_B, w_B, u_B, s f_x, s w_z(V)^2, s a_y^2, a_y w_x(V)),  s = |v_B + w_B x lbar_B| the
 //   speed of Vo at the lever arm lbar_B the features were built with, u_B = s L[s w_B] the slip
-//   regressor (L the tyres' relaxation lag; s^2 w_B without it), a_x the smoothed rate of change of
-//   s, w_z(V) = zbar_B . w_B the yaw rate about V's z axis zbar_B the features were built with, a_y
-//   = s w_z(V),
+//   regressor (L the tyres' relaxation lag; s^2 w_B without it), f_x = a_x + c_d s^2 the tyres'
+//   longitudinal force per unit mass less the rolling resistance (a_x the smoothed rate of change
+//   of s, c_d the aerodynamic drag, SetAeroDrag), w_z(V) = zbar_B . w_B the yaw rate about V's z
+//   axis zbar_B the features were built with, a_y = s w_z(V),
 // w_x(V) = xbar_B . w_B the roll rate about V's x axis xbar_B, 13 numbers. The seed's residual rows
-// y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics terms K_y u_z(V), -K_z (s a_x + a_r
+// y,z of Rbar_VB (v_B + w_B x l_B), plus the vehicle-dynamics terms K_y u_z(V), -K_z (s f_x + a_r
 // v_x(V)), -x_pc (w_y(V) - beta w_z(V) - gamma s w_z(V)^2) , -K_c s a_y^2, -K_d s w_z(V)^2 and -K_r
 // a_y w_x(V) (ModelConstants: a_r, beta, gamma), is Tyz z: linear in z, and so are the Jacobians.
 // For weights that are the same for every sample, the stacked normal equations therefore depend on
@@ -29,7 +30,7 @@
 
 namespace vfe {
 
-// z = (v_B, w_B, s L[s w_B], s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V)), L the tyre-relaxation lag
+// z = (v_B, w_B, s L[s w_B], s f_x, s w_z(V)^2, s a_y^2, a_y w_x(V)), L the tyre-relaxation lag
 // (SampleSet::Assign).
 inline constexpr int kDataDim = 13;
 // Standard gravity, m/s^2.
@@ -136,9 +137,15 @@ class SampleSet {
   // regressor's factor uses from the next build on (Assign or Rebuild; kept across them; 0 until
   // set).
   void SetRearLoadTransfer(double eps_s2pm) { log_.rear_load_transfer_s2pm = eps_s2pm; }
+  // The aerodynamic drag c_d (VehicleDynamicsOptions::aero_drag_prior_mean_per_m) in the squat's
+  // force f_x = a_x + c_d s^2 from the next full build on (Assign or Rebuild; 0 until set).
+  void SetAeroDrag(double c_d_per_m) { log_.aero_drag_per_m = c_d_per_m; }
+  // sum (s a_x)^2 over the samples: column 9's moment without the drag's share, the signal that
+  // tells the squat K_z from the mounting's pitch (a constant speed's c_d s^3 does not).
+  double AccelMoment() const;
 
   std::size_t size() const { return size_; }
-  // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s a_x, s w_z(V)^2, s a_y^2, a_y w_x(V).
+  // k: vx, vy, vz, wx, wy, wz, ux, uy, uz, s f_x, s w_z(V)^2, s a_y^2, a_y w_x(V).
   const double* column(int k) const { return columns_[k].data(); }
   double time(std::size_t i) const { return log_.t[log_index_[i]]; }
   std::size_t log_index(std::size_t i) const { return log_index_[i]; }
@@ -212,6 +219,7 @@ class SampleSet {
     double relaxation_length_m = 0.0;
     double tyre_saturation = 0.0;  // kappa of the slip regressor's saturation factor (Rebuild)
     double rear_load_transfer_s2pm = 0.0;  // eps of its load factor (SetRearLoadTransfer)
+    double aero_drag_per_m = 0.0;          // c_d of the squat's force (SetAeroDrag)
   };
   LogColumns log_;
   // Per log sample (Rebuild): s, the lag gain g and the saturation factor f; scratch for u_B, s a_x

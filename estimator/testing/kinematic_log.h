@@ -27,8 +27,10 @@ struct KinematicDrive {
   double roll_rate_amplitude_radps = 0.05, roll_rate_period_s = 2.0;
   double K_y = 0.0;  // s^2/m, rear-tyre slip: v_y(Vo) = -K_y v L[a_y]
   double K_z = 0.0;  // s^2/m, squat/dive: v_z(Vo) = K_z v (a_x + a_r)
-  // m/s^2, a_r: the drive resistance the squat also responds to (the estimator's default)
-  double drive_resistance_mps2 = 0.15;
+  // m/s^2, a_r = this + aero_drag_per_m v^2: the drive resistance the squat also responds to (the
+  // estimator's prior means)
+  double drive_resistance_mps2 = VehicleDynamicsOptions().drive_resistance_prior_mean_mps2;
+  double aero_drag_per_m = VehicleDynamicsOptions().aero_drag_prior_mean_per_m;  // 1/m
   // s: a_x of the squat/dive term is (v(t + h) - v(t - h)) / 2h, the body responding to the
   // acceleration averaged over +-h (0: dv/dt)
   double accel_half_window_s = 0.0;
@@ -113,7 +115,8 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     a_y_lagged += gain * (a_y_slip - a_y_lagged);
     v_V.y() += -d.K_y * speed * (a_y_lagged + kGravityMps2 * d.road_crossfall) +
                d.roll_centre_height_m * w_V.x() + noise.nhc_sigma_mps * gauss(rng);
-    v_V.z() += d.K_z * speed * (a_x + d.drive_resistance_mps2) + d.pitch_centre_x_m * w_V.y() +
+    const double a_r = d.drive_resistance_mps2 + d.aero_drag_per_m * speed * speed;
+    v_V.z() += d.K_z * speed * (a_x + a_r) + d.pitch_centre_x_m * w_V.y() +
                d.K_c * speed * a_y * a_y + d.K_d * speed * w_V.z() * w_V.z() +
                d.K_r * a_y * w_V.x();
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);

@@ -45,6 +45,7 @@ struct EstimateArgs {
   std::string kr_prior;
   std::string roll_centre_prior;
   std::string drive_resistance_prior;
+  std::string aero_drag_prior;
   std::optional<double> tyre_relaxation_length_m;
   std::optional<double> tyre_saturation;
   std::optional<double> tyre_saturation_sigma;
@@ -162,7 +163,10 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (!a.drive_resistance_prior.empty())
     ParsePrior(a.drive_resistance_prior, "--drive-resistance-prior-mps2",
                &o.vehicle.drive_resistance_prior_mean_mps2,
-               &o.vehicle.drive_resistance_prior_sigma_mps2, "m/s^2", "0.15,0.05", true);
+               &o.vehicle.drive_resistance_prior_sigma_mps2, "m/s^2", "0.12,0.05", true);
+  if (!a.aero_drag_prior.empty())
+    ParsePrior(a.aero_drag_prior, "--aero-drag-prior-per-m", &o.vehicle.aero_drag_prior_mean_per_m,
+               &o.vehicle.aero_drag_prior_sigma_per_m, "1/m", "2.6e-4,1.3e-4", true);
   if (a.tyre_relaxation_length_m)
     o.vehicle.tyre_relaxation_length_m =
         NonNegative(*a.tyre_relaxation_length_m, "--tyre-relaxation-length-m");
@@ -331,11 +335,18 @@ void AddEstimateCommand(CLI::App& app) {
       ->default_str(Num(defaults.vehicle.roll_centre_height_prior_mean_m) + "," +
                     Num(defaults.vehicle.roll_centre_height_prior_sigma_m));
   cmd->add_option("--drive-resistance-prior-mps2", args->drive_resistance_prior,
-                  "MEAN,SIGMA: the drive resistance a_r (rolling resistance and drag per unit "
-                  "mass) the tyres push against at constant speed, under which the body squats as "
-                  "under an acceleration; m/s^2, not estimated, SIGMA considered (0,0: none)")
+                  "MEAN,SIGMA: the speed-independent part a_0 of the drive resistance a_r = a_0 + "
+                  "c_d v^2 (rolling resistance per unit mass) the tyres push against at constant "
+                  "speed, under which the body squats as under an acceleration; m/s^2, not "
+                  "estimated, SIGMA considered (0,0: none)")
       ->default_str(Num(defaults.vehicle.drive_resistance_prior_mean_mps2) + "," +
                     Num(defaults.vehicle.drive_resistance_prior_sigma_mps2));
+  cmd->add_option("--aero-drag-prior-per-m", args->aero_drag_prior,
+                  "MEAN,SIGMA: the aerodynamic part c_d of the drive resistance a_r = a_0 + c_d "
+                  "v^2 (rho C_d A / 2m), evaluated at the drive's speed; 1/m, not estimated, SIGMA "
+                  "considered (0,0: none)")
+      ->default_str(Num(defaults.vehicle.aero_drag_prior_mean_per_m) + "," +
+                    Num(defaults.vehicle.aero_drag_prior_sigma_per_m));
   cmd->add_option("--tyre-relaxation-length-m", args->tyre_relaxation_length_m,
                   "the tyres' lateral relaxation length: the slip term lags the lateral "
                   "acceleration by this distance travelled, m (0: no lag)")

@@ -130,6 +130,8 @@ nlohmann::json OptionsJson(const EstimatorOptions& o) {
       {"cornering_half_window_s", o.vehicle.cornering_half_window_s},
       {"drive_resistance_prior_mean_mps2", o.vehicle.drive_resistance_prior_mean_mps2},
       {"drive_resistance_prior_sigma_mps2", o.vehicle.drive_resistance_prior_sigma_mps2},
+      {"aero_drag_prior_mean_per_m", o.vehicle.aero_drag_prior_mean_per_m},
+      {"aero_drag_prior_sigma_per_m", o.vehicle.aero_drag_prior_sigma_per_m},
       {"road_crossfall_sigma", o.vehicle.road_crossfall_sigma},
       {"road_grade_sigma", o.vehicle.road_grade_sigma}};
   j["outlier_rejection"] = {{"enabled", o.outliers.reject},
@@ -242,10 +244,12 @@ std::string FormatEstimateText(const EstimateRun& run) {
   out += Format(
       "  h (roll centre above Vo)  %9.5f m        +/- %.3g m (prior; lever arm moved down by it)\n",
       s.vehicle.roll_centre_height_m, s.vehicle.roll_centre_height_sigma_m);
-  out +=
-      Format("  a_r (drive resistance)    %9.5f m/s^2    +/- %.3g m/s^2 (prior; not estimated)\n",
-             run.options.vehicle.drive_resistance_prior_mean_mps2,
-             run.options.vehicle.drive_resistance_prior_sigma_mps2);
+  out += Format(
+      "  a_r (drive resistance)    %9.5f m/s^2    +/- %.3g m/s^2 (prior a_0 + c_d v^2 at the "
+      "drive's "
+      "v = %.1f m/s; not estimated)\n",
+      s.vehicle.drive_resistance_mps2, s.vehicle.drive_resistance_sigma_mps2,
+      s.vehicle.drive_resistance_speed_mps);
   out += "\nR_VB (maps IMU components to vehicle components, x_V = R_VB x_B):\n";
   for (int i = 0; i < 3; ++i) {
     out += Format("  [%10.7f %10.7f %10.7f]\n", s.R_VB(i, 0), s.R_VB(i, 1), s.R_VB(i, 2));
@@ -380,6 +384,9 @@ nlohmann::json EstimateToJson(const EstimateRun& run) {
       {"roll_centre_height_std_m", s.vehicle.roll_centre_height_sigma_m},
       {"pitch_rate_yaw_share", s.vehicle.pitch_rate_yaw_share},
       {"pitch_rate_roll_share", s.vehicle.pitch_rate_roll_share},
+      {"drive_resistance_mps2", s.vehicle.drive_resistance_mps2},
+      {"drive_resistance_std_mps2", s.vehicle.drive_resistance_sigma_mps2},
+      {"drive_resistance_speed_mps", s.vehicle.drive_resistance_speed_mps},
       {"estimated", s.vehicle.estimated},
       {"source",
        {VehicleTermSourceName(s.vehicle.source[0]), VehicleTermSourceName(s.vehicle.source[1]),

@@ -156,8 +156,15 @@ void VisitFields(Archive& a, PointConfig& c) {
                    "the cornering features' yaw rate: its local quadratic fit over +- this (0: the "
                    "sample's own)");
           a.Number("drive_resistance_prior_mean_mps2", v.drive_resistance_prior_mean_mps2, kMps2,
-                   kAnyFinite, "drive resistance a_r of the squat term K_z v (a_x + a_r)");
+                   kAnyFinite,
+                   "a_0 of the squat term's drive resistance K_z v (a_x + a_r), a_r = a_0 + c_d "
+                   "v^2 (rolling resistance)");
           a.Number("drive_resistance_prior_sigma_mps2", v.drive_resistance_prior_sigma_mps2, kMps2,
+                   kNonNegative, "its sigma (considered)");
+          a.Number("aero_drag_prior_mean_per_m", v.aero_drag_prior_mean_per_m, kPerMetre,
+                   kAnyFinite,
+                   "c_d of the drive resistance a_r = a_0 + c_d v^2 (aerodynamic drag)");
+          a.Number("aero_drag_prior_sigma_per_m", v.aero_drag_prior_sigma_per_m, kPerMetre,
                    kNonNegative, "its sigma (considered)");
           a.Number("road_crossfall_sigma_percent", v.road_crossfall_sigma, kPercentAsFraction,
                    kNonNegative,

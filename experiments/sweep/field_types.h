@@ -20,7 +20,7 @@ inline constexpr Unit kOne{"1", 1.0}, kSeconds{"s", 1.0}, kMeters{"m", 1.0}, kMp
     kMps2{"m/s^2", 1.0}, kRadps{"rad/s", 1.0}, kRad{"rad", 1.0}, kHz{"Hz", 1.0},
     kDeg{"deg", 3.14159265358979323846 / 180.0}, kRadpsPerSqrtS{"rad/s/sqrt(s)", 1.0},
     kS2pm{"s^2/m", 1.0}, kS4pm2{"s^4/m^2", 1.0}, kS2{"s^2", 1.0}, kPercent{"%", 1.0},
-    kPercentAsFraction{"%", 0.01};
+    kPercentAsFraction{"%", 0.01}, kPerMetre{"1/m", 1.0};
 
 // Allowed values of a number, in the file's unit.
 struct Range {
