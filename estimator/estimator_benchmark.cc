@@ -1,17 +1,18 @@
 // Benchmarks of the NHC solve against Ceres on the same least-squares problem (issue 2).
 //
 // The problem: noisy kinematic drive with rear-tyre slip and squat/dive pitch in the truth, N
-// samples; the default model (vehicle terms K_y, K_z, x_pc, K_c, K_d with their priors, the slip
+// samples; the default model (vehicle terms K_y, K_z, x_pc, K_c, K_d with their priors, the
+// drive resistance a_0 + c_d v^2 with the drag in the squat's force s (a_x + c_d s^2), the slip
 // regressor lagged by the tyres' relaxation, outlier screen, HAC covariance); weights fixed and
 // isotropic (velocity and gyro sigma declared 0, NHC sigma 0.1 m/s) so that vfe's Gauss-Newton and
 // Ceres minimise the identical cost
 //   sum_i |rows y,z of R_VB (v_B + w_B x l_B) + [K_y u_z,i(V); -K_z (s_i a_x,i + a_r v_x,i(V)) -
 //   x_pc (w_y,i(V) - gamma s_i w_z,i^2) - K_c s_i a_y,i^2 - K_d s_i w_z,i^2 - K_r a_y,i
 //   w_x,i(V)]|^2 / sigma^2 + (d1 / sigma_roll)^2 + sum_t ((k_t - k_t,prior) / sigma_t)^2,
-// with the features u_B,i, s_i a_x,i, s_i w_z,i^2, s_i a_y,i^2 those vfe's final solve holds (at
-// its feature lever arm and axis) and the terms vfe holds at their prior means held constant in
-// Ceres too. Before the timings, main() solves once with each and checks that R_VB, l_B and the
-// terms agree to 1e-9.
+// with the features u_B,i, s_i a_x,i (there s (a_x + c_d s^2)), s_i w_z,i^2, s_i a_y,i^2 those
+// vfe's final solve holds (at its feature lever arm and axis) and the terms vfe holds at their
+// prior means held constant in Ceres too. Before the timings, main() solves once with each and
+// checks that R_VB, l_B and the terms agree to 1e-9.
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
@@ -143,6 +144,7 @@ FeatureSamples Features(const ImuLog& log, const EstimatorSummary& vfe) {
   const VehicleDynamicsOptions d;
   SampleSet set;
   set.SetRearLoadTransfer(d.rear_load_transfer_s2pm);
+  set.SetAeroDrag(d.aero_drag_prior_mean_per_m);
   set.Assign(log, Options(false).min_speed_mps, d.accel_half_window_s, nullptr,
              vfe.vehicle.feature_lever_arm_B, {}, d.tyre_relaxation_length_m,
              vfe.vehicle.feature_z_axis_B, vfe.vehicle.feature_x_axis_B, d.tyre_saturation,

@@ -945,6 +945,8 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
   // for any other reason, and classified again: K_c held beside K_d, then K_d implausible, leaves
   // K_c to carry the cornering. Holds for other reasons are final, so the passes end.
   const VehicleTerms k_sigma = VehiclePriorSigma(options);
+  // the passes change neither the samples nor their features
+  const double accel_moment = options.vehicle.estimate ? samples.AccelMoment() : 0.0;
   for (int pass = 0; pass < 2 * kVehicleTermCount + 1 && it.status == Status::kConverged &&
                      options.vehicle.estimate;
        ++pass) {
@@ -971,8 +973,8 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
       H_prior_roll_free.row(0).setZero();
       H_prior_roll_free.col(0).setZero();
       summary.vehicle.source[t] =
-          VehicleRegressorExcited(options, samples.noise_sums(), m.n / n, m.S,
-                                  t == 1 ? samples.AccelMoment() : 0.0, feature_zbar_B, t)
+          VehicleRegressorExcited(options, samples.noise_sums(), m.n / n, m.S, accel_moment,
+                                  feature_zbar_B, t)
               ? ClassifyVehicleTerm(H_roll_free, H_prior_roll_free, WithRoll(lin.basis), 6 + t,
                                     prior_info, options.max_variance_inflation)
               : VehicleTermSource::kPriorNoExcitation;

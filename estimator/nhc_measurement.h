@@ -15,7 +15,8 @@ namespace vfe {
 struct NhcSample {
   Eigen::Vector3d v_B;
   Eigen::Vector3d w_B;
-  // m/s^2
+  // m/s^2: the squat's force per unit mass less the rolling resistance, f_x = a_x + c_d s^2
+  // (SampleSet::SetAeroDrag; a_x alone without the drag)
   double a_x = 0.0;
   Eigen::Vector3d u_B = Eigen::Vector3d::Zero();
   double s_w_z2 = 0.0;   // m/s^3

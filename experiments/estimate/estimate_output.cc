@@ -222,7 +222,8 @@ std::string FormatEstimateText(const EstimateRun& run) {
                   k < 2 ? ", " : "\n");
   out +=
       "\nVehicle dynamics (docs/vehicle_terms.md): v_y(Vo) = -K_y v a_y + h w_x(V), v_z(Vo) = "
-      "K_z v (a_x + a_r) + x_pc (w_y(V) - beta w_z(V) - gamma v w_z(V)^2) + K_c v a_y^2 + K_d v "
+      "K_z v (a_x + a_r), a_r = a_0 + c_d v^2, + x_pc (w_y(V) - beta w_z(V) - gamma v w_z(V)^2) + "
+      "K_c v a_y^2 + K_d v "
       "w_z(V)^2 + K_r a_y w_x(V)\n";
   static const char* kTerm[kVehicleTermCount] = {
       "K_y (rear-tyre slip)      ", "K_z (squat/dive pitch)    ", "x_pc (pitch centre)       ",
