@@ -131,3 +131,33 @@ def test_predict_takes_the_nominal_roll_error_with_its_sign(tmp_path):
         se = errors[:, k].std(ddof=1) / np.sqrt(len(errors))
         assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se, \
             f"{point['names'][k]}: predicted bias {point['bias'][k]:.4g}, Monte Carlo {errors[:, k].mean():.4g} +- {se:.2g}"
+
+
+def test_predict_holds_the_nominal_lever_arms_share_on_a_one_way_circle(tmp_path):
+    """On a one-way circle at one speed the lever arm's x is held at the nominal (not determined), and the nominal's
+    error moves yaw by x_error / R (docs/estimator.md, "nominal lever arm"). The Monte Carlo draws that error in every
+    trial (0.3 m here), so it is part of the yaw's spread, and the prediction adds its share (the sigma budget's
+    "nominal lever arm" of the noise-free solve). Measured 2026-12-25 on the 5 m/s circle (100 trials): yaw predicted
+    0.0120 rad against a spread of 0.0118, 85 % of the reported yaw variance the nominal's; the noise's share alone
+    is 9.1e-5 rad."""
+    h5, js = tmp_path / "mc.h5", tmp_path / "predict.json"
+    default = str(REPO_DIR / "experiments" / "configs" / "default.toml")
+    sets = ["--set", "drive.manoeuvre.name=circle", "--set", "drive.manoeuvre.speed_mps=5",
+            "--set", "trials=100"]
+    _run(["sweep", default, "-o", str(h5)] + sets)
+    _run(["predict", default, "--json", str(js)] + sets)
+    point = json.loads(js.read_text())["points"][0]
+    errors = _usable_errors(h5)
+    assert errors.shape[0] >= 95
+    assert not point["determined"][3]  # the lever arm's x: held at the nominal
+    k = 2
+    assert point["determined"][k]
+    spread = errors[:, k].std(ddof=1)
+    se = spread / np.sqrt(len(errors))
+    sigma = point["sigma"][k]
+    assert abs(sigma / spread - 1.0) < 0.20, f"yaw: predicted sigma {sigma:.4g}, Monte Carlo spread {spread:.4g}"
+    assert point["noise_sigma"][k] < 0.1 * spread  # without the share the prediction would miss it
+    budget = point["reported_sigma_budget"]
+    share = budget["sigma"][budget["sources"].index("nominal lever arm")][k] ** 2 / point["reported_sigma"][k] ** 2
+    assert share > 0.7  # 0.85 measured
+    assert abs(point["bias"][k] - errors[:, k].mean()) < 3.0 * se
