@@ -17,6 +17,8 @@
     <numeric name="vfe_max_brake_torque_nm" data="5000"/>
     <numeric name="vfe_brake_front_fraction" data="0.65"/>
     <numeric name="vfe_mass_kg" data="1600"/>
+    <!-- aerodynamic drag area C_d A, m^2: C_d 0.30 x frontal area 2.17 m^2 (a mid-size saloon) -->
+    <numeric name="vfe_drag_area_m2" data="0.65"/>
     <!-- Tyre (sim/pacejka_tyre.h, sources in models/README.md) -->
     <numeric name="vfe_tyre_nominal_load_n" data="4000"/>
     <numeric name="vfe_tyre_pky1" data="21.0"/>

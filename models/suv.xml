@@ -17,6 +17,8 @@
     <numeric name="vfe_max_brake_torque_nm" data="7500"/>
     <numeric name="vfe_brake_front_fraction" data="0.65"/>
     <numeric name="vfe_mass_kg" data="2100"/>
+    <!-- aerodynamic drag area C_d A, m^2: C_d 0.36 x frontal area 2.8 m^2 (a mid-size SUV) -->
+    <numeric name="vfe_drag_area_m2" data="1.00"/>
     <!-- Tyre (sim/pacejka_tyre.h, sources in models/README.md) -->
     <numeric name="vfe_tyre_nominal_load_n" data="5000"/>
     <numeric name="vfe_tyre_pky1" data="21.0"/>

@@ -4,6 +4,7 @@
 #include <random>
 #include <sstream>
 
+#include "sim/aero_drag.h"
 #include "sim/drive_plan.h"
 #include "sim/driver.h"
 #include "sim/manoeuvre.h"
@@ -133,6 +134,7 @@ Drive SimulateMujocoDrive(const DriveConfig& config, const Manoeuvre& manoeuvre,
       drive.states.back().steer_rad = command.bicycle_steer_rad;
     const WheelTorques torques = ApplySteering(command, vehicle, d);
     ApplyTyreForces(m, d, vehicle, scene->road, dt);
+    ApplyAeroDrag(d, vehicle);
     ApplyWheelTorques(m, d, vehicle, torques);
     mj_step2(m, d);
     ThrowOnMujocoWarning(d, context);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/aero_drag.h"
 #include "sim/mujoco_terrain.h"
 #include "sim/tyre_forces.h"
 
@@ -28,6 +29,7 @@ void StepVehicle(const MujocoScene& scene, mjData* d, const WheelTorques& torque
   const mjModel* m = scene.model.get();
   mj_step1(m, d);
   ApplyTyreForces(m, d, scene.vehicle, scene.road, m->opt.timestep);
+  ApplyAeroDrag(d, scene.vehicle);
   ApplyWheelTorques(m, d, scene.vehicle, torques);
   mj_step2(m, d);
 }

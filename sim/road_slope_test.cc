@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "sim/aero_drag.h"
 #include "sim/drive_simulator.h"
 #include "sim/mujoco_model_cache.h"
 #include "sim/mujoco_vehicle.h"
@@ -86,7 +87,7 @@ TEST(RoadSlopeTest, MujocoRoadPlaneIsTurnedWithTheSlope) {
 // Speed of Vo along the car's x axis after a coast of `coast_s` from 15 m/s with the wheels free
 // and the steering straight, heading +x; also the mean speed.
 struct Coast {
-  double v_end_mps = 0.0, v_mean_mps = 0.0;
+  double v_end_mps = 0.0, v_mean_mps = 0.0, v2_mean_m2ps2 = 0.0;
 };
 Coast CoastFrom15Mps(const MujocoScene& scene, double coast_s) {
   const mjModel* m = scene.model.get();
@@ -103,13 +104,15 @@ Coast CoastFrom15Mps(const MujocoScene& scene, double coast_s) {
     mj_forward(m, d);
     c.v_end_mps = ReadVehicleState(m, d, scene.vehicle).v_V.x();
     c.v_mean_mps += c.v_end_mps / steps;
+    c.v2_mean_m2ps2 += c.v_end_mps * c.v_end_mps / steps;
   }
   return c;
 }
 
 // Coasting up a 8 % grade, the car decelerates by g sin(theta) more than on the flat road, less the
 // share of the wheels' spin inertia (m + 4 I_spin / r^2 is accelerated), corrected for the wheel
-// bearings' viscous drag at the lower mean speed. Within 2 %: the grade force is m g sin(theta).
+// bearings' viscous drag and the aerodynamic drag (sim/aero_drag.h) at the lower mean speed.
+// Within 2 %: the grade force is m g sin(theta).
 TEST(RoadSlopeTest, CoastingUpAGradeLosesTheGravityComponent) {
   const auto flat = GetMujocoScene("car", "flat", 0.005);
   const auto grade = GetMujocoScene("car", "flat", 0.005, RoadSlope{8.0, 0.0});
@@ -126,7 +129,9 @@ TEST(RoadSlopeTest, CoastingUpAGradeLosesTheGravityComponent) {
     bearing_damping += m->dof_damping[v.spin_qvel[w]];
   }
   const double theta = std::atan(0.08);
-  const double drag_n = bearing_damping / (r * r) * (on_flat.v_mean_mps - on_grade.v_mean_mps);
+  const double drag_n = bearing_damping / (r * r) * (on_flat.v_mean_mps - on_grade.v_mean_mps) +
+                        0.5 * kAirDensityKgpm3 * v.params.drag_area_m2 *
+                            (on_flat.v2_mean_m2ps2 - on_grade.v2_mean_m2ps2);
   const double expected_mps2 =
       (mass * kGravity * std::sin(theta) - drag_n) / (mass + spin_inertia / (r * r));
   const double measured_mps2 = (on_flat.v_end_mps - on_grade.v_end_mps) / coast_s;

@@ -42,6 +42,7 @@ VehicleModelInfo ReadVehicleModelInfo(const mjModel* m, const std::string& model
   p.drive_front_fraction = RequireNumeric(m, "vfe_drive_front_fraction", model_name);
   p.max_brake_torque_nm = RequireNumeric(m, "vfe_max_brake_torque_nm", model_name);
   p.brake_front_fraction = RequireNumeric(m, "vfe_brake_front_fraction", model_name);
+  p.drag_area_m2 = RequireNumeric(m, "vfe_drag_area_m2", model_name);
 
   info.tyre = ReadTyreParams(m, model_name);
 

@@ -29,6 +29,8 @@ struct VehicleParams {
   double drive_front_fraction = 0.0;
   double max_brake_torque_nm = 0.0;  // total over all wheels
   double brake_front_fraction = 0.0;
+  // C_d A, m^2: the aerodynamic drag's area (sim/aero_drag.h)
+  double drag_area_m2 = 0.0;
 };
 
 struct VehicleModelInfo {

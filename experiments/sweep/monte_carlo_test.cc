@@ -347,8 +347,9 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
 // cornering dive's regressor s w_z^2 they took K_d from 0.016 m (flat) to 0.028 m, and its mean
 // into the pitch: +0.076 deg against a 0.035 deg sigma (ratio 2.23, manoeuvres.toml, 100 trials).
 // The cornering features use the yaw rate's local quadratic fit over +-0.6 s
-// (cornering_half_window_s). Measured, RMS pitch error / RMS sigma over these 40 trials (10
-// drives): 1.20 with the fit, 2.44 without.
+// (cornering_half_window_s). Measured, RMS pitch error / RMS sigma over these 80 trials (20
+// drives): 1.29 with the fit, 2.62 without (2026-12-25, with the car's aerodynamic drag; over 40
+// trials 1.20 and 2.44 before it, 1.40 and 2.68 with it: 10 drives decide the ratio to +-0.2).
 // RMS error / RMS reported sigma of parameter k over the trials of `e` (each must converge).
 double ErrorOverSigma(const Experiment& e, const std::string& file, int k) {
   const std::string path = TempPath(file);
@@ -368,7 +369,7 @@ double ErrorOverSigma(const Experiment& e, const std::string& file, int k) {
 double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
   const Experiment e = LoadExperiment(
       SourceDir() + "/experiments/configs/default.toml",
-      {"trials=40", "trials_per_drive=4", "drive.terrain=\"bumpy\"",
+      {"trials=80", "trials_per_drive=4", "drive.terrain=\"bumpy\"",
        "drive.manoeuvre.name=\"slalom\"", "drive.manoeuvre.amplitude_m=2",
        "drive.manoeuvre.wavelength_m=40",
        "estimator.vehicle_dynamics.cornering_half_window_s=" + cornering_half_window_s});
