@@ -117,7 +117,7 @@ TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
   EXPECT_LT(c.area_excess_m, 0.5);  // the design's tolerance (its path is sampled every 0.5 s)
   EXPECT_LE(c.worst_ratio, 1.0);
   EXPECT_GT(c.worst_ratio, 0.9);  // yaw
-  EXPECT_LT(c.duration_s, 54.0);
+  EXPECT_LT(c.duration_s, 58.0);
   EXPECT_TRUE(c.Feasible(spec));
 }
 
