@@ -13,6 +13,7 @@
 #include <random>
 
 #include "estimator/imu_sample.h"
+#include "estimator/nhc_estimator.h"
 #include "estimator/sample_moments.h"
 
 namespace vfe::testing {
