@@ -28,10 +28,10 @@ struct NhcSample {
 // the vehicle-dynamics terms k = (K_y, K_z, x_pc, K_c, K_d, K_r): [K_y u_z(V); -K_z (s a_x + a_r
 // v_x(V)) - x_pc (w_y(V) - beta w_z(V) - gamma s w_z^2) - K_c s a_y^2 - K_d s w_z^2 - K_r a_y
 // w_x(V)], with u_V = euler312(e) Rbar_VB u_B,
-// w_V = euler312(e) Rbar_VB w_B and the model's constants (a_r the drive resistance, m/s^2; beta
-// and gamma the pitch rate's yaw and body-roll shares, ModelConstants). Zero where the car slips
-// sideways by v_y(Vo) = -K_y s a_y (a_y = s w_z(V), lagged by the tyres' relaxation), squats so
-// that v_z(Vo) = K_z v (a_x + a_r) (the speed of the resistance term taken as v_x(V), linear in
+// w_V = euler312(e) Rbar_VB w_B and the model's constants (a_r the drive resistance's a_0, m/s^2;
+// beta and gamma the pitch rate's yaw and body-roll shares, ModelConstants). Zero where the car
+// slips sideways by v_y(Vo) = -K_y s a_y (a_y = s w_z(V), lagged by the tyres' relaxation), squats
+// so that v_z(Vo) = K_z v (a_x + a_r) (the speed of the resistance term taken as v_x(V), linear in
 // v_B and w_B), pitches about a point x_pc ahead of Vo (v_z(Vo) = x_pc times the pitch rate
 // without the yaw rate's and the body roll's shares), and rises by v_z(Vo) = K_c v a_y^2 in turns
 // (the body's roll turning the rear slip into its z axis, and the squat under the cornering drag),

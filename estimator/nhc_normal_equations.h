@@ -4,7 +4,8 @@
 // With z = (v_B, w_B, u_B, s a_x, s w_z^2, s a_y^2, a_y w_x) (sample_moments.h; u_B = s L[s w_B]
 // the lagged slip regressor, w_z and w_x the rates about the features' vertical and forward axes,
 // a_y = s w_z), a = Rbar_VB (v_B + w_B x lbar_B), b = Rbar_VB u_B, c = Rbar_VB w_B, k = (K_y, K_z,
-// x_pc, K_c, K_d, K_r), a_r the drive resistance of the squat term (VehicleDynamicsOptions), beta
+// x_pc, K_c, K_d, K_r), a_r the drive resistance's a_0 (VehicleDynamicsOptions; s a_x is s f_x,
+// the drag's c_d s^2 included, sample_moments.h), beta
 // and gamma the pitch rate's yaw and body-roll shares (ModelConstants), the residual
 //   r = rows y,z of a + [K_y b3 ; -K_z (s a_x + a_r a1) - x_pc (c2 - beta c3 - gamma s w_z^2)
 //       - K_c s a_y^2 - K_d s w_z^2 - K_r a_y w_x] = Tyz z

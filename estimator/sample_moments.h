@@ -66,6 +66,7 @@ using VehicleTerms = Eigen::Matrix<double, kVehicleTermCount, 1>;
 // has the same sign in left and right turns, so it has a mean, which x_pc would turn into a
 // vertical velocity and the pitch would take up).
 struct ModelConstants {
+  // a_r: the drive resistance's speed-independent part a_0; its drag c_d s^2 is in column 9's s f_x
   double drive_resistance_mps2 = 0.0;
   double pitch_rate_yaw_share = 0.0;
   double pitch_rate_roll_share = 0.0;  // gamma, rad per m/s^2
