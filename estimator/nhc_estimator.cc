@@ -985,6 +985,13 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
       if (t == 0 && summary.vehicle.source[t] == VehicleTermSource::kFromData &&
           samples.SlipSeparationBySpeed(feature_zbar_B) * options.max_variance_inflation < 1.0)
         summary.vehicle.source[t] = VehicleTermSource::kConfoundedLeverArm;
+      // K_r is told from the lever arm's y by turns at different lateral accelerations (both ways,
+      // or straights between them); a rough road's fluctuations of a_y are not the quasi-static
+      // shift's (on a one-way 15 m/s bumpy circle K_r came out -0.05 +- 0.08 s^2 from them, y_V
+      // 0.4 m off), so without such turns it is held.
+      if (t == 5 && summary.vehicle.source[t] == VehicleTermSource::kFromData &&
+          samples.RollAxisSeparationByTurns() * options.max_variance_inflation < 1.0)
+        summary.vehicle.source[t] = VehicleTermSource::kConfoundedLeverArm;
       if (summary.vehicle.source[t] == VehicleTermSource::kFromData &&
           std::abs(s.k[t] - VehiclePriorMean(options)[t]) >
               options.vehicle.max_prior_sigmas * k_sigma[t])

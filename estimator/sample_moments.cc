@@ -456,6 +456,9 @@ void SampleSet::BuildFeatures(const Eigen::Vector3d& lbar_B, const Eigen::Vector
     Eigen::Map<Eigen::ArrayXd> roll_share(corner[0], n), cornering(corner[1], n),
         roll_axis(corner[2], n);
     roll_share = speed * w_z_mean.square();
+    // the turns' quasi-static lateral acceleration, s w_z_mean (RollAxisSeparationByTurns)
+    turn_accel_.resize(n_log);
+    Eigen::Map<Eigen::ArrayXd>(turn_accel_.data(), n) = speed * w_z_mean;
     cornering = speed.square() * roll_share;
     // a_y w_x(V): the roll axis's lateral shift in turns, K_r (derivation item 11)
     // (a_y from the sample's own yaw rate, as in the slip's saturation factor below: both pair it
@@ -607,6 +610,32 @@ double SampleSet::SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const {
   const double w2 = w2_sum.sum(), s2w2 = s2w2_sum.sum(), s4w2 = s4w2_sum.sum();
   if (!(w2 > 0.0 && s4w2 > 0.0)) return 0.0;
   return std::max(0.0, 1.0 - s2w2 * s2w2 / (w2 * s4w2));
+}
+
+double SampleSet::RollAxisSeparationByTurns() const {
+  const std::size_t padded = columns_[0].size();
+  const bool all = size_ == log_.size;
+  const Eigen::Vector3d& x = built_xbar_B_;
+  Lanes w2_sum = Lanes::Zero(), aw2_sum = Lanes::Zero(), a2w2_sum = Lanes::Zero();
+  for (std::size_t i = 0; i < padded; i += kLanes) {
+    const Lanes w_x = x[0] * Lanes::Map(columns_[3].data() + i) +
+                      x[1] * Lanes::Map(columns_[4].data() + i) +
+                      x[2] * Lanes::Map(columns_[5].data() + i);
+    Lanes a;
+    if (all && i + kLanes <= size_) {
+      a = Lanes::Map(turn_accel_.data() + i);
+    } else {
+      for (int j = 0; j < kLanes; ++j)
+        a[j] = i + j < size_ ? turn_accel_[all ? i + j : log_index_[i + j]] : 0.0;
+    }
+    const Lanes w2 = w_x * w_x;
+    w2_sum += w2;
+    aw2_sum += a * w2;
+    a2w2_sum += a * a * w2;
+  }
+  const double w2 = w2_sum.sum(), aw2 = aw2_sum.sum(), a2w2 = a2w2_sum.sum();
+  if (!(w2 > 0.0 && a2w2 > 0.0)) return 0.0;
+  return std::max(0.0, 1.0 - aw2 * aw2 / (w2 * a2w2));
 }
 
 void SampleSet::Keep(const std::vector<char>& keep) {

@@ -181,6 +181,14 @@ class SampleSet {
   // samples: 0 when every turn is at one speed, where only the slip regressor's lag separates them.
   double SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const;
 
+  // What the turns leave of the roll-axis shift's information beside the lever arm's y: in the
+  // vertical channel K_r's regressor is a_y w_x(V) and y's is w_x(V), so the share is
+  // 1 - (sum a w_x^2)^2 / (sum w_x^2 sum a^2 w_x^2) with a = s w_z_mean, the turns' quasi-static
+  // lateral acceleration (the yaw rate's fit over the cornering window, as K_d's), at the last
+  // build's axes: 0 when every turn is one way at one lateral acceleration, where only a rough
+  // road's fluctuations of a_y separate them.
+  double RollAxisSeparationByTurns() const;
+
   // Huber IRLS weights rho_i = min(1, k / m_i), m_i = sqrt(r_i^T W r_i), r_i = Tyz z_i, and the
   // weighted moments.
   WeightedMoments HuberMoments(const ResidualMatrix& Tyz, const Eigen::Matrix2d& W, double k,
@@ -226,6 +234,8 @@ class SampleSet {
   // Per log sample (Rebuild): s, the lag gain g and the saturation factor f; scratch for u_B, s a_x
   // and the cornering features when samples are dropped.
   UninitializedVector<double> speed_, gain_, saturation_, full_[kDataDim - 6];
+  // Per log sample: s w_z_mean (RollAxisSeparationByTurns).
+  UninitializedVector<double> turn_accel_;
 
   std::size_t size_ = 0;
   UninitializedVector<double> columns_[kDataDim];

@@ -327,6 +327,57 @@ TEST(SampleSet, SlipSeparationBySpeedIsOneMinusTheSpeedCorrelationOfTheTurns) {
   EXPECT_NEAR(set.SlipSeparationBySpeed(z_B), direct(), 1e-9 * all);
 }
 
+// 1 - (sum a w_x^2)^2 / (sum w_x^2 sum a^2 w_x^2), a = s w_z_mean, over the kept samples; a
+// one-way turn on a rough road leaves K_r nothing beside the lever arm's y, however its ride-mode
+// yaw wobble follows the roll rate, and left and right turns leave most of it.
+TEST(SampleSet, RollAxisSeparationByTurnsIsOneMinusTheTurnsCorrelationOfTheRollRate) {
+  const int n = 6001;  // not a multiple of the SIMD lanes
+  const double kSpeed = 10.0, kRideHz = 1.5;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  ImuLog quadratic(n), one_way(n), both_ways(n);
+  const auto w_z = [](double t) { return 0.2 + 0.01 * t - 0.0002 * t * t; };
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.01 * i, ride = std::sin(2.0 * M_PI * kRideHz * t);
+    for (ImuLog* log : {&quadratic, &one_way, &both_ways})
+      (*log)[i].t = t, (*log)[i].v_B = {kSpeed, 0.0, 0.0};
+    quadratic[i].w_B = {noise(rng), 0.0, w_z(t)};
+    one_way[i].w_B = {0.05 * ride, 0.0, 0.4 + 0.1 * ride};
+    both_ways[i].w_B = {0.05 * ride, 0.0, 0.4 * std::sin(2.0 * M_PI * t / 20.0) + 0.1 * ride};
+  }
+  const auto assign = [](const ImuLog& log, SampleSet* set) {
+    ASSERT_TRUE(set->Assign(log, 0.0, kHalfWindowS, nullptr, Eigen::Vector3d::Zero(), {}, 0.0,
+                            Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(), 0.0, 0.6));
+  };
+  SampleSet set;
+  assign(quadratic, &set);
+  const auto direct = [&] {  // the quadratic yaw rate is its own fit
+    double w2 = 0.0, aw2 = 0.0, a2w2 = 0.0;
+    for (std::size_t q = 0; q < set.size(); ++q) {
+      const ImuSample& s = quadratic[set.log_index(q)];
+      const double a = kSpeed * w_z(s.t), b = s.w_B.x() * s.w_B.x();
+      w2 += b, aw2 += a * b, a2w2 += a * a * b;
+    }
+    return 1.0 - aw2 * aw2 / (w2 * a2w2);
+  };
+  const double all = set.RollAxisSeparationByTurns();
+  EXPECT_GT(all, 1e-3);
+  EXPECT_NEAR(all, direct(), 1e-8 * all);
+  std::vector<char> drop(quadratic.size(), 0);
+  for (std::size_t i = 0; i < drop.size(); i += 3) drop[i] = 1;
+  set.Rebuild(Eigen::Vector3d::Zero(), drop);
+  ASSERT_LT(set.size(), quadratic.size());
+  EXPECT_NEAR(set.RollAxisSeparationByTurns(), direct(), 1e-8 * all);
+
+  // With each sample's own yaw rate the wobble would give the one-way turn a share of 0.045
+  // (w_x^2 ~ sin^2 weights a ~ 0.4 + 0.1 sin: 1 - 0.2^2 / (0.5 x 0.08375)), 4.5 times the
+  // 1 / max_variance_inflation that lets the data decide.
+  assign(one_way, &set);
+  EXPECT_LT(set.RollAxisSeparationByTurns(), 1e-3);
+  assign(both_ways, &set);
+  EXPECT_GT(set.RollAxisSeparationByTurns(), 0.5);
+}
+
 TEST(SampleSet, HuberMomentsWeightEachSampleByMinOfOneAndKOverItsMahalanobisNorm) {
   ImuLog log = RandomLog(501, 4);  // not a multiple of the 4 SIMD lanes: padding is excluded
   log[100].v_B.y() = 30.0;         // an outlier in the lateral residual

@@ -342,6 +342,38 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
   EXPECT_LT(std::sqrt(yaw_error2 / yaw_sigma2), 1.5);
 }
 
+// A one-way circle at 15 m/s (R 40 m, a_y 5.6 m/s^2) on the bumpy road: K_r's regressor a_y w_x(V)
+// is the lever arm's y times the constant a_y, and only the bumps' fluctuations of a_y told them
+// apart. The quasi-static roll-axis shift does not describe those: K_r came "from the data" in 77
+// of 100 trials (-0.05 +- 0.08 s^2), y_V's error followed it (5.8 K_r, correlation 0.996) and
+// scattered 2.19 times its sigma (manoeuvres.toml at 15 m/s). Without turns at different lateral
+// accelerations K_r is held (SampleSet::RollAxisSeparationByTurns) and considered; where the lever
+// arm is determined (10 of these 40 trials) y is within 3 sigma (measured: RMS error 32 mm, its
+// sigma 0.55 m, nearly all K_r's prior).
+TEST(MonteCarloTest, MujocoFastBumpyCircleHoldsTheRollAxisShift) {
+  const Experiment e = LoadExperiment(
+      SourceDir() + "/experiments/configs/default.toml",
+      {"trials=40", "trials_per_drive=4", "drive.terrain=\"bumpy\"",
+       "drive.manoeuvre.name=\"circle\"", "drive.manoeuvre.speed_mps=15",
+       "drive.manoeuvre.radius_m=40"});
+  const std::string path = TempPath("fast_bumpy_circle.h5");
+  ASSERT_TRUE(RunTrials(e, path, 0).complete);
+  const std::vector<TrialRow> rows = ReadResults(path).rows;
+  std::remove(path.c_str());
+  int determined = 0;
+  for (const TrialRow& row : rows) {
+    ASSERT_EQ(row.status, 0) << "trial " << row.trial_index;
+    EXPECT_EQ(row.vehicle_terms_source[5],
+              static_cast<std::int8_t>(VehicleTermSource::kConfoundedLeverArm))
+        << "trial " << row.trial_index;
+    if (!row.determined[4]) continue;
+    ++determined;
+    const double sigma_y = std::sqrt(row.sigma_budget.col(4).sum());
+    EXPECT_LT(std::abs(row.lever_arm_error_V.y()), 3.0 * sigma_y) << "trial " << row.trial_index;
+  }
+  EXPECT_GT(determined, 0);
+}
+
 // The bumpy slalom: the bumps vary the tyres' load and with it their cornering force, so the yaw
 // rate carries 1-2 Hz fluctuations that correlate with the bumps' vertical velocity at Vo. In the
 // cornering dive's regressor s w_z^2 they took K_d from 0.016 m (flat) to 0.028 m, and its mean
