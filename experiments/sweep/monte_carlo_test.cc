@@ -351,11 +351,11 @@ TEST(MonteCarloTest, MujocoBumpyCircleLeavesTheLeverArmUndetermined) {
 // arm is determined (10 of these 40 trials) y is within 3 sigma (measured: RMS error 32 mm, its
 // sigma 0.55 m, nearly all K_r's prior).
 TEST(MonteCarloTest, MujocoFastBumpyCircleHoldsTheRollAxisShift) {
-  const Experiment e = LoadExperiment(
-      SourceDir() + "/experiments/configs/default.toml",
-      {"trials=40", "trials_per_drive=4", "drive.terrain=\"bumpy\"",
-       "drive.manoeuvre.name=\"circle\"", "drive.manoeuvre.speed_mps=15",
-       "drive.manoeuvre.radius_m=40"});
+  const Experiment e =
+      LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
+                     {"trials=40", "trials_per_drive=4", "drive.terrain=\"bumpy\"",
+                      "drive.manoeuvre.name=\"circle\"", "drive.manoeuvre.speed_mps=15",
+                      "drive.manoeuvre.radius_m=40"});
   const std::string path = TempPath("fast_bumpy_circle.h5");
   ASSERT_TRUE(RunTrials(e, path, 0).complete);
   const std::vector<TrialRow> rows = ReadResults(path).rows;
