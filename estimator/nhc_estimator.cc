@@ -1170,19 +1170,27 @@ EstimatorSummary SolveOnce(const EstimatorOptions& options, const ImuLog& log,
   const Eigen::MatrixXd resistance_share = C_considered - C - roll_share;
   C_considered += grade_share;
   // The road's cross slope c (VehicleDynamicsOptions::road_crossfall_sigma) acts through the rear
-  // slip as the resistance does through the squat: -A^-1 B^T h_c per unit of c, h_c linear in K_y;
-  // with K_y held the product K_y c of two uncertain constants spreads as K_y's mean and sigma
-  // together.
+  // slip and the roll axis's shift as the resistance does through the squat: -A^-1 B^T h_c per
+  // unit of c, h_c linear in K_y and K_r; a held term's product with c, of two uncertain constants,
+  // spreads as the term's mean and sigma together. (The roll axis's share was left out until the
+  // banked terrain's 7 % put the slalom's y_V 2.0 times its sigma off: K_r g c, 0.07 m.)
   Eigen::MatrixXd crossfall_share = Eigen::MatrixXd::Zero(p, p);
   const double sigma_c = options.vehicle.road_crossfall_sigma;
   if (sigma_c > 0.0) {
-    const ParamVector h_c_per_K_y =
-        CrossfallCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model, lin.W, 1.0);
-    const Eigen::VectorXd sens_per_K_y = -A_inv * (B.transpose() * h_c_per_K_y);
-    const double K_y_spread2 =
-        held_terms[0] && std::isfinite(k_sigma[0]) ? k_sigma[0] * k_sigma[0] : 0.0;
-    crossfall_share = sigma_c * sigma_c * (s.k[0] * s.k[0] + K_y_spread2) * sens_per_K_y *
-                      sens_per_K_y.transpose();
+    // per unit of K_y (the slip) and of K_r (the roll axis's shift), each with its held spread
+    const auto sensitivity = [&](double per_K_y, double per_K_r) -> Eigen::VectorXd {
+      return -A_inv * (B.transpose() * CrossfallCrossInformation(S_fit, s.R_VB, s.l_B, s.k, model,
+                                                                 lin.W, per_K_y, per_K_r));
+    };
+    const Eigen::VectorXd sens_K_y = sensitivity(1.0, 0.0), sens_K_r = sensitivity(0.0, 1.0);
+    const auto spread2 = [&](int t) {
+      return held_terms[t] && std::isfinite(k_sigma[t]) ? k_sigma[t] * k_sigma[t] : 0.0;
+    };
+    const Eigen::VectorXd at_estimate = s.k[0] * sens_K_y + s.k[5] * sens_K_r;
+    crossfall_share =
+        sigma_c * sigma_c *
+        (at_estimate * at_estimate.transpose() + spread2(0) * sens_K_y * sens_K_y.transpose() +
+         spread2(5) * sens_K_r * sens_K_r.transpose());
     C_considered += crossfall_share;
   }
   // The tyres' saturation kappa is a model constant with an uncertainty too

@@ -151,15 +151,15 @@ struct VehicleDynamicsOptions {
   // Geometric Design of Highways and Streets, 2018, sec. 4.2.2: 1.5-2 % on high-type surfaces, to 3
   // % and beyond on lower types) falling from the crown to the edge, so a car kept on one side sees
   // the same sign in both directions of travel. Not estimated; considered (sigma budget "road
-  // crossfall"). 0: the road is level (a test area known to be level; the experiments' default,
-  // where the simulated road is the config's).
+  // crossfall"). 0: the road is level (a test area known to be level; the experiments add the
+  // simulated road's slope magnitude to what their config states, ResolvedEstimatorOptions).
   double road_crossfall_sigma = 0.02;
   // The road's mean grade over the drive, rise over run along V's x, 1 sigma about level: the tyres
   // push against g times it as against the drive resistance, so the squat term's force is a_x +
   // a_r + g grade, and the constant squat K_z g grade is the pitch's own (0.03 deg for 0.5 % and
   // K_z -0.0035 s^2/m; a one-way drive's mean grade is its height change over its length, a loop's
-  // 0). Not estimated; considered (sigma budget "road grade"). 0: a level road (the experiments'
-  // default, where the simulated road is the config's).
+  // 0). Not estimated; considered (sigma budget "road grade"). 0: a level road (the experiments add
+  // the simulated road's slope magnitude, as for the cross slope).
   double road_grade_sigma = 0.005;
   // The tyres' lateral relaxation length: the slip regressor is s L[s w_B] (sample_moments.h),
   // 0: no lag. Passenger-car tyres: 0.3-0.7 m at rated load (Pacejka, Tyre and Vehicle Dynamics,

@@ -196,10 +196,15 @@ ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Ma
 ParamVector CrossfallCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                       const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                       const ModelConstants& model, const Eigen::Matrix2d& W,
-                                      double slip_K_y) {
-  // d r_y / d c = K_y g a1
-  return SpeedCrossInformation(S, Rbar_VB, lbar_B, k, model, W,
-                               Eigen::Vector2d(slip_K_y * kGravityMps2, 0.0));
+                                      double slip_K_y, double roll_axis_K_r) {
+  // d r_y / d c = K_y g a1, d r_z / d c = -K_r g w_x(V), w_x(V) = row x of Rbar_VB w_B
+  Eigen::Matrix<double, 1, 6> a1;
+  a1 << Rbar_VB.row(0), -Rbar_VB.row(0) * Skew(lbar_B);
+  std::array<Eigen::Vector2d, kDataDim> c;
+  for (auto& v : c) v.setZero();
+  for (int n = 0; n < 6; ++n) c[n].x() = slip_K_y * kGravityMps2 * a1(n);
+  for (int n = 0; n < 3; ++n) c[3 + n].y() = -roll_axis_K_r * kGravityMps2 * Rbar_VB(0, n);
+  return CrossInformation(S, Rbar_VB, lbar_B, k, model, W, c);
 }
 
 Eigen::Matrix2d ResidualCovariance(double velocity_sigma_mps, double gyro_sigma_radps,

@@ -92,14 +92,16 @@ ParamVector DriveResistanceCrossInformation(const DataMatrix& S, const Eigen::Ma
 
 // The residual's sensitivity to the road's cross slope c (rise over run towards V's +y): the tyres
 // hold the car against gravity's share g c as against a lateral acceleration, so the rear axle's
-// slip is -K_y s (a_y + g c) and d r_y / d c = [K g a1, 0] (a1 as above, K = slip_K_y: 1 per unit
-// of K_y). Returns sum J^T W J_c over (e, l_B, k) (consider analysis in Solve: on a crowned road
-// the cross slope in the car's frame has the same sign on both directions of travel, and its
-// lateral velocity K_y g c s is the yaw's own, v psi: no drive separates them).
+// slip is -K_y s (a_y + g c) and the roll axis's shift K_r (a_y + g c) w_x(V):
+// d r / d c = [K_y g a1; -K_r g w_x(V)] (a1 as above; slip_K_y, roll_axis_K_r = 1, 0 or 0, 1 give
+// the response per unit of either term). Returns sum J^T W J_c over (e, l_B, k) (consider analysis
+// in Solve: on a crowned road the cross slope in the car's frame has the same sign on both
+// directions of travel, and its lateral velocity K_y g c s is the yaw's own, v psi, its vertical
+// K_r g c w_x the lever arm's y: no drive separates them).
 ParamVector CrossfallCrossInformation(const DataMatrix& S, const Eigen::Matrix3d& Rbar_VB,
                                       const Eigen::Vector3d& lbar_B, const VehicleTerms& k,
                                       const ModelConstants& model, const Eigen::Matrix2d& W,
-                                      double slip_K_y);
+                                      double slip_K_y, double roll_axis_K_r);
 
 // Covariance of a residual pair (CONVENTIONS "Weights"): rows/cols y,z of
 // Rbar_VB (S_v + [l_B x] S_w [l_B x]^T) Rbar_VB^T + sigma_nhc^2 I, with S_v = sigma_v^2 I, S_w =

@@ -79,6 +79,12 @@ bool IsRoughTerrain(const std::string& name) {
          name == "iso-d";
 }
 
+RoadSlope TerrainSlope(const std::string& name) {
+  if (name == "grade") return {6.0, 0.0};
+  if (name == "banked") return {0.0, 100.0 * std::tan(0.0698132)};  // the file's euler angle
+  return {};
+}
+
 void TiltRoad(mjModel* m, const RoadSlope& slope) {
   const int geom = mj_name2id(m, mjOBJ_GEOM, "road");
   if (slope.IsLevel() || geom < 0 || m->geom_type[geom] != mjGEOM_PLANE) return;

@@ -26,6 +26,10 @@ bool IsKnownTerrain(const std::string& name);
 // and so the drive, depends on the drive's seed.
 bool IsRoughTerrain(const std::string& name);
 
+// The mean slope a named terrain's road has of its own (models/terrain_*.xml): `grade` 6 %,
+// `banked` tan(4 deg) = 6.99 % crossfall, every other terrain level on average.
+RoadSlope TerrainSlope(const std::string& name);
+
 // Adds a drive's grade and crossfall (sim/road_slope.h) to a freshly compiled model's road: a plane
 // geom `road` is turned (and shifted in height) so that it is the plane z = z_terrain + s_x x + s_y
 // y. No-op for a level slope.

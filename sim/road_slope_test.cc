@@ -9,6 +9,7 @@
 #include "sim/aero_drag.h"
 #include "sim/drive_simulator.h"
 #include "sim/mujoco_model_cache.h"
+#include "sim/mujoco_terrain.h"
 #include "sim/mujoco_vehicle.h"
 
 namespace vfe::sim {
@@ -33,13 +34,16 @@ void ExpectSameRoad(const MujocoScene& a, const MujocoScene& b, Shift shift_z_m,
 // Terrain names in existing configs stay valid: `grade` is the flat road with a 6 % grade and
 // `banked` the flat road with a crossfall of tan(4 deg) = 6.99 %. To 1e-5 m over 100 m: the
 // terrain files' euler angles reach the plane's normal with single-precision rounding (4e-8).
+// TerrainSlope, which the experiments' estimator considers, states those slopes.
 TEST(RoadSlopeTest, NamedSlopedTerrainsAreTheFlatRoadWithASlope) {
   const auto none = [](double, double) { return 0.0; };
-  ExpectSameRoad(*GetMujocoScene("car", "grade", 0.005),
-                 *GetMujocoScene("car", "flat", 0.005, RoadSlope{6.0, 0.0}), none, 1e-5);
-  ExpectSameRoad(*GetMujocoScene("car", "banked", 0.005),
-                 *GetMujocoScene("car", "flat", 0.005, RoadSlope{0.0, 100.0 * std::tan(0.0698132)}),
-                 none, 1e-5);
+  EXPECT_NEAR(TerrainSlope("grade").grade_percent, 6.0, 1e-12);
+  EXPECT_NEAR(TerrainSlope("banked").crossfall_percent, 100.0 * std::tan(4.0 * M_PI / 180.0), 1e-4);
+  for (const char* terrain : {"grade", "banked"})
+    ExpectSameRoad(*GetMujocoScene("car", terrain, 0.005),
+                   *GetMujocoScene("car", "flat", 0.005, TerrainSlope(terrain)), none, 1e-5);
+  for (const char* terrain : {"flat", "bumpy", "iso-a", "iso-d"})
+    EXPECT_TRUE(TerrainSlope(terrain).IsLevel()) << terrain;
 }
 
 // A slope adds the plane s_x x + s_y y to the road of every terrain, and the normal tilts with it

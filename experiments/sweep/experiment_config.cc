@@ -17,6 +17,7 @@
 #include "experiments/sweep/drive_segments_toml.h"
 #include "sim/drive_plan.h"
 #include "sim/manoeuvre_kind.h"
+#include "sim/mujoco_terrain.h"
 
 namespace vfe::experiments {
 namespace {
@@ -169,10 +170,12 @@ void VisitFields(Archive& a, PointConfig& c) {
           a.Number("road_crossfall_sigma_percent", v.road_crossfall_sigma, kPercentAsFraction,
                    kNonNegative,
                    "the road's cross slope in the car's frame, 1 sigma about level (considered: "
-                   "a yaw offset K_y g c; 0: the simulated road's own slope, known)");
+                   "a yaw offset K_y g c), beyond the simulated road's own slope, whose magnitude "
+                   "is added in quadrature");
           a.Number("road_grade_sigma_percent", v.road_grade_sigma, kPercentAsFraction, kNonNegative,
                    "the road's mean grade over the drive, 1 sigma about level (considered: a "
-                   "squat K_z g grade; 0: the simulated road's own grade, known)");
+                   "squat K_z g grade), beyond the simulated road's own slope, whose magnitude is "
+                   "added in quadrature");
         });
     a.Table("outliers", "gross-outlier rejection", [&] {
       OutlierOptions& r = o.outliers;
@@ -624,6 +627,17 @@ void ValidatePoint(const PointConfig& c, const std::string& source, const std::s
 
 EstimatorOptions ResolvedEstimatorOptions(const PointConfig& config) {
   EstimatorOptions options = config.estimator.options;
+  // The simulated road's own slope (the terrain's plus [drive.road]): the estimator is not told the
+  // heading, so the slope's magnitude is the car-frame cross slope's and grade's sigma, beside
+  // what the config states (in quadrature: hypot(x, 0) is x, a level road changes nothing). Taken
+  // as level, a straight across the banked terrain's 7 % put yaw 61 times its sigma off.
+  if (config.drive.backend == "mujoco") {
+    const sim::RoadSlope terrain = sim::TerrainSlope(config.drive.terrain);
+    const double slope = std::hypot(terrain.DzDx() + config.drive.road.DzDx(),
+                                    terrain.DzDy() + config.drive.road.DzDy());
+    options.vehicle.road_crossfall_sigma = std::hypot(options.vehicle.road_crossfall_sigma, slope);
+    options.vehicle.road_grade_sigma = std::hypot(options.vehicle.road_grade_sigma, slope);
+  }
   if (config.estimator.noise_from_imu && config.imu.enabled) {
     const sim::ImuErrorModel& imu = config.imu;
     options.noise.velocity_sigma_mps =

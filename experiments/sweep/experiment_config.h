@@ -60,10 +60,11 @@ struct NominalConfig {
   Distribution lever_arm_x_error, lever_arm_y_error, lever_arm_z_error;  // m
 };
 
-// The estimator's defaults but for the road's cross slope and grade: a simulated road's are the
-// config's own and known, so VehicleDynamicsOptions::road_crossfall_sigma and road_grade_sigma are
-// 0 (set estimator.vehicle_dynamics.road_crossfall_sigma_percent and road_grade_sigma_percent to
-// study a road whose slope is not).
+// The estimator's defaults but for the road's cross slope and grade: a simulated road's slope is
+// the config's own, so VehicleDynamicsOptions::road_crossfall_sigma and road_grade_sigma are 0
+// beyond it (ResolvedEstimatorOptions adds its magnitude; set
+// estimator.vehicle_dynamics.road_crossfall_sigma_percent and road_grade_sigma_percent to study a
+// road whose slope is not the config's).
 inline EstimatorOptions ExperimentEstimatorDefaults() {
   EstimatorOptions o;
   o.vehicle.road_crossfall_sigma = 0.0;
@@ -90,7 +91,8 @@ struct PointConfig {
   EstimatorConfig estimator;
 };
 
-// The estimator options of a point with the noise model resolved (noise_from_imu); nominal not set.
+// The estimator options of a point with the noise model resolved (noise_from_imu) and the simulated
+// road's slope magnitude in the cross slope's and grade's sigma; nominal not set.
 EstimatorOptions ResolvedEstimatorOptions(const PointConfig& config);
 
 struct SweepAxis {

@@ -73,6 +73,33 @@ pitch_sigma_deg = inf
   EXPECT_EQ(e.points[0].resolved["estimator"]["prior"]["pitch_sigma_deg"], "inf");
 }
 
+// The simulated road's slope (the terrain's and [drive.road]'s) is its magnitude in the estimator's
+// cross slope and grade sigma, beside the config's own; a level road leaves them as configured.
+TEST(ExperimentConfigTest, TheSimulatedRoadsSlopeIsInsideTheSlopeSigmas) {
+  const Experiment e = ParseExperiment(R"(
+[drive]
+terrain = "banked"
+road = { grade_percent = 3 }
+[estimator.vehicle_dynamics]
+road_crossfall_sigma_percent = 2
+[sweep]
+"drive.terrain" = ["banked", "flat"]
+)",
+                                       "slope.toml");
+  ASSERT_EQ(e.points.size(), 2u);
+  const double slope = std::hypot(0.03, std::tan(4.0 * kDeg));
+  const EstimatorOptions banked = ResolvedEstimatorOptions(e.points[0].config);
+  EXPECT_NEAR(banked.vehicle.road_crossfall_sigma, std::hypot(0.02, slope), 1e-6);
+  EXPECT_NEAR(banked.vehicle.road_grade_sigma, slope, 1e-6);
+  const EstimatorOptions flat = ResolvedEstimatorOptions(e.points[1].config);
+  EXPECT_NEAR(flat.vehicle.road_crossfall_sigma, std::hypot(0.02, 0.03), 1e-12);
+  EXPECT_NEAR(flat.vehicle.road_grade_sigma, 0.03, 1e-12);
+  PointConfig level = e.points[1].config;
+  level.drive.road = {};
+  EXPECT_EQ(ResolvedEstimatorOptions(level).vehicle.road_crossfall_sigma, 0.02);
+  EXPECT_EQ(ResolvedEstimatorOptions(level).vehicle.road_grade_sigma, 0.0);
+}
+
 TEST(ExperimentConfigTest, SweepIsTheCartesianProductFirstKeySlowest) {
   const Experiment e = ParseExperiment(R"(
 [sweep]

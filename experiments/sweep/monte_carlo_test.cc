@@ -398,6 +398,19 @@ double ErrorOverSigma(const Experiment& e, const std::string& file, int k) {
   return std::sqrt(error2 / sigma2);
 }
 
+// A straight across the banked terrain's 7 % crossfall (brake/accelerate, 10 m/s): the rear tyres
+// hold the car against g c as in a turn, a slip K_y v g c that is the yaw's own signature. Taken as
+// level (the experiments' estimator was not told the slope), yaw was 0.19 deg off against a 0.003
+// deg sigma (ratio 60.97, manoeuvres.toml on `banked`, 100 trials); the simulated road's slope is
+// now its cross slope's sigma (ResolvedEstimatorOptions): measured over these 20 trials, 0.79.
+TEST(MonteCarloTest, MujocoBankedStraightYawHoldsTheCrossSlope) {
+  const Experiment e =
+      LoadExperiment(SourceDir() + "/experiments/configs/default.toml",
+                     {"trials=20", "trials_per_drive=20", "drive.duration_s=60",
+                      "drive.terrain=\"banked\"", "drive.manoeuvre.name=\"straight\""});
+  EXPECT_LT(ErrorOverSigma(e, "banked_straight.h5", 2), 1.5);
+}
+
 double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
   const Experiment e = LoadExperiment(
       SourceDir() + "/experiments/configs/default.toml",
