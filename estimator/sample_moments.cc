@@ -585,57 +585,40 @@ Eigen::Vector3d SampleSet::SumColumns(int first) const {
   return sum;
 }
 
-double SampleSet::SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const {
-  // Lane by lane over the kept samples (padded ones have w_B = 0); the speed is the log's, gathered
-  // unless every sample is kept.
+double SampleSet::ShareBeside(const Eigen::Vector3d& axis_B, const double* per_log,
+                              bool squared) const {
+  // Lane by lane over the kept samples (padded ones have w_B = 0); per_log is indexed like the log,
+  // gathered unless every sample is kept.
   const bool all = size_ == log_.size;
   const std::size_t padded = columns_[0].size();
-  Lanes w2_sum = Lanes::Zero(), s2w2_sum = Lanes::Zero(), s4w2_sum = Lanes::Zero();
+  Lanes w2_sum = Lanes::Zero(), qw2_sum = Lanes::Zero(), q2w2_sum = Lanes::Zero();
   for (std::size_t i = 0; i < padded; i += kLanes) {
-    const Lanes w_z = zbar_B[0] * Lanes::Map(columns_[3].data() + i) +
-                      zbar_B[1] * Lanes::Map(columns_[4].data() + i) +
-                      zbar_B[2] * Lanes::Map(columns_[5].data() + i);
-    Lanes s;
+    const Lanes w = axis_B[0] * Lanes::Map(columns_[3].data() + i) +
+                    axis_B[1] * Lanes::Map(columns_[4].data() + i) +
+                    axis_B[2] * Lanes::Map(columns_[5].data() + i);
+    Lanes x;
     if (all && i + kLanes <= size_) {
-      s = Lanes::Map(speed_.data() + i);
+      x = Lanes::Map(per_log + i);
     } else {
       for (int j = 0; j < kLanes; ++j)
-        s[j] = i + j < size_ ? speed_[all ? i + j : log_index_[i + j]] : 0.0;
+        x[j] = i + j < size_ ? per_log[all ? i + j : log_index_[i + j]] : 0.0;
     }
-    const Lanes a = w_z * w_z, s2 = s * s;
-    w2_sum += a;
-    s2w2_sum += s2 * a;
-    s4w2_sum += s2 * s2 * a;
+    const Lanes w2 = w * w, q = squared ? Lanes(x * x) : x;
+    w2_sum += w2;
+    qw2_sum += q * w2;
+    q2w2_sum += q * q * w2;
   }
-  const double w2 = w2_sum.sum(), s2w2 = s2w2_sum.sum(), s4w2 = s4w2_sum.sum();
-  if (!(w2 > 0.0 && s4w2 > 0.0)) return 0.0;
-  return std::max(0.0, 1.0 - s2w2 * s2w2 / (w2 * s4w2));
+  const double w2 = w2_sum.sum(), qw2 = qw2_sum.sum(), q2w2 = q2w2_sum.sum();
+  if (!(w2 > 0.0 && q2w2 > 0.0)) return 0.0;
+  return std::max(0.0, 1.0 - qw2 * qw2 / (w2 * q2w2));
+}
+
+double SampleSet::SlipSeparationBySpeed(const Eigen::Vector3d& zbar_B) const {
+  return ShareBeside(zbar_B, speed_.data(), true);  // q = s^2
 }
 
 double SampleSet::RollAxisSeparationByTurns() const {
-  const std::size_t padded = columns_[0].size();
-  const bool all = size_ == log_.size;
-  const Eigen::Vector3d& x = built_xbar_B_;
-  Lanes w2_sum = Lanes::Zero(), aw2_sum = Lanes::Zero(), a2w2_sum = Lanes::Zero();
-  for (std::size_t i = 0; i < padded; i += kLanes) {
-    const Lanes w_x = x[0] * Lanes::Map(columns_[3].data() + i) +
-                      x[1] * Lanes::Map(columns_[4].data() + i) +
-                      x[2] * Lanes::Map(columns_[5].data() + i);
-    Lanes a;
-    if (all && i + kLanes <= size_) {
-      a = Lanes::Map(turn_accel_.data() + i);
-    } else {
-      for (int j = 0; j < kLanes; ++j)
-        a[j] = i + j < size_ ? turn_accel_[all ? i + j : log_index_[i + j]] : 0.0;
-    }
-    const Lanes w2 = w_x * w_x;
-    w2_sum += w2;
-    aw2_sum += a * w2;
-    a2w2_sum += a * a * w2;
-  }
-  const double w2 = w2_sum.sum(), aw2 = aw2_sum.sum(), a2w2 = a2w2_sum.sum();
-  if (!(w2 > 0.0 && a2w2 > 0.0)) return 0.0;
-  return std::max(0.0, 1.0 - aw2 * aw2 / (w2 * a2w2));
+  return ShareBeside(built_xbar_B_, turn_accel_.data(), false);  // q = s w_z_mean
 }
 
 void SampleSet::Keep(const std::vector<char>& keep) {

@@ -199,6 +199,10 @@ class SampleSet {
                     UninitializedVector<double>* out) const;
 
  private:
+  // 1 - (sum q w^2)^2 / (sum w^2 sum q^2 w^2) over the kept samples, w = axis_B . w_B and q the
+  // log sample's per_log value (squared if `squared`): what q's variation leaves of a regressor q w
+  // beside w (SlipSeparationBySpeed, RollAxisSeparationByTurns).
+  double ShareBeside(const Eigen::Vector3d& axis_B, const double* per_log, bool squared) const;
   // The kept samples of the log (moving, not in `drop`) and their v_B, w_B columns and moments
   // (nothing redone when they are the samples already kept).
   void SelectSamples(const std::vector<char>& drop);
