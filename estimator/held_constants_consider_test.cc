@@ -130,6 +130,50 @@ TEST(RoadCrossfall, ItsShareIsInsideTheYawSigma) {
   EXPECT_GT(level.ratio, 3.0);
 }
 
+// The cross slope shifts the roll axis as a lateral acceleration does, by K_r g c: a vertical
+// velocity K_r g c w_x(V), the lever arm's y regressor's. 200 drives with turns both ways (K_r from
+// the data, truth 0.1 s^2) on cross slopes ~ N(0, 5 %): the lever arm's y along V scatters about
+// its sigma with the slope stated, and beyond it with the roll axis's share left out (measured:
+// 0.904 with it, 1.869 taken as level).
+double LeverArmYOnCrossfall(double stated) {
+  EstimatorOptions options = ResistanceKnown();
+  options.vehicle.road_crossfall_sigma = stated;
+  options.vehicle.road_grade_sigma = 0.0;
+  testing::KinematicDrive drive;
+  drive.K_y = options.vehicle.K_y_prior_mean;
+  drive.K_r = 0.1;
+  const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
+  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.02, -0.01, 0.4));
+  const Eigen::Vector3d l_B(-1.0, 0.3, -0.6);
+  options.nominal_R_VB = R_VB;
+  options.nominal_l_B = l_B;
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  double err2 = 0.0, sigma2 = 0.0;
+  for (int trial = 0; trial < 200; ++trial) {
+    drive.road_crossfall = 0.05 * gauss(rng);
+    const EstimatorSummary s =
+        Solve(options, testing::MakeKinematicLog(drive, R_VB, l_B, noise, 900 + trial));
+    EXPECT_EQ(s.status, Status::kConverged) << s.message;
+    EXPECT_EQ(s.vehicle.source[5], VehicleTermSource::kFromData) << "trial " << trial;
+    const double error = (R_VB * (s.l_B - l_B)).y();
+    err2 += error * error;
+    double variance = 0.0;
+    for (const auto& v : s.sigma_budget.variance) variance += v[4];
+    sigma2 += variance;
+  }
+  return std::sqrt(err2 / sigma2);
+}
+
+TEST(RoadCrossfall, TheRollAxisShareIsInsideTheLeverArmYSigma) {
+  const double stated = LeverArmYOnCrossfall(0.05);
+  std::printf("stated 5 %%: y_V ratio %.3f\n", stated);
+  EXPECT_NEAR(stated, 1.0, 0.15);
+  const double level = LeverArmYOnCrossfall(0.0);
+  std::printf("taken as level: y_V ratio %.3f\n", level);
+  EXPECT_GT(level, 1.5);
+}
+
 TEST(RoadGrade, ItsShareIsInsideThePitchSigma) {
   const AngleSpreadResult stated = PitchOnGrade(0.01);
   std::printf("stated 1 %%: pitch ratio %.3f, road grade share %.3f\n", stated.ratio, stated.share);

@@ -3,9 +3,9 @@
 // (CONVENTIONS): w_B = R_VB^T w_V, v_B = R_VB^T v_V - w_B x l_B. Optionally the vehicle-dynamics
 // violations of docs/vehicle_terms_derivation.txt are added at Vo: v_V.y = -K_y v L[a_y] + h w_x
 // with a_y = v w_z (L the tyres' relaxation lag, none by default), v_V.z = K_z v a_x + x_pc w_y +
-// K_c v a_y^2 + K_d v w_z^2 + K_r a_y w_x with a_x = dv/dt (exact, or averaged over a window), and
-// the body's roll in turns phi = gamma a_y adds phi w_z to the gyro's pitch rate (not to the
-// pitching x_pc acts on). Independent of sim/ so that estimator tests depend on Eigen only.
+// K_c v a_y^2 + K_d v w_z^2 + K_r (a_y + g c) w_x with a_x = dv/dt (exact, or averaged over a
+// window), and the body's roll in turns phi = gamma a_y adds phi w_z to the gyro's pitch rate (not
+// to the pitching x_pc acts on). Independent of sim/ so that estimator tests depend on Eigen only.
 #pragma once
 
 #include <Eigen/Core>
@@ -50,12 +50,13 @@ struct KinematicDrive {
   double K_c = 0.0;
   // m, cornering dive: v_z(Vo) += K_d v w_z^2
   double K_d = 0.0;
-  // s^2, roll-axis shift: v_z(Vo) += K_r a_y w_x
+  // s^2, roll-axis shift: v_z(Vo) += K_r (a_y + g c) w_x (c the road's cross slope below)
   double K_r = 0.0;
   // rad per m/s^2, the body's roll gradient: w_y(V) += gamma a_y w_z
   double roll_gradient_radpmps2 = 0.0;
   // the road's cross slope in the car's frame (rise over run towards V's +y): the rear tyres hold
-  // the car against g c as against a lateral acceleration, v_y(Vo) += -K_y v g c
+  // the car against g c as against a lateral acceleration, v_y(Vo) += -K_y v g c (and the roll
+  // axis shifts by K_r g c)
   // (VehicleDynamicsOptions::road_crossfall_sigma)
   double road_crossfall = 0.0;
 };
@@ -119,7 +120,7 @@ inline ImuLog MakeKinematicLog(const KinematicDrive& d, const Eigen::Matrix3d& R
     const double a_r = d.drive_resistance_mps2 + d.aero_drag_per_m * speed * speed;
     v_V.z() += d.K_z * speed * (a_x + a_r) + d.pitch_centre_x_m * w_V.y() +
                d.K_c * speed * a_y * a_y + d.K_d * speed * w_V.z() * w_V.z() +
-               d.K_r * a_y * w_V.x();
+               d.K_r * (a_y + kGravityMps2 * d.road_crossfall) * w_V.x();
     v_V.z() += noise.nhc_sigma_mps * gauss(rng);
     if (noise.nhc_oscillation_sigma_mps > 0.0) {
       const Eigen::Vector2d next =
