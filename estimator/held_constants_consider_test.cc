@@ -19,6 +19,11 @@
 namespace vfe {
 namespace {
 
+// The fleets' sensor noise and mounting (the nominal is the truth).
+const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
+const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.02, -0.01, 0.4));
+const Eigen::Vector3d l_B(-1.0, 0.3, -0.6);
+
 struct AngleSpreadResult {
   double ratio = 0.0;      // RMS error / RMS reported sigma of the angle
   double share = 0.0;      // mean share of its variance from the constant's source
@@ -41,9 +46,6 @@ AngleSpreadResult AngleSpread(
   options.vehicle.K_z_prior_sigma = 1e-7;
   options.vehicle.roll_centre_height_prior_mean_m = 0.0;  // a rigid body
   options.vehicle.roll_centre_height_prior_sigma_m = 0.0;
-  const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
-  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.02, -0.01, 0.4));
-  const Eigen::Vector3d l_B(-1.0, 0.3, -0.6);
   options.nominal_R_VB = R_VB;
   options.nominal_l_B = l_B;
   std::mt19937_64 rng(11);
@@ -142,9 +144,6 @@ double LeverArmYOnCrossfall(double stated) {
   testing::KinematicDrive drive;
   drive.K_y = options.vehicle.K_y_prior_mean;
   drive.K_r = 0.1;
-  const testing::KinematicNoise noise{0.05, 2e-3, 0.05};
-  const Eigen::Matrix3d R_VB = R_VB_FromMountingRpy(Eigen::Vector3d(0.02, -0.01, 0.4));
-  const Eigen::Vector3d l_B(-1.0, 0.3, -0.6);
   options.nominal_R_VB = R_VB;
   options.nominal_l_B = l_B;
   std::mt19937_64 rng(12);
