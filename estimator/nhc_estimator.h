@@ -135,14 +135,19 @@ struct VehicleDynamicsOptions {
   // C_d A 0.5-0.9 m^2 and 1200-2500 kg span 1.2e-4 to 4.5e-4). The drive's a_r is evaluated at
   // its speed, v^2 = sum s^4 / sum s^2 over the samples used (the squat's regressor is s a_r: the
   // least-squares constant for c_d s^2 there); a constant a_r at every speed put a highway drive's
-  // (30 m/s) squat 4 sigma from the assumed one. The sigma of a_0 also covers a squat gain under
-  // the resistance that differs from K_z's (the suspension's anti-squat geometry acts on tyre
-  // forces, the load transfer on a_x). Not estimated (a constant squat is a mounting pitch);
-  // considered, with sigma^2 = sigma_0^2 + (sigma_c v^2)^2.
-  double drive_resistance_prior_mean_mps2 = 0.12;   // a_0
-  double drive_resistance_prior_sigma_mps2 = 0.05;  // >= 0
-  double aero_drag_prior_mean_per_m = 2.6e-4;       // c_d, 1/m (a_aero = c_d v^2)
-  double aero_drag_prior_sigma_per_m = 1.3e-4;      // >= 0
+  // (30 m/s) squat 4 sigma from the assumed one. The sigma of a_0 also covers a pitch gain under
+  // the resistance that differs from K_z's: the resistance acts at the contact patches and pitches
+  // the body through the suspension's anti-dive and anti-squat geometry and the drive layout, with
+  // no load transfer, where an acceleration's inertial force acts at the centre of mass (the
+  // bench's car pitches 1.7 times K_z a_r at cruise, its SUV 0.72 times; docs/vehicle_terms.md,
+  // "2026-12-25: the tyres' rolling resistance"). With the gain 1 +- 0.55 and a_0's own 0.025
+  // (0.010-0.015 g): sigma_0^2 = (0.12 * 0.55)^2 + 0.025^2 (1 + 0.55^2), 0.072, rounded to 0.075.
+  // Not estimated (a constant squat is a mounting pitch); considered, with sigma^2 = sigma_0^2 +
+  // (sigma_c v^2)^2.
+  double drive_resistance_prior_mean_mps2 = 0.12;    // a_0
+  double drive_resistance_prior_sigma_mps2 = 0.075;  // >= 0
+  double aero_drag_prior_mean_per_m = 2.6e-4;        // c_d, 1/m (a_aero = c_d v^2)
+  double aero_drag_prior_sigma_per_m = 1.3e-4;       // >= 0
   // The road's cross slope in the car's frame, rise over run (0.02: 2 %), 1 sigma about level: the
   // tyres hold the car against gravity's share g c as against a lateral acceleration, so the rear
   // slip has a part -K_y g c s, a lateral velocity proportional to the speed, which is the yaw's

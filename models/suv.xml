@@ -43,6 +43,8 @@
     <numeric name="vfe_tyre_low_speed_damping_x_nspm" data="1500"/>
     <numeric name="vfe_tyre_low_speed_damping_y_nspm" data="6000"/>
     <numeric name="vfe_tyre_low_speed_blend_mps" data="2.0"/>
+    <numeric name="vfe_tyre_rolling_resistance" data="0.012"/>
+    <numeric name="vfe_tyre_rolling_resistance_per_mps" data="2.2e-4"/>
     <numeric name="vfe_tyre_unloaded_radius_m" data="0.36"/>
     <numeric name="vfe_tyre_vertical_stiffness_npm" data="331000"/>
     <numeric name="vfe_tyre_vertical_damping_nspm" data="400"/>
@@ -74,7 +76,7 @@
         <joint type="hinge" axis="0 0 1" limited="true" range="-0.65 0.65" damping="150"/>
       </default>
       <default class="suv_spin">
-        <joint type="hinge" axis="0 1 0" damping="0.5"/>
+        <joint type="hinge" axis="0 1 0" damping="0.01"/>
       </default>
     </default>
   </default>

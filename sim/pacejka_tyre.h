@@ -56,6 +56,13 @@ struct PacejkaTyreParams {
   double low_speed_damping_y_nspm = 6000.0;
   double low_speed_blend_mps = 2.0;
 
+  // Rolling resistance (Gillespie, Fundamentals of Vehicle Dynamics, 1992, ch. 4): the contact
+  // pressure's centre lies ahead of the contact centre, a moment -f_r F_z r about the spin axis,
+  // with f_r = f_r0 + f_r1 |V_x| (Gillespie's passenger-car fit f_r = 0.01 (1 + V / 100 mph): f_r0
+  // 0.01, f_r1 2.2e-4 s/m), faded in with speed like the trail.
+  double rolling_resistance = 0.010;
+  double rolling_resistance_per_mps = 2.2e-4;
+
   // Vertical: a radial spring and damper on the deflection of the unloaded radius against the road.
   double unloaded_radius_m = 0.32;
   double vertical_stiffness_npm = 230000.0;

@@ -50,6 +50,8 @@ PacejkaTyreParams ReadTyreParams(const mjModel* m, const std::string& model_name
   p.low_speed_damping_x_nspm = get("low_speed_damping_x_nspm");
   p.low_speed_damping_y_nspm = get("low_speed_damping_y_nspm");
   p.low_speed_blend_mps = get("low_speed_blend_mps");
+  p.rolling_resistance = get("rolling_resistance");
+  p.rolling_resistance_per_mps = get("rolling_resistance_per_mps");
   p.unloaded_radius_m = get("unloaded_radius_m");
   p.vertical_stiffness_npm = get("vertical_stiffness_npm");
   p.vertical_damping_nspm = get("vertical_damping_nspm");
@@ -59,6 +61,12 @@ PacejkaTyreParams ReadTyreParams(const mjModel* m, const std::string& model_name
                              "': vfe_tyre_nominal_load_n, relaxation lengths, "
                              "low_speed_blend_mps, unloaded_radius_m and vertical_stiffness_npm "
                              "must be > 0");
+  }
+  if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 0.1 &&
+        p.rolling_resistance_per_mps >= 0 && p.rolling_resistance_per_mps < 0.01)) {
+    throw std::runtime_error("vehicle model '" + model_name +
+                             "': vfe_tyre_rolling_resistance must be in [0, 0.1) and "
+                             "vfe_tyre_rolling_resistance_per_mps in [0, 0.01) s/m");
   }
   return p;
 }
@@ -129,8 +137,14 @@ void ApplyTyreForces(const mjModel* m, mjData* d, const VehicleModelInfo& vehicl
     // forwards), faded in with speed like the damping fades out.
     const double trail = mf.trail_m * (1.0 - blend) * (vx >= 0.0 ? 1.0 : -1.0);
 
+    // Rolling resistance: a moment against the rolling, about the spin axis (faded in as the
+    // trail is: at standstill the tread's spring holds the wheel).
+    const double rolling_moment = (p.rolling_resistance + p.rolling_resistance_per_mps * abs_vx) *
+                                  fz * distance * (1.0 - blend) * (vx >= 0.0 ? 1.0 : -1.0);
+
     const Eigen::Vector3d force = fx * e_x + fy * e_y + fz * n;
-    const Eigen::Vector3d torque = (p_contact - p_centre).cross(force) - trail * fy * n;
+    const Eigen::Vector3d torque =
+        (p_contact - p_centre).cross(force) - trail * fy * n - rolling_moment * spin_axis;
     for (int i = 0; i < 3; ++i) {
       xfrc[i] = force(i);
       xfrc[3 + i] = torque(i);

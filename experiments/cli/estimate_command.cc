@@ -163,7 +163,7 @@ EstimatorOptions MakeOptions(const EstimateArgs& a) {
   if (!a.drive_resistance_prior.empty())
     ParsePrior(a.drive_resistance_prior, "--drive-resistance-prior-mps2",
                &o.vehicle.drive_resistance_prior_mean_mps2,
-               &o.vehicle.drive_resistance_prior_sigma_mps2, "m/s^2", "0.12,0.05", true);
+               &o.vehicle.drive_resistance_prior_sigma_mps2, "m/s^2", "0.12,0.075", true);
   if (!a.aero_drag_prior.empty())
     ParsePrior(a.aero_drag_prior, "--aero-drag-prior-per-m", &o.vehicle.aero_drag_prior_mean_per_m,
                &o.vehicle.aero_drag_prior_sigma_per_m, "1/m", "2.6e-4,1.3e-4", true);

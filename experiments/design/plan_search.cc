@@ -88,7 +88,10 @@ void WeaveShape(const DesignSpec& spec, double u_wavelength, double u_amplitude,
 // right, left, so the turns balance (yaw apart from the lever arm's x, CONVENTIONS fact 2) and the
 // passes lie 0, 2, 4, 2 and 0 u-turn radii across. The first, third and fifth weave (the body's
 // roll rate: the lever arm's y); the second and fourth accelerate to the top speed and brake back
-// (yaw's information grows with the speed squared, and braking pitches the body). The speed is in
+// (yaw's information grows with the speed squared, and braking pitches the body), or, with the top
+// speed less than 1 m/s above v, cruise: a squat fitted from the speed passes carries the car's
+// pitch gain under the drive resistance, which is not K_z's, into the pitch at cruise (the bench's
+// car: 0.031 deg on the lot; docs/design.md, "Weave courses"). The speed is in
 // whole tenths, so that the driver's rounding (RoundedForDriver) keeps every pass and u-turn at one
 // speed. The u-turns are the smallest the speed allows (UTurnRadius): the lot's shorter side
 // holds four of them.
@@ -104,11 +107,10 @@ void WeaveCourseSegments(const DesignSpec& spec, double v, const double* u,
   u_turn.manoeuvre = sim::ManoeuvreKind::kUTurn;
   u_turn.speed_mps = v;
   u_turn.radius_m = UTurnRadius(spec, v);
-  const double top =
-      Lerp(std::min(v + 1.0, spec.limits.max_speed_mps), spec.limits.max_speed_mps, u[3]);
+  const double top = Lerp(v, spec.limits.max_speed_mps, u[3]);
   const double accel = Lerp(0.5, spec.limits.max_longitudinal_accel_mps2, u[4]);
   std::vector<sim::DriveSegment> speed_pass;
-  if (top >= v + 0.5) {
+  if (top >= v + 1.0) {
     sim::DriveSegment faster;
     faster.manoeuvre = sim::ManoeuvreKind::kAccelerate;
     faster.speed_mps = top;
@@ -117,11 +119,11 @@ void WeaveCourseSegments(const DesignSpec& spec, double v, const double* u,
     slower.manoeuvre = sim::ManoeuvreKind::kBrake;
     slower.speed_mps = v;
     speed_pass = {faster, slower};
-  } else {  // no room above v: a straight
+  } else {  // a cruise at v, 2-8 s (u[4]): no squat to fit, so K_z stays at its prior
     sim::DriveSegment line;
     line.manoeuvre = sim::ManoeuvreKind::kStraight;
     line.speed_mps = v;
-    line.duration_s = 3.0;
+    line.duration_s = std::round(Lerp(2.0, 8.0, u[4]));
     speed_pass = {line};
   }
   const int turns[] = {1, -1, -1, 1};
@@ -364,15 +366,17 @@ void LengthenInfeasible(const DesignSpec& spec, SearchState* state) {
 //
 // A weave course starts at the speed whose u-turns fill the lot's shorter side, short weaves at the
 // lateral limit, 2 cycles a pass, speed passes half-way to the top speed at the longitudinal limit
-// (on the lot: 8.8 m/s, 2 cycles of 10 m, 12 m/s; docs/design.md, "Weave courses").
-std::vector<double> StartPoint(const std::vector<BlockKind>& blocks) {
+// (on the lot: 8.8 m/s, 2 cycles of 10 m, 12 m/s; docs/design.md, "Weave courses"); the second run
+// (`cruise_passes`) starts with cruise passes of 8 s instead, so that both kinds are searched (from
+// the speed passes, COBYLA did not step below the 1 m/s where a pass becomes a cruise).
+std::vector<double> StartPoint(const std::vector<BlockKind>& blocks, bool cruise_passes) {
   std::vector<double> u;
   for (BlockKind b : blocks) {
     if (b == BlockKind::kSlalom) {
       u.insert(u.end(), {0.5, 0.18, 1.0, 0.25});  // speed, wavelength, amplitude, duration
     } else if (b == BlockKind::kWeaveCourse) {
       // speed, wavelength, amplitude, cycles per pass, speed-pass speed, its acceleration
-      u.insert(u.end(), {1.0, 0.18, 1.0, 0.0, 0.5, 1.0});
+      u.insert(u.end(), {1.0, 0.18, 1.0, 0.0, cruise_passes ? 0.0 : 0.5, 1.0});
     } else {
       u.insert(u.end(), static_cast<std::size_t>(BlockParameters(b)), 0.5);
     }
@@ -393,7 +397,7 @@ void RunCobyla(const DesignSpec& spec, SearchState* state) {
   nlopt_set_maxeval(opt, spec.max_evaluations);
   nlopt_set_xtol_abs1(opt, 1e-3);
   nlopt_set_initial_step(opt, step.data());
-  std::vector<double> u = StartPoint(*state->blocks);
+  std::vector<double> u = StartPoint(*state->blocks, state->projected);
   double value = 0.0;
   nlopt_optimize(opt, u.data(), &value);
   nlopt_destroy(opt);

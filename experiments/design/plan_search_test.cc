@@ -102,22 +102,25 @@ TEST(PlanSearch, AWeaveCourseFoldsItsPassesBesideEachOther) {
   }
 }
 
-// The plan `vfe design` finds on the lot, shipped as lot_weave_plan.toml (README "Designing the
-// drive"), is still what README says of it: inside the 120 m x 80 m lot, every turn within the
-// lateral limit, every target predicted met with the design's margin, in 54 s; yaw binds.
-TEST(PlanSearch, TheLotWeavePlanFitsTheLotAndReachesTheDefaultTargets) {
+// The plan `vfe design` finds on the vehicle-dynamics area, shipped as
+// proving_ground_weave_plan.toml (README "Designing the drive"), is still what README says of it:
+// inside the 250 m x 120 m area, every turn within the lateral limit, every target predicted met
+// with the design's margin, in 50 s; yaw binds. (The lot's plan, lot_weave_plan.toml, no longer
+// meets the pitch target since the tyres' rolling resistance: its speed passes fit K_z, whose
+// product with this car's pitch gain under the resistance, 1.7, puts pitch 0.031 deg off.)
+TEST(PlanSearch, TheProvingGroundWeavePlanFitsTheAreaAndReachesTheDefaultTargets) {
   const std::string configs = vfe::testing::SourceDir() + "/experiments/configs/";
-  const DesignSpec spec = LoadDesignSpec(configs + "design_default.toml");
+  const DesignSpec spec = LoadDesignSpec(configs + "design_proving_ground.toml");
   const std::vector<sim::DriveSegment> segments =
-      LoadDriveSegments(configs + "lot_weave_plan.toml");
+      LoadDriveSegments(configs + "proving_ground_weave_plan.toml");
   for (const sim::DriveSegment& s : segments)
     EXPECT_LE(PeakLateralAccel(s), spec.limits.max_lateral_accel_mps2);
   const Candidate c = EvaluatePlan(spec, segments);
   ASSERT_TRUE(c.valid) << c.error;
   EXPECT_LT(c.area_excess_m, 0.5);  // the design's tolerance (its path is sampled every 0.5 s)
   EXPECT_LE(c.worst_ratio, 1.0);
-  EXPECT_GT(c.worst_ratio, 0.9);  // yaw
-  EXPECT_LT(c.duration_s, 58.0);
+  EXPECT_GT(c.worst_ratio, 0.9) << "yaw binds";
+  EXPECT_LT(c.duration_s, 51.0);
   EXPECT_TRUE(c.Feasible(spec));
 }
 

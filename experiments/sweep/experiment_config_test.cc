@@ -180,9 +180,9 @@ TEST(ExperimentConfigTest, KeyUnitsComeFromTheFieldList) {
 // Every shipped experiment parses (and so names only known keys with valid values).
 TEST(ExperimentConfigTest, ShippedExperimentsParse) {
   const std::string dir = testing::SourceDir();
-  for (const char* name :
-       {"default", "velocity_noise_sweep", "manoeuvres", "duration_sweep", "vehicles",
-        "initial_error", "kinematic_control", "plan_example", "weave_plan", "lot_weave_plan"}) {
+  for (const char* name : {"default", "velocity_noise_sweep", "manoeuvres", "duration_sweep",
+                           "vehicles", "initial_error", "kinematic_control", "plan_example",
+                           "weave_plan", "lot_weave_plan", "proving_ground_weave_plan"}) {
     SCOPED_TRACE(name);
     const Experiment e = LoadExperiment(dir + "/experiments/configs/" + name + ".toml");
     EXPECT_EQ(e.name, name);

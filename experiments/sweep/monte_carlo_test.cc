@@ -380,8 +380,10 @@ TEST(MonteCarloTest, MujocoFastBumpyCircleHoldsTheRollAxisShift) {
 // into the pitch: +0.076 deg against a 0.035 deg sigma (ratio 2.23, manoeuvres.toml, 100 trials).
 // The cornering features use the yaw rate's local quadratic fit over +-0.6 s
 // (cornering_half_window_s). Measured, RMS pitch error / RMS sigma over these 80 trials (20
-// drives): 1.29 with the fit, 2.62 without (2026-12-25, with the car's aerodynamic drag; over 40
-// trials 1.20 and 2.44 before it, 1.40 and 2.68 with it: 10 drives decide the ratio to +-0.2).
+// drives): 1.66 with the fit, 2.92 without (2026-12-25, with the tyres' rolling resistance, whose
+// pitch at cruise is 1.7 times K_z's on this car: a bias of 1.4 of the held terms' sigma in every
+// trial, 1.48 over the manoeuvres.toml cell's 100; before it 1.29 and 2.62; 10 drives decide the
+// ratio to +-0.2).
 // RMS error / RMS reported sigma of parameter k over the trials of `e` (each must converge).
 double ErrorOverSigma(const Experiment& e, const std::string& file, int k) {
   const std::string path = TempPath(file);
@@ -422,8 +424,8 @@ double BumpySlalomPitchRatio(const std::string& cornering_half_window_s) {
 }
 
 TEST(MonteCarloTest, MujocoBumpySlalomPitchIsNotTheBumpsYawRate) {
-  EXPECT_LT(BumpySlalomPitchRatio("0.6"), 1.4);
-  EXPECT_GT(BumpySlalomPitchRatio("0"), 1.8);  // the effect the fit removes
+  EXPECT_LT(BumpySlalomPitchRatio("0.6"), 1.8);
+  EXPECT_GT(BumpySlalomPitchRatio("0"), 2.5);  // the effect the fit removes
 }
 
 // Half a figure-eight lap (15 s, duration_sweep.toml): one turn one way, where yaw is told from the
