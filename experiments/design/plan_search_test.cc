@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -99,6 +100,43 @@ TEST(PlanSearch, AWeaveCourseFoldsItsPassesBesideEachOther) {
       // the weave passes run one way (u-turns rounded to 0.1 m turn within 0.5 deg of a half lap)
       EXPECT_NEAR(std::remainder(h - pass_heading[0], 2.0 * kPi), 0.0, 0.02) << draw;
     }
+  }
+}
+
+// A weave course's second and fourth passes are speed passes (accelerate to the top speed, brake
+// back) when the top speed is at least 1 m/s above the course's, and cruises of 2-8 s at the
+// course's speed otherwise: a squat fitted from speed passes carries a car's pitch gain under the
+// drive resistance into the pitch at cruise (docs/design.md, "Cruise passes").
+TEST(PlanSearch, AWeaveCoursesSecondAndFourthPassesAccelerateOrCruise) {
+  const DesignSpec spec =
+      LoadDesignSpec(vfe::testing::SourceDir() + "/experiments/configs/design_default.toml");
+  const std::vector<BlockKind> course = {BlockKind::kWeaveCourse};
+  const auto count = [](const std::vector<sim::DriveSegment>& segments, sim::ManoeuvreKind kind) {
+    return std::count_if(segments.begin(), segments.end(),
+                         [&](const sim::DriveSegment& s) { return s.manoeuvre == kind; });
+  };
+  // top speed u[3] = 0: the course's own; the cruise's length u[4] = 0.5: 5 s
+  const std::vector<sim::DriveSegment> cruising =
+      TemplateSegments(spec, course, {1.0, 0.18, 1.0, 0.0, 0.0, 0.5});
+  EXPECT_EQ(count(cruising, sim::ManoeuvreKind::kAccelerate), 0);
+  EXPECT_EQ(count(cruising, sim::ManoeuvreKind::kBrake), 0);
+  ASSERT_EQ(count(cruising, sim::ManoeuvreKind::kStraight), 2);
+  for (const sim::DriveSegment& s : cruising) {
+    if (s.manoeuvre != sim::ManoeuvreKind::kStraight) continue;
+    EXPECT_EQ(s.speed_mps, cruising.front().speed_mps);
+    EXPECT_EQ(s.duration_s, 5.0);
+  }
+  // top speed u[3] = 1: the limit
+  const std::vector<sim::DriveSegment> passing =
+      TemplateSegments(spec, course, {1.0, 0.18, 1.0, 0.0, 1.0, 0.5});
+  EXPECT_EQ(count(passing, sim::ManoeuvreKind::kStraight), 0);
+  ASSERT_EQ(count(passing, sim::ManoeuvreKind::kAccelerate), 2);
+  ASSERT_EQ(count(passing, sim::ManoeuvreKind::kBrake), 2);
+  for (const sim::DriveSegment& s : passing) {
+    if (s.manoeuvre == sim::ManoeuvreKind::kAccelerate)
+      EXPECT_EQ(s.speed_mps, spec.limits.max_speed_mps);
+    if (s.manoeuvre == sim::ManoeuvreKind::kBrake)
+      EXPECT_EQ(s.speed_mps, passing.front().speed_mps);
   }
 }
 
