@@ -91,7 +91,7 @@ void WeaveShape(const DesignSpec& spec, double u_wavelength, double u_amplitude,
 // (yaw's information grows with the speed squared, and braking pitches the body), or, with the top
 // speed less than 1 m/s above v, cruise: a squat fitted from the speed passes carries the car's
 // pitch gain under the drive resistance, which is not K_z's, into the pitch at cruise (the bench's
-// car: 0.031 deg on the lot; docs/design.md, "Weave courses"). The speed is in
+// car: 0.031 deg on the lot; docs/design.md, "Cruise passes"). The speed is in
 // whole tenths, so that the driver's rounding (RoundedForDriver) keeps every pass and u-turn at one
 // speed. The u-turns are the smallest the speed allows (UTurnRadius): the lot's shorter side
 // holds four of them.
